@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs mudcrack's build and runtime dependencies from Debian 12 packages.
+# Idempotent: installs only what is missing, runs `apt-get update` at most once.
+set -euo pipefail
+
+# Every package the project needs, in one place.
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev                     # linear algebra (small fixed-size vectors)
+  libhdf5-dev hdf5-tools            # result.h5 snapshots and checkpoints (C and C++ API)
+  libgrpc++-dev libgrpc-dev protobuf-compiler-grpc   # service, grpc_cpp_plugin
+  libprotobuf-dev protobuf-compiler # case schema, JSON form of cases
+  grpc-proto                        # grpc.health.v1 protos
+  golang-github-gogo-googleapis-dev # google/rpc/{status,error_details}.proto
+  libsqlite3-dev                    # job store
+  libspdlog-dev libfmt-dev          # logging
+  libgtest-dev libgmock-dev         # tests
+  libbenchmark-dev                  # tests/benchmark
+  libcli11-dev                      # command-line parsing
+  nlohmann-json3-dev                # summary.json, --json output
+  libcpp-httplib-dev                # read-only dashboard HTTP endpoint
+  libpng-dev zlib1g-dev             # crack-map PNGs
+  libssl-dev                        # token hashing (SHA-256), optional TLS
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

@@ -1,0 +1,14 @@
+# mudcrack_engine: the simulation library (no gRPC, no SQLite). Sources are every .cpp under src/.
+file(GLOB_RECURSE MUDCRACK_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(mudcrack_engine STATIC ${MUDCRACK_ENGINE_SOURCES})
+target_include_directories(mudcrack_engine
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mudcrack_engine
+  PUBLIC Eigen3::Eigen mudcrack_options
+  PRIVATE OpenMP::OpenMP_CXX hdf5::hdf5 hdf5::hdf5_cpp PNG::PNG nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(mudcrack_engine PRIVATE H5_USE_110_API)
+# engine internals are visible to the tests (they mirror engine/src/)
+add_library(mudcrack_engine_internal INTERFACE)
+target_include_directories(mudcrack_engine_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mudcrack_engine_internal INTERFACE mudcrack_engine OpenMP::OpenMP_CXX)

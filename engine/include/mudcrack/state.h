@@ -1,0 +1,103 @@
+// State: everything that changes during a run, as arrays per quantity (structure of arrays), grouped
+// by the stage that writes them (MuJoCo's mjData). Stages take `(const Model&, State&)`.
+// A State plus its Model is a complete checkpoint: saving and restoring it resumes bit-identically.
+#ifndef MUDCRACK_STATE_H_
+#define MUDCRACK_STATE_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "mudcrack/model.h"
+#include "mudcrack/vec3.h"
+
+namespace mudcrack {
+
+// Why a bond broke, from the ratio of its accumulated plastic displacements.
+enum class BreakMode : uint8_t { kNone = 0, kTensile = 1, kShear = 2, kMixed = 3 };
+
+// A bond break (a micro-crack), stamped with physical time and the bond's water content.
+struct BreakEvent {
+  int32_t bond = -1;
+  int32_t i = -1, j = -1;
+  BondType type = BondType::kSoilSoil;
+  BreakMode mode = BreakMode::kNone;
+  double time = 0.0;       // physical time [s]
+  double w = 0.0;          // bond's gravimetric water content at breaking [-]
+  double w_mean = 0.0;     // sample mean w at breaking [-]
+  Vec3 position{0, 0, 0};  // contact point [m]
+};
+
+struct ParticleState {   // written by IntegrateMotion / ApplyShrinkage (n_particles each)
+  std::vector<Vec3> x;        // centre [m]
+  std::vector<Vec3> v;        // velocity [m/s] (leap-frog: at half steps)
+  std::vector<Vec3> omega;    // angular velocity [rad/s]
+  std::vector<Vec3> force;    // total force of the current step [N]
+  std::vector<Vec3> torque;   // total torque of the current step [N·m]
+  std::vector<double> radius; // current radius [m]
+  std::vector<double> mass;   // current mass (solids + water), density scaling excluded [kg]
+  std::vector<double> inertia;// current moment of inertia [kg·m²]
+  std::vector<double> stiffness;  // summed contact stiffness of the last step, for Eq. 41 [N/m]
+};
+
+struct BondState {       // written by ComputeBondForces (n_bonds0 each, indexed like Model::bond_i)
+  std::vector<uint8_t> broken;      // 1 once D ≥ D_break; never reset
+  std::vector<double> gap0;         // surface gap when the bond was made [m]
+  std::vector<double> un_plastic;   // plastic normal displacement u_n^p [m]
+  std::vector<Vec3> us;             // total shear displacement vector, in the contact plane [m]
+  std::vector<Vec3> us_plastic;     // plastic shear displacement vector [m]
+  std::vector<double> plastic_n;    // accumulated |δu_n^p| [m]
+  std::vector<double> plastic_s;    // accumulated |δu_s^p| [m]
+  std::vector<double> damage;       // D ∈ [0, 1]
+  std::vector<double> normal_stress;// σ_n of the last step, + tension [Pa]
+  std::vector<Vec3> force;          // force on particle i from j of the last step [N]
+  std::vector<Vec3> normal;         // unit normal i→j of the last step
+};
+
+struct ContactState {    // frictional contacts of unbonded or broken pairs, written by the neighbour search
+  std::vector<int32_t> i, j;        // candidate pairs within cutoff + skin (i < j), sorted
+  std::vector<Vec3> shear;          // tangential spring displacement [m]
+  std::vector<Vec3> force;          // force on i from j of the last step [N]
+  std::vector<Vec3> x_at_build;     // particle centres when the list was built (n_particles) [m]
+  std::vector<double> r_at_build;   // radii when the list was built (n_particles) [m]
+  double skin = 0.0;                // Verlet skin [m]
+  int64_t rebuilds = 0;
+};
+
+struct HydraulicState {  // written by UpdateHydraulics (n_soil each)
+  std::vector<double> water;        // W_i, water volume [m³] — the conserved quantity
+  std::vector<double> evap_rate;    // Qevap_i of the last step [m³/s]
+  std::vector<uint8_t> surface;     // 0: interior, 1: top surface, 2: crack surface
+  double evaporated = 0.0;          // ∫ Σ Qevap dt [m³]
+  double shortfall = 0.0;           // prescribed minus delivered evaporation (residual limiter) [m³]
+  double water_initial = 0.0;       // Σ W at t = 0 [m³]
+  double last_dt = 0.0;             // last hydraulic step [s]
+};
+
+struct ShrinkState {     // written by ApplyShrinkage (n_soil each)
+  std::vector<double> strain;       // εsk_i [-]
+  std::vector<double> radius_at_update;  // radius at the last mechanical update [m]
+};
+
+struct Counters {
+  int64_t hydraulic_steps = 0;
+  int64_t mechanical_steps = 0;
+  int64_t relaxations = 0;
+  int64_t broken_soil_soil = 0;
+  int64_t broken_soil_boundary = 0;
+};
+
+struct State {
+  double time = 0.0;       // physical time [s]
+  double dt_mech = 0.0;    // current mechanical (pseudo-)time step [s]
+  ParticleState particles;
+  BondState bonds;
+  ContactState contacts;
+  HydraulicState hydraulics;
+  ShrinkState shrink;
+  Counters counters;
+  std::vector<BreakEvent> breaks;  // every bond break so far, in order
+};
+
+}  // namespace mudcrack
+
+#endif  // MUDCRACK_STATE_H_

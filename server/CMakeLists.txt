@@ -1,0 +1,11 @@
+# mudcrackd: the daemon. mudcrack_server_lib holds everything but main() so tests can start a server in-process.
+file(GLOB MUDCRACK_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM MUDCRACK_SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(mudcrack_server_lib STATIC ${MUDCRACK_SERVER_SOURCES})
+target_include_directories(mudcrack_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HTTPLIB_INCLUDE_DIR})
+target_link_libraries(mudcrack_server_lib PUBLIC
+  mudcrack_proto_convert mudcrack_proto mudcrack_engine gRPC::grpc++ gRPC::grpc++_reflection
+  SQLite::SQLite3 spdlog::spdlog OpenSSL::Crypto OpenSSL::SSL nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads
+  PRIVATE mudcrack_options)
+add_executable(mudcrackd main.cpp)
+target_link_libraries(mudcrackd PRIVATE mudcrack_server_lib mudcrack_options -Wl,--no-as-needed gRPC::grpc++_reflection -Wl,--as-needed)
