@@ -51,6 +51,11 @@ struct BondState {       // written by ComputeBondForces (n_bonds0 each, indexed
   std::vector<double> normal_stress;// σ_n of the last step, + tension [Pa]
   std::vector<Vec3> force;          // force on particle i from j of the last step [N]
   std::vector<Vec3> normal;         // unit normal i→j of the last step
+  // cached parameters, refreshed by UpdateBondParameters when w or radii change (not every step)
+  std::vector<double> kn;           // normal stiffness per unit area k_n0 [Pa/m]
+  std::vector<double> strength;     // σt0 = σs0 [Pa]
+  std::vector<double> softening;    // u0n = u0s [m]
+  std::vector<double> area;         // contact area A_c [m²] (π r_min² in 3D, 2 r_min × 1 m in 2D)
 };
 
 struct ContactState {    // frictional contacts of unbonded or broken pairs, written by the neighbour search
@@ -89,6 +94,7 @@ struct Counters {
 struct State {
   double time = 0.0;       // physical time [s]
   double dt_mech = 0.0;    // current mechanical (pseudo-)time step [s]
+  double force_scale = 0.0;// fixed force scale of the relaxation criterion [N] (physics.md §6)
   ParticleState particles;
   BondState bonds;
   ContactState contacts;

@@ -1,0 +1,46 @@
+// The mechanical stages the drivers call (implemented in engine/src/step/ and engine/src/driver/):
+// mass properties, bond-parameter refresh, one DEM step, and relaxation to quasi-static equilibrium.
+#ifndef MUDCRACK_STEP_MECHANICS_H_
+#define MUDCRACK_STEP_MECHANICS_H_
+
+#include <atomic>
+#include <cstdint>
+
+#include "mudcrack/model.h"
+#include "mudcrack/stages.h"
+#include "mudcrack/state.h"
+#include "mudcrack/status.h"
+
+namespace mudcrack {
+
+// Sizes and initialises the mechanical parts of the state (velocities, bond history, gap0, contacts,
+// neighbour list) for a freshly built model. Called once by every scene builder that runs mechanics.
+void InitMechanics(const Model& m, State& s);
+
+// Masses and moments of inertia from the current radius and, for soil in hydraulic scenes, from solids
+// plus current water (otherwise Model::particle_density × volume).
+void UpdateMassProperties(const Model& m, State& s);
+
+// Refreshes each intact bond's cached stiffness, strength and softening from its current mean water
+// content and radii (physics.md §4). Called when w or radii changed, not every step.
+void UpdateBondParameters(const Model& m, State& s);
+
+// One leap-frog DEM step of pseudo-time s.dt_mech: neighbour list (if needed), bond forces (with
+// damage and breakage, appending to s.breaks), contact forces, damping, integration.
+// Returns Unstable naming the step, the particle and the quantity if anything became non-finite.
+Status StepMechanics(const Model& m, State& s, StageProfile* profile);
+
+struct RelaxReport {
+  int64_t steps = 0;          // DEM steps taken
+  double unbalanced = 0.0;    // final unbalanced-force ratio
+  bool converged = false;     // ratio fell below Model::motion.relax_tolerance within the cap
+};
+
+// Runs DEM steps until the unbalanced-force ratio (against s's fixed force scale) is below the case's
+// tolerance, or the step cap. `cancel` (may be null) is polled every few hundred steps.
+Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, RelaxReport* report,
+                          const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace mudcrack
+
+#endif  // MUDCRACK_STEP_MECHANICS_H_

@@ -1,0 +1,32 @@
+// Case message <-> engine CaseSpec, and case files: protobuf JSON, presets as a base, field overrides.
+// Linked by the daemon and the CLI; the engine never sees generated proto code.
+#ifndef MUDCRACK_PROTO_CONVERT_CASE_CONVERT_H_
+#define MUDCRACK_PROTO_CONVERT_CASE_CONVERT_H_
+
+#include <string>
+#include <vector>
+
+#include "mudcrack/case.h"
+#include "mudcrack/status.h"
+#include "mudcrack/v1/case.pb.h"
+
+namespace mudcrack {
+
+void CaseToProto(const CaseSpec& c, v1::Case* out);
+void CaseFromProto(const v1::Case& p, CaseSpec* out);
+
+// The case as protobuf JSON with every field printed (a complete, editable case file).
+std::string CaseToJson(const CaseSpec& c);
+
+// Resolves a case: start from the preset named in json's "preset" (or from CaseSpec defaults when
+// none), apply the JSON's fields on top (a field present in the JSON wins, even when 0 or false), then
+// each "dotted.path=value" override. Errors name the JSON field path and what is allowed.
+Status ResolveCase(const std::string& json, const std::vector<std::string>& overrides, CaseSpec* out);
+// Same, from a preset name instead of JSON text.
+Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out);
+// Same, from a Case message (the service's Submit): preset, then the message's set fields, then overrides.
+Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overrides, CaseSpec* out);
+
+}  // namespace mudcrack
+
+#endif  // MUDCRACK_PROTO_CONVERT_CASE_CONVERT_H_
