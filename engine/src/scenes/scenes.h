@@ -14,6 +14,10 @@ Status BuildColumnScene(const CaseSpec& c, Model* m, State* s);             // c
 Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s);  // three_point_bending.cpp
 Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s);   // bonded_bar_tension.cpp
 
+// Each scene file also defines its presets (listed in presets.cpp): named, complete cases.
+CaseSpec ThreePointBendingPreset();  // three_point_bending.cpp: "three-point-bending"
+CaseSpec BondedBarTensionPreset();   // bonded_bar_tension.cpp: "bonded-bar-tension"
+
 }  // namespace mudcrack
 
 #endif  // MUDCRACK_SCENES_SCENES_H_
