@@ -1,6 +1,43 @@
 // AnalyzeCracks: crack statistics of the current state (physics.md §8) that fill a time-series Sample.
+//
+// Everything here reads the State's arrays only (positions, radii, water, bond flags and forces, the
+// break list), so it works for any scene. Definitions, each a choice a researcher can check:
+//
+//  * micro-cracks: the entries of State::breaks, counted by bond type (soil–soil, soil–boundary) and
+//    by mode. A break whose producer left the mode kNone is classified here from the bond's
+//    accumulated plastic displacements with ClassifyBreakMode.
+//  * soil blocks: connected components (union-find) of the soil particles joined by intact soil–soil
+//    bonds that hold at least `min_block_fraction` of the soil particles (and at least one). Loose
+//    grains and crumbs that lost all their bonds are debris, not blocks; with min_block_fraction = 0
+//    every component counts.
+//  * crack intensity factor (CIF): the top view is rasterised on a grid of cells (cell ≈ r_min/2).
+//    Each soil sphere stamps, over the cells its slightly enlarged disc covers (radius ×
+//    coverage_radius_factor, which closes the pores between touching grains), the height of its cap.
+//    A mould cell is cracked when no soil covers it, or when the soil seen there lies deeper than
+//    crack_depth_radii mean radii below the local surface (the highest soil within ±4 r_max), i.e. one
+//    looks down into a gap at least 1.5 grains deep (a crack that stops above the base, up to 8 r_max
+//    wide; wider ones that do not reach the base show as cracks along their edges). CIF = cracked mould cells / mould cells, the mould being the initial
+//    interior (rectangle, or the inscribed circle of a circular mould). 2D scenes (x–z) use a line of
+//    cells along x: the cracked fraction of the top line.
+//  * tension: over intact bonds, the fraction with σn > 0, and the mean |F·n| of the tensile and of the
+//    compressive ones.
+//  * w_top / w_bottom: solids-weighted mean w of the soil particles whose initial centre is above /
+//    below the mid-height of the initial layer.
+//  * curling: mean vertical displacement (z − z0) of the soil particles in the edge band minus that of
+//    the central region, bands by initial position: a circular mould uses the radial distance over R,
+//    a rectangular one the distance along its long axis over the half-length (the ends, where the
+//    paper's Fig. 19 shows curling); edge band ≥ edge_band, centre ≤ centre_band. Positive: concave up.
+//
+// Cost: O(n_particles + n_bonds + cells) per call with no allocation once the buffers are sized.
+// CrackAnalyzer is incremental for one run: it tallies only the breaks appended since its last call
+// and skips the union-find when no soil–soil bond broke. Not thread-safe; one analyzer per run.
 #ifndef MUDCRACK_STEP_CRACK_ANALYSIS_H_
 #define MUDCRACK_STEP_CRACK_ANALYSIS_H_
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "mudcrack/model.h"
 #include "mudcrack/observer.h"
@@ -10,8 +47,112 @@ namespace mudcrack {
 
 // Fills the crack and water fields of *sample (w_mean, w_top, w_bottom, micro-crack counts, blocks,
 // crack_intensity, tension_fraction, mean forces, curling, evaporated, shortfall). Leaves time,
-// steps, wall time, progress and ETA to the caller.
+// steps, wall time, progress and ETA to the caller. Uses default CrackAnalysisOptions and a
+// per-thread workspace (no incremental state is carried between calls).
 void AnalyzeCracks(const Model& m, const State& s, Sample* sample);
+
+// Break mode from the bond's accumulated plastic normal and shear displacements ū_n^p, ū_s^p [m]:
+// tensile when ū_n^p ≥ 3 ū_s^p, shear when ū_s^p ≥ 3 ū_n^p, mixed in between; kNone when both are 0.
+BreakMode ClassifyBreakMode(double plastic_n, double plastic_s);
+const char* BreakModeName(BreakMode mode);  // "tensile" | "shear" | "mixed" | "none"
+const char* BondTypeName(BondType type);    // "soil-soil" | "soil-boundary"
+
+struct CrackAnalysisOptions {
+  double min_block_fraction = 0.01;     // a block holds ≥ this fraction of the soil particles [-]
+  double cell_radii = 0.5;              // top-view cell size in units of the smallest soil radius [-]
+  int max_cells_per_side = 2048;        // the cell grows when the mould would need more [-]
+  double coverage_radius_factor = 1.15; // stamped disc radius / sphere radius [-]
+  double crack_depth_radii = 3.0;       // depth below the local surface that reads as a crack [mean radii]
+  double surface_window_radii = 4.0;    // half-width of the local-surface window [r_max]
+  double margin_fraction = 0.04;        // raster margin around the mould, of its larger side [-]
+  double edge_band = 0.9;               // curling: edge band starts at this normalised distance [-]
+  double centre_band = 0.2;             // curling: centre region ends at this normalised distance [-]
+};
+
+// Micro-crack counts by bond type and break mode.
+struct MicrocrackTally {
+  std::array<std::array<int64_t, 4>, 2> count{};  // [BondType][BreakMode]
+  int64_t ByType(BondType t) const;
+  int64_t ByMode(BreakMode mode) const;
+  int64_t At(BondType t, BreakMode mode) const {
+    return count[static_cast<int>(t)][static_cast<int>(mode)];
+  }
+  int64_t Total() const;
+};
+
+// The rasterised top view (3D: x–y cells; 2D: one row of cells along x). Cell (ix, iy) covers
+// [x0 + ix·cell, x0 + (ix+1)·cell) × [y0 + iy·cell, …); arrays are row-major, index iy·nx + ix.
+struct TopView {
+  int nx = 0, ny = 0;
+  double cell = 0.0;                // cell size [m]
+  double x0 = 0.0, y0 = 0.0;        // lower-left corner of cell (0, 0) [m]
+  std::vector<double> height;       // top of the highest soil cap over the cell centre [m]; −inf: none
+  std::vector<int32_t> owner;       // the soil particle seen there; −1: none
+  std::vector<uint8_t> in_mould;    // 1: cell centre inside the initial mould interior
+  std::vector<uint8_t> cracked;     // 1: mould cell where one sees a crack (or the mould's base)
+  int64_t mould_cells = 0;
+  int64_t cracked_cells = 0;
+  // mould outline, for drawing: circular (centre, radius) or the rectangle [lo, hi]
+  bool circular = false;
+  double cx = 0.0, cy = 0.0, radius = 0.0;  // [m]
+  double lo_x = 0.0, lo_y = 0.0, hi_x = 0.0, hi_y = 0.0;  // [m]
+  double CellCentreX(int ix) const { return x0 + (ix + 0.5) * cell; }
+  double CellCentreY(int iy) const { return y0 + (iy + 0.5) * cell; }
+};
+
+class CrackAnalyzer {
+ public:
+  explicit CrackAnalyzer(const CrackAnalysisOptions& options = CrackAnalysisOptions());
+
+  // Fills the same fields of *sample as AnalyzeCracks.
+  void Analyze(const Model& m, const State& s, Sample* sample);
+
+  // Blocks of the intact soil–soil network as given by s.bonds.broken (empty: nothing broken).
+  int64_t CountBlocks(const Model& m, const State& s);
+  // Blocks when exactly the bonds of breaks[0, k) are broken (the network after the k-th break).
+  int64_t CountBlocksAfterBreaks(const Model& m, const std::vector<BreakEvent>& breaks, size_t k);
+  // The smallest k in (lo, hi] with CountBlocksAfterBreaks(k) > base, by bisection, given that
+  // CountBlocksAfterBreaks(hi) > base (and, for a meaningful answer, ≤ base at lo). The break that
+  // completed the split is breaks[k − 1]. Returns hi when only hi qualifies. O(n_bonds · log(hi − lo)).
+  size_t FirstBreakRaisingBlocks(const Model& m, const std::vector<BreakEvent>& breaks, size_t lo,
+                                 size_t hi, int64_t base);
+  // Smallest block size counted [particles].
+  int64_t MinBlockSize(const Model& m) const;
+
+  // Micro-crack tally of s.breaks (incremental: only entries appended since the last call).
+  const MicrocrackTally& TallyBreaks(const State& s);
+
+  // The top view of the current state and its cracked cells (buffers reused between calls).
+  const TopView& RasterizeTopView(const Model& m, const State& s);
+
+  // Forgets the incremental state (call before following another run).
+  void Reset();
+
+  const CrackAnalysisOptions& options() const { return options_; }
+
+ private:
+  int64_t CountComponents(const Model& m, const uint8_t* broken, const std::vector<int64_t>* rank,
+                          size_t k);
+  int32_t Find(int32_t a);
+
+  CrackAnalysisOptions options_;
+  // union-find workspace (n_soil)
+  std::vector<int32_t> parent_;
+  std::vector<int32_t> size_;
+  std::vector<int64_t> break_rank_;  // per bond: its index in the break list, or INT64_MAX
+  // incremental tally of the break list
+  const State* tally_state_ = nullptr;
+  size_t tally_cursor_ = 0;
+  MicrocrackTally tally_;
+  // blocks cache: valid while the same state has the same number of broken soil–soil bonds
+  const State* blocks_state_ = nullptr;
+  int64_t blocks_broken_ss_ = -1;
+  int64_t blocks_ = 0;
+  // top view workspace
+  TopView view_;
+  std::vector<double> row_max_;
+  std::vector<double> scratch_;
+};
 
 }  // namespace mudcrack
 

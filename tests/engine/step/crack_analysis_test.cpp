@@ -1,0 +1,285 @@
+// Tests for engine/src/step/crack_analysis.cpp.
+#include "step/crack_analysis.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../io/lattice_sample.h"
+
+namespace mudcrack {
+namespace {
+
+using testing::BondsCrossingX;
+using testing::BreakBond;
+using testing::Lattice;
+using testing::MakeLattice;
+using testing::ShiftBeyondX;
+
+class CrackAnalysisTest : public ::testing::Test {
+ protected:
+  static constexpr double kH = 1e-3;  // lattice spacing [m]
+  void SetUp() override { lat_ = MakeLattice(40, 6, 4, kH, 0.75 * kH, &m_, &s_); }
+  // A chain of n soil particles along x, bonded to their neighbours (no boundary).
+  static void MakeChain(int n, Model* m, State* s) {
+    m->n_soil = m->n_particles = n;
+    m->radius0.assign(n, 0.5 * kH);
+    m->position0.clear();
+    for (int i = 0; i < n; ++i) m->position0.emplace_back(i * kH, 0, 0);
+    for (int i = 0; i + 1 < n; ++i) {
+      m->bond_i.push_back(i);
+      m->bond_j.push_back(i + 1);
+      m->bond_type.push_back(BondType::kSoilSoil);
+    }
+    s->bonds.broken.assign(n - 1, 0);
+    s->particles.x = m->position0;
+    s->particles.radius = m->radius0;
+  }
+  Model m_;
+  State s_;
+  Lattice lat_;
+};
+
+TEST_F(CrackAnalysisTest, BreakModeFollowsThePlasticDisplacementRatio) {
+  EXPECT_EQ(ClassifyBreakMode(1e-5, 0.0), BreakMode::kTensile);
+  EXPECT_EQ(ClassifyBreakMode(4e-5, 1e-5), BreakMode::kTensile);
+  EXPECT_EQ(ClassifyBreakMode(1e-5, 4e-5), BreakMode::kShear);
+  EXPECT_EQ(ClassifyBreakMode(2e-5, 1e-5), BreakMode::kMixed);
+  EXPECT_EQ(ClassifyBreakMode(1e-5, 2e-5), BreakMode::kMixed);
+  EXPECT_EQ(ClassifyBreakMode(0.0, 0.0), BreakMode::kNone);
+}
+
+TEST_F(CrackAnalysisTest, ChainSplitsIntoOneBlockPerCutPlusOne) {
+  Model m;
+  State s;
+  MakeChain(10, &m, &s);
+  CrackAnalysisOptions all;
+  all.min_block_fraction = 0.0;
+  CrackAnalyzer a(all);
+  EXPECT_EQ(a.CountBlocks(m, s), 1);
+  s.bonds.broken[2] = 1;
+  s.bonds.broken[6] = 1;
+  EXPECT_EQ(a.CountBlocks(m, s), 3);
+  s.bonds.broken[7] = 1;  // isolates particle 7 as its own component
+  EXPECT_EQ(a.CountBlocks(m, s), 4);
+}
+
+TEST_F(CrackAnalysisTest, SoilBoundaryBondsDoNotJoinBlocks) {
+  // two soil particles each bonded to the same boundary particle, not to each other: two blocks
+  Model m;
+  State s;
+  m.n_soil = 2;
+  m.n_particles = 3;
+  m.bond_i = {0, 1};
+  m.bond_j = {2, 2};
+  m.bond_type = {BondType::kSoilBoundary, BondType::kSoilBoundary};
+  s.bonds.broken = {0, 0};
+  CrackAnalysisOptions all;
+  all.min_block_fraction = 0.0;
+  CrackAnalyzer a(all);
+  EXPECT_EQ(a.CountBlocks(m, s), 2);
+}
+
+TEST_F(CrackAnalysisTest, IntactLatticeIsOneBlockAndAPlanarCutMakesTwo) {
+  CrackAnalyzer a;
+  EXPECT_EQ(a.CountBlocks(m_, s_), 1);
+  const std::vector<int32_t> cut = BondsCrossingX(m_, 20 * kH);
+  ASSERT_EQ(cut.size(), 6u * 4u);
+  for (size_t k = 0; k + 1 < cut.size(); ++k) BreakBond(m_, &s_, cut[k], 100.0, BreakMode::kTensile);
+  EXPECT_EQ(a.CountBlocks(m_, s_), 1) << "one bond still holds the halves together";
+  BreakBond(m_, &s_, cut.back(), 100.0, BreakMode::kTensile);
+  EXPECT_EQ(a.CountBlocks(m_, s_), 2);
+  CrackAnalyzer fresh;
+  EXPECT_EQ(fresh.CountBlocks(m_, s_), 2) << "the incremental cache agrees with a fresh count";
+}
+
+TEST_F(CrackAnalysisTest, DetachedGrainIsDebrisNotABlock) {
+  // cut out one corner particle: 960 soil particles, the minimum block is 1 % = 10 particles
+  const int32_t corner = lat_.Soil(0, 0, lat_.nz - 1);
+  for (int32_t b = 0; b < m_.n_bonds0(); ++b)
+    if (m_.bond_i[b] == corner || m_.bond_j[b] == corner) BreakBond(m_, &s_, b, 1.0, BreakMode::kShear);
+  CrackAnalyzer a;
+  EXPECT_EQ(a.MinBlockSize(m_), 10);
+  EXPECT_EQ(a.CountBlocks(m_, s_), 1);
+  CrackAnalysisOptions all;
+  all.min_block_fraction = 0.0;
+  CrackAnalyzer raw(all);
+  EXPECT_EQ(raw.CountBlocks(m_, s_), 2);
+}
+
+TEST_F(CrackAnalysisTest, FirstBreakRaisingBlocksIsTheBondThatCompletesTheCut) {
+  // first some breaks that disconnect nothing (vertical bonds in the middle of the left half) ...
+  int n_before = 0;
+  for (int32_t b = 0; b < m_.n_bonds0() && n_before < 7; ++b) {
+    const Vec3 d = m_.position0[m_.bond_j[b]] - m_.position0[m_.bond_i[b]];
+    if (m_.bond_type[b] == BondType::kSoilSoil && d.z() > 0 && m_.position0[m_.bond_i[b]].x() > 5 * kH &&
+        m_.position0[m_.bond_i[b]].x() < 15 * kH) {
+      BreakBond(m_, &s_, b, 10.0 + n_before, BreakMode::kMixed);
+      ++n_before;
+    }
+  }
+  // ... then the cut, then more breaks after it
+  const std::vector<int32_t> cut = BondsCrossingX(m_, 30 * kH);
+  for (int32_t b : cut) BreakBond(m_, &s_, b, 50.0, BreakMode::kTensile);
+  const size_t completed = s_.breaks.size();  // the cut is complete after this many breaks
+  for (int32_t b : BondsCrossingX(m_, 35 * kH)) BreakBond(m_, &s_, b, 60.0, BreakMode::kTensile);
+  CrackAnalyzer a;
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m_, s_.breaks, 0), 1);
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m_, s_.breaks, completed - 1), 1);
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m_, s_.breaks, completed), 2);
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m_, s_.breaks, s_.breaks.size()), 3);
+  EXPECT_EQ(a.FirstBreakRaisingBlocks(m_, s_.breaks, 0, s_.breaks.size(), 1), completed);
+  EXPECT_EQ(a.FirstBreakRaisingBlocks(m_, s_.breaks, completed, s_.breaks.size(), 2), s_.breaks.size());
+}
+
+TEST_F(CrackAnalysisTest, TallyCountsByTypeAndModeAndClassifiesUnlabelledBreaks) {
+  CrackAnalyzer a;
+  int32_t ss = -1, sb = -1, ss2 = -1;
+  for (int32_t b = 0; b < m_.n_bonds0(); ++b) {
+    if (m_.bond_type[b] == BondType::kSoilBoundary && sb < 0) sb = b;
+    if (m_.bond_type[b] == BondType::kSoilSoil && ss < 0) ss = b;
+    else if (m_.bond_type[b] == BondType::kSoilSoil && ss2 < 0) ss2 = b;
+  }
+  BreakBond(m_, &s_, ss, 1.0, BreakMode::kTensile);
+  BreakBond(m_, &s_, sb, 2.0, BreakMode::kShear);
+  EXPECT_EQ(a.TallyBreaks(s_).Total(), 2);
+  // a break the producer did not label: classified from its plastic displacements (shear ≫ normal)
+  s_.bonds.plastic_n[ss2] = 1e-7;
+  s_.bonds.plastic_s[ss2] = 5e-6;
+  BreakBond(m_, &s_, ss2, 3.0, BreakMode::kNone);
+  const MicrocrackTally& t = a.TallyBreaks(s_);
+  EXPECT_EQ(t.ByType(BondType::kSoilSoil), 2);
+  EXPECT_EQ(t.ByType(BondType::kSoilBoundary), 1);
+  EXPECT_EQ(t.At(BondType::kSoilSoil, BreakMode::kTensile), 1);
+  EXPECT_EQ(t.At(BondType::kSoilSoil, BreakMode::kShear), 1);
+  EXPECT_EQ(t.At(BondType::kSoilBoundary, BreakMode::kShear), 1);
+  EXPECT_EQ(t.ByMode(BreakMode::kNone), 0);
+  Sample sample;
+  AnalyzeCracks(m_, s_, &sample);
+  EXPECT_EQ(sample.microcracks_soil_soil, s_.counters.broken_soil_soil);
+  EXPECT_EQ(sample.microcracks_soil_boundary, s_.counters.broken_soil_boundary);
+}
+
+TEST_F(CrackAnalysisTest, IntactTopViewHasNoCracks) {
+  CrackAnalyzer a;
+  const TopView& v = a.RasterizeTopView(m_, s_);
+  EXPECT_GT(v.mould_cells, 1000);
+  EXPECT_EQ(v.cracked_cells, 0);
+  // a closed cut (bonds broken, nothing moved) is invisible from above
+  for (int32_t b : BondsCrossingX(m_, 20 * kH)) BreakBond(m_, &s_, b, 1.0, BreakMode::kTensile);
+  EXPECT_EQ(a.RasterizeTopView(m_, s_).cracked_cells, 0);
+}
+
+TEST_F(CrackAnalysisTest, OpenedCutGivesTheGapsShareOfTheTopArea) {
+  for (int32_t b : BondsCrossingX(m_, 20 * kH)) BreakBond(m_, &s_, b, 1.0, BreakMode::kTensile);
+  const double gap = 2.0 * kH;
+  ShiftBeyondX(m_, &s_, 20 * kH, gap);
+  Sample sample;
+  CrackAnalyzer a;
+  a.Analyze(m_, s_, &sample);
+  // uncovered width between the halves' stamped discs (radius 1.15 × 0.75 h on either side)
+  const double r_stamp = 1.15 * 0.75 * kH;
+  const double width = (20.5 * kH + gap - r_stamp) - (19.5 * kH + r_stamp);
+  const double expected = width / (40 * kH);
+  const TopView& v = a.RasterizeTopView(m_, s_);
+  EXPECT_NEAR(sample.crack_intensity, expected, v.cell / (40 * kH));
+  EXPECT_GT(sample.crack_intensity, 0.0);
+  // every cracked cell lies in the gap
+  for (int iy = 0; iy < v.ny; ++iy)
+    for (int ix = 0; ix < v.nx; ++ix)
+      if (v.cracked[static_cast<size_t>(iy) * v.nx + ix]) {
+        EXPECT_GT(v.CellCentreX(ix), 19.5 * kH + r_stamp - v.cell);
+        EXPECT_LT(v.CellCentreX(ix), 20.5 * kH + gap - r_stamp + v.cell);
+      }
+}
+
+TEST_F(CrackAnalysisTest, CrackOpenAboveAnIntactBottomLayerIsSeenWhenDeep) {
+  // open the top three layers only; looking into the gap one sees the bottom layer 3 h below the top
+  for (int32_t i = 0; i < m_.n_soil; ++i)
+    if (m_.position0[i].x() > 20 * kH && m_.position0[i].z() > 2 * kH) s_.particles.x[i].x() += 2 * kH;
+  CrackAnalyzer a;
+  EXPECT_GT(a.RasterizeTopView(m_, s_).cracked_cells, 0);
+  // a shallow step (only the top layer opened, depth h < 3 mean radii) is not a crack
+  State shallow = s_;
+  shallow.particles.x = m_.position0;
+  for (int32_t i = 0; i < m_.n_soil; ++i)
+    if (m_.position0[i].x() > 20 * kH && m_.position0[i].z() > 4 * kH) shallow.particles.x[i].x() += 2 * kH;
+  CrackAnalyzer b;
+  EXPECT_EQ(b.RasterizeTopView(m_, shallow).cracked_cells, 0);
+}
+
+TEST_F(CrackAnalysisTest, WaterContentOfTopAndBottomHalvesByInitialHeight) {
+  // dry the top two layers (initial z above mid-height) to half their water
+  const double gs = m_.soil.specific_gravity;
+  const double w0 = s_.hydraulics.water[0] / (gs * m_.solid_volume[0]);
+  for (int32_t i = 0; i < m_.n_soil; ++i)
+    if (m_.position0[i].z() > 3 * kH) s_.hydraulics.water[i] *= 0.5;
+  Sample sample;
+  AnalyzeCracks(m_, s_, &sample);
+  EXPECT_NEAR(w0, 1.6, 1e-12);
+  EXPECT_NEAR(sample.w_top, 0.8, 1e-12);
+  EXPECT_NEAR(sample.w_bottom, 1.6, 1e-12);
+  EXPECT_NEAR(sample.w_mean, 1.2, 1e-12);
+}
+
+TEST_F(CrackAnalysisTest, TensionStatisticsCountIntactBondsOnly) {
+  // four bonds: two in tension (1 N, 3 N), one in compression (2 N), one broken in tension
+  for (int32_t b = 0; b < 4; ++b) s_.bonds.normal_stress[b] = (b == 2) ? -1e3 : 1e3;
+  const double fn[4] = {1.0, 3.0, 2.0, 10.0};
+  for (int32_t b = 0; b < 4; ++b)
+    s_.bonds.force[b] = (b == 2 ? -fn[b] : fn[b]) * s_.bonds.normal[b];
+  BreakBond(m_, &s_, 3, 1.0, BreakMode::kTensile);
+  Sample sample;
+  AnalyzeCracks(m_, s_, &sample);
+  const double intact = m_.n_bonds0() - 1;
+  EXPECT_NEAR(sample.tension_fraction, 2.0 / intact, 1e-15);
+  EXPECT_NEAR(sample.mean_tensile_force, 2.0, 1e-12);
+  EXPECT_NEAR(sample.mean_compressive_force, 2.0, 1e-12);
+}
+
+TEST_F(CrackAnalysisTest, CurlingIsTheEdgesRiseOverTheCentre) {
+  Sample sample;
+  // a rigid lift of the whole layer is no curling
+  for (int32_t i = 0; i < m_.n_soil; ++i) s_.particles.x[i].z() += 0.3 * kH;
+  AnalyzeCracks(m_, s_, &sample);
+  EXPECT_NEAR(sample.curling, 0.0, 1e-15);
+  // raise the ends (the outer 10 % of the half-length at either end) by 0.5 mm more
+  for (int32_t i = 0; i < m_.n_soil; ++i)
+    if (std::abs(m_.position0[i].x() - 20 * kH) >= 0.9 * 20 * kH) s_.particles.x[i].z() += 0.5e-3;
+  AnalyzeCracks(m_, s_, &sample);
+  EXPECT_NEAR(sample.curling, 0.5e-3, 1e-12);
+}
+
+TEST_F(CrackAnalysisTest, EvaporationTotalsAreCopiedFromTheState) {
+  s_.hydraulics.evaporated = 1.25e-6;
+  s_.hydraulics.shortfall = 2.5e-8;
+  Sample sample;
+  AnalyzeCracks(m_, s_, &sample);
+  EXPECT_EQ(sample.evaporated, 1.25e-6);
+  EXPECT_EQ(sample.evaporation_shortfall, 2.5e-8);
+}
+
+TEST_F(CrackAnalysisTest, TwoDimensionalSliceUsesTheTopLine) {
+  // a 2D slice: 40 × 4 discs in x–z, cut and opened at x = 20 h
+  Model m;
+  State s;
+  MakeLattice(40, 1, 4, kH, 0.75 * kH, &m, &s);
+  m.dimension = 2;
+  for (Vec3& p : m.position0) p.y() = 0;
+  s.particles.x = m.position0;
+  m.box_lo = Vec3(0, 0, kH);
+  m.box_hi = Vec3(40 * kH, 0, 5 * kH);
+  CrackAnalyzer a;
+  EXPECT_EQ(a.RasterizeTopView(m, s).ny, 1);
+  EXPECT_EQ(a.RasterizeTopView(m, s).cracked_cells, 0);
+  for (int32_t b : BondsCrossingX(m, 20 * kH)) BreakBond(m, &s, b, 1.0, BreakMode::kTensile);
+  ShiftBeyondX(m, &s, 20 * kH, 2 * kH);
+  Sample sample;
+  a.Analyze(m, s, &sample);
+  const double r_stamp = 1.15 * 0.75 * kH;
+  EXPECT_NEAR(sample.crack_intensity, (kH + 2 * kH - 2 * r_stamp) / (40 * kH), a.RasterizeTopView(m, s).cell / (40 * kH));
+  EXPECT_EQ(sample.blocks, 2);
+}
+
+}  // namespace
+}  // namespace mudcrack
