@@ -127,7 +127,7 @@ struct CaseSpec {
   std::string preset;                  // the preset this case started from ("" for none)
   std::string scene = "drying";        // registered scene: drying | column | three-point-bending | bonded-bar-tension
   std::string fidelity = "default";    // quick | default | reference (speed-knob bundle)
-  double resolution = 1.0;             // particle size scale: radii × resolution [-]
+  double resolution = 1.0;             // particle fineness: radii = geometry r_min/r_max ÷ resolution (2: half-size particles, ~8× as many) [-]
   uint64_t seed = 1;                   // packing seed
   int threads = 0;                     // engine threads (0: all cores)
   GeometrySpec geometry;

@@ -76,6 +76,14 @@ struct HydraulicState {  // written by UpdateHydraulics (n_soil each)
   double shortfall = 0.0;           // prescribed minus delivered evaporation (residual limiter) [m³]
   double water_initial = 0.0;       // Σ W at t = 0 [m³]
   double last_dt = 0.0;             // last hydraulic step [s]
+  // work arrays derived from water, geometry and bonds at every hydraulic step (a checkpoint need not
+  // hold them: they are recomputed before use)
+  std::vector<double> theta;              // θ_i = W_i / V_i [-] (n_soil)
+  std::vector<double> micro_diffusivity;  // d_i of Eq. 39 [m⁴/s] (n_soil)
+  std::vector<double> conductance;        // d_ij / L_ij, 0 unless hydraulically connected [m³/s] (n_bonds0)
+  std::vector<double> demand;             // prescribed Qevap_i before the residual limiter [m³/s] (n_soil)
+  std::vector<int32_t> bond_offset;       // CSR of each soil particle's bonds: offsets (n_soil + 1)
+  std::vector<int32_t> bond_list;         // CSR: bond indices, ascending per particle (Σ bonds of soil)
 };
 
 struct ShrinkState {     // written by ApplyShrinkage (n_soil each)
