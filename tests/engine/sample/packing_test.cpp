@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
 
 namespace mudcrack {
 namespace {
@@ -143,6 +146,28 @@ TEST_F(PackingTest, BadSpecIsRejectedNamingTheField) {
   EXPECT_NE(st.message().find("r_max"), std::string::npos);
   s = SmallBox(4);
   EXPECT_NE(GeneratePacking(s, &p).message().find("dimension"), std::string::npos);
+}
+
+TEST_F(PackingTest, CachedPackingIsReloadedIdentically) {
+  const std::string dir = ::testing::TempDir() + "/mudcrack_packing_cache_test";
+  std::filesystem::remove_all(dir);
+  setenv("MUDCRACK_CACHE_DIR", dir.c_str(), 1);
+  PackingSpec s = SmallBox(2);
+  Packing a, b, c;
+  ASSERT_TRUE(GenerateOrLoadPacking(s, &a).ok());
+  ASSERT_TRUE(GenerateOrLoadPacking(s, &b).ok());
+  ASSERT_TRUE(GeneratePacking(s, &c).ok());
+  unsetenv("MUDCRACK_CACHE_DIR");
+  EXPECT_FALSE(std::filesystem::is_empty(dir));
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  EXPECT_EQ(a.n_soil, b.n_soil);
+  for (int32_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.position[i], b.position[i]);
+    EXPECT_EQ(a.radius[i], c.radius[i]);
+    EXPECT_EQ(a.boundary[i], b.boundary[i]);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
