@@ -1,0 +1,30 @@
+// File helpers for the output writers: making and checking an output directory, joining paths, and
+// replacing a file atomically (write a temporary beside it, then rename), each reporting a Status.
+#ifndef MUDCRACK_IO_FILE_UTIL_H_
+#define MUDCRACK_IO_FILE_UTIL_H_
+
+#include <string>
+
+#include "mudcrack/status.h"
+
+namespace mudcrack {
+
+// Creates dir (and parents) when missing; IoError when it cannot, when dir names a non-directory,
+// or when files cannot be created in it.
+Status EnsureDirectory(const std::string& dir);
+
+std::string JoinPath(const std::string& dir, const std::string& name);
+
+// A temporary name beside `path` unique to this process and call ("path.tmp-<pid>-<n>").
+std::string TemporaryPathFor(const std::string& path);
+
+// Writes `content` to `path` through a temporary file and a rename, so readers see the old file or
+// the new one, never a part.
+Status WriteFileAtomically(const std::string& path, const std::string& content);
+
+// Renames `from` over `to` (same directory), removing `from` when the rename fails.
+Status ReplaceFile(const std::string& from, const std::string& to);
+
+}  // namespace mudcrack
+
+#endif  // MUDCRACK_IO_FILE_UTIL_H_

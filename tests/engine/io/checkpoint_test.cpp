@@ -1,0 +1,254 @@
+// Tests for engine/src/io/checkpoint.cpp.
+#include "io/checkpoint.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "lattice_sample.h"
+
+namespace mudcrack {
+namespace {
+
+// Bitwise equality of two arrays (NaN-safe, −0 ≠ +0).
+template <typename T>
+bool SameBits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("mudcrack_checkpoint_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    testing::MakeLattice(8, 3, 3, 1e-3, 0.75e-3, &m_, &s_);
+    Scramble(&s_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  // Every field gets values no code path would produce by accident (random bits of all sizes).
+  void Scramble(State* s) const {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    auto fill = [&](std::vector<double>& v) {
+      for (double& x : v) x = u(rng) * std::pow(10.0, static_cast<int>(rng() % 20) - 10);
+    };
+    auto fill3 = [&](std::vector<Vec3>& v) {
+      for (Vec3& x : v) x = Vec3(u(rng), u(rng), u(rng)) * 1e-3;
+    };
+    s->time = 12345.678901234567;
+    s->dt_mech = 1.2345e-6;
+    s->force_scale = 3.3e-4;
+    fill3(s->particles.x);
+    fill3(s->particles.v);
+    fill3(s->particles.omega);
+    fill3(s->particles.force);
+    fill3(s->particles.torque);
+    fill(s->particles.radius);
+    fill(s->particles.mass);
+    fill(s->particles.inertia);
+    fill(s->particles.stiffness);
+    for (uint8_t& b : s->bonds.broken) b = rng() % 2;
+    fill(s->bonds.gap0);
+    fill(s->bonds.un_plastic);
+    fill3(s->bonds.us);
+    fill3(s->bonds.us_plastic);
+    fill(s->bonds.plastic_n);
+    fill(s->bonds.plastic_s);
+    fill(s->bonds.damage);
+    fill(s->bonds.normal_stress);
+    fill3(s->bonds.force);
+    fill3(s->bonds.normal);
+    fill(s->bonds.kn);
+    fill(s->bonds.strength);
+    fill(s->bonds.softening);
+    fill(s->bonds.area);
+    s->contacts.i = {0, 1, 5, 7};
+    s->contacts.j = {1, 2, 9, 70};
+    s->contacts.shear.resize(4);
+    s->contacts.force.resize(4);
+    fill3(s->contacts.shear);
+    fill3(s->contacts.force);
+    s->contacts.x_at_build = s->particles.x;
+    s->contacts.r_at_build = s->particles.radius;
+    s->contacts.skin = 5e-5;
+    s->contacts.rebuilds = 17;
+    fill(s->hydraulics.water);
+    fill(s->hydraulics.evap_rate);
+    for (uint8_t& b : s->hydraulics.surface) b = rng() % 3;
+    s->hydraulics.evaporated = 1.1e-6;
+    s->hydraulics.shortfall = 2.2e-9;
+    s->hydraulics.water_initial = 3.3e-5;
+    s->hydraulics.last_dt = 59.5;
+    s->hydraulics.theta = s->hydraulics.water;
+    s->hydraulics.micro_diffusivity = s->hydraulics.water;
+    s->hydraulics.conductance = s->bonds.kn;
+    s->hydraulics.demand = s->hydraulics.evap_rate;
+    s->hydraulics.bond_offset.assign(s->hydraulics.water.size() + 1, 3);
+    s->hydraulics.bond_list = {4, 5, 6};
+    fill(s->shrink.strain);
+    fill(s->shrink.radius_at_update);
+    s->counters = {11, 22, 33, 0, 0};
+    for (int32_t b : {3, 9, 14}) testing::BreakBond(m_, s, b, 100.0 + b, BreakMode::kMixed);
+  }
+  std::string Path(const char* name) const { return (dir_ / name).string(); }
+
+  std::filesystem::path dir_;
+  Model m_;
+  State s_;
+};
+
+TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
+  const std::string path = Path("a.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  State r;
+  const Status st = ReadCheckpoint(path, m_, &r);
+  ASSERT_TRUE(st.ok()) << st.ToString();
+  EXPECT_TRUE(SameBits(r.time, s_.time));
+  EXPECT_TRUE(SameBits(r.dt_mech, s_.dt_mech));
+  EXPECT_TRUE(SameBits(r.force_scale, s_.force_scale));
+  EXPECT_TRUE(SameBits(r.particles.x, s_.particles.x));
+  EXPECT_TRUE(SameBits(r.particles.v, s_.particles.v));
+  EXPECT_TRUE(SameBits(r.particles.omega, s_.particles.omega));
+  EXPECT_TRUE(SameBits(r.particles.force, s_.particles.force));
+  EXPECT_TRUE(SameBits(r.particles.torque, s_.particles.torque));
+  EXPECT_TRUE(SameBits(r.particles.radius, s_.particles.radius));
+  EXPECT_TRUE(SameBits(r.particles.mass, s_.particles.mass));
+  EXPECT_TRUE(SameBits(r.particles.inertia, s_.particles.inertia));
+  EXPECT_TRUE(SameBits(r.particles.stiffness, s_.particles.stiffness));
+  EXPECT_TRUE(SameBits(r.bonds.broken, s_.bonds.broken));
+  EXPECT_TRUE(SameBits(r.bonds.gap0, s_.bonds.gap0));
+  EXPECT_TRUE(SameBits(r.bonds.un_plastic, s_.bonds.un_plastic));
+  EXPECT_TRUE(SameBits(r.bonds.us, s_.bonds.us));
+  EXPECT_TRUE(SameBits(r.bonds.us_plastic, s_.bonds.us_plastic));
+  EXPECT_TRUE(SameBits(r.bonds.plastic_n, s_.bonds.plastic_n));
+  EXPECT_TRUE(SameBits(r.bonds.plastic_s, s_.bonds.plastic_s));
+  EXPECT_TRUE(SameBits(r.bonds.damage, s_.bonds.damage));
+  EXPECT_TRUE(SameBits(r.bonds.normal_stress, s_.bonds.normal_stress));
+  EXPECT_TRUE(SameBits(r.bonds.force, s_.bonds.force));
+  EXPECT_TRUE(SameBits(r.bonds.normal, s_.bonds.normal));
+  EXPECT_TRUE(SameBits(r.bonds.kn, s_.bonds.kn));
+  EXPECT_TRUE(SameBits(r.bonds.strength, s_.bonds.strength));
+  EXPECT_TRUE(SameBits(r.bonds.softening, s_.bonds.softening));
+  EXPECT_TRUE(SameBits(r.bonds.area, s_.bonds.area));
+  EXPECT_TRUE(SameBits(r.contacts.i, s_.contacts.i));
+  EXPECT_TRUE(SameBits(r.contacts.j, s_.contacts.j));
+  EXPECT_TRUE(SameBits(r.contacts.shear, s_.contacts.shear));
+  EXPECT_TRUE(SameBits(r.contacts.force, s_.contacts.force));
+  EXPECT_TRUE(SameBits(r.contacts.x_at_build, s_.contacts.x_at_build));
+  EXPECT_TRUE(SameBits(r.contacts.r_at_build, s_.contacts.r_at_build));
+  EXPECT_TRUE(SameBits(r.contacts.skin, s_.contacts.skin));
+  EXPECT_EQ(r.contacts.rebuilds, s_.contacts.rebuilds);
+  EXPECT_TRUE(SameBits(r.hydraulics.water, s_.hydraulics.water));
+  EXPECT_TRUE(SameBits(r.hydraulics.evap_rate, s_.hydraulics.evap_rate));
+  EXPECT_TRUE(SameBits(r.hydraulics.surface, s_.hydraulics.surface));
+  EXPECT_TRUE(SameBits(r.hydraulics.evaporated, s_.hydraulics.evaporated));
+  EXPECT_TRUE(SameBits(r.hydraulics.shortfall, s_.hydraulics.shortfall));
+  EXPECT_TRUE(SameBits(r.hydraulics.water_initial, s_.hydraulics.water_initial));
+  EXPECT_TRUE(SameBits(r.hydraulics.last_dt, s_.hydraulics.last_dt));
+  EXPECT_TRUE(SameBits(r.hydraulics.theta, s_.hydraulics.theta));
+  EXPECT_TRUE(SameBits(r.hydraulics.micro_diffusivity, s_.hydraulics.micro_diffusivity));
+  EXPECT_TRUE(SameBits(r.hydraulics.conductance, s_.hydraulics.conductance));
+  EXPECT_TRUE(SameBits(r.hydraulics.demand, s_.hydraulics.demand));
+  EXPECT_TRUE(SameBits(r.hydraulics.bond_offset, s_.hydraulics.bond_offset));
+  EXPECT_TRUE(SameBits(r.hydraulics.bond_list, s_.hydraulics.bond_list));
+  EXPECT_TRUE(SameBits(r.shrink.strain, s_.shrink.strain));
+  EXPECT_TRUE(SameBits(r.shrink.radius_at_update, s_.shrink.radius_at_update));
+  EXPECT_EQ(r.counters.hydraulic_steps, s_.counters.hydraulic_steps);
+  EXPECT_EQ(r.counters.mechanical_steps, s_.counters.mechanical_steps);
+  EXPECT_EQ(r.counters.relaxations, s_.counters.relaxations);
+  EXPECT_EQ(r.counters.broken_soil_soil, s_.counters.broken_soil_soil);
+  EXPECT_EQ(r.counters.broken_soil_boundary, s_.counters.broken_soil_boundary);
+  ASSERT_EQ(r.breaks.size(), s_.breaks.size());
+  for (size_t k = 0; k < r.breaks.size(); ++k) {
+    const BreakEvent &a = r.breaks[k], &b = s_.breaks[k];
+    EXPECT_EQ(a.bond, b.bond);
+    EXPECT_EQ(a.i, b.i);
+    EXPECT_EQ(a.j, b.j);
+    EXPECT_EQ(a.type, b.type);
+    EXPECT_EQ(a.mode, b.mode);
+    EXPECT_TRUE(SameBits(a.time, b.time));
+    EXPECT_TRUE(SameBits(a.w, b.w));
+    EXPECT_TRUE(SameBits(a.w_mean, b.w_mean));
+    EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), 3 * sizeof(double)), 0);
+  }
+}
+
+TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
+  // A failure here means State (or one of its parts) gained or lost a field: add it to VisitState in
+  // engine/src/io/checkpoint.cpp and to EveryFieldRoundTripsBitForBit, then update these sizes.
+  EXPECT_EQ(sizeof(ParticleState), 9 * sizeof(std::vector<double>));
+  EXPECT_EQ(sizeof(BondState), 15 * sizeof(std::vector<double>));
+  EXPECT_EQ(sizeof(ContactState), 6 * sizeof(std::vector<double>) + 2 * sizeof(double));
+  EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double));
+  EXPECT_EQ(sizeof(ShrinkState), 2 * sizeof(std::vector<double>));
+  EXPECT_EQ(sizeof(Counters), 5 * sizeof(int64_t));
+  EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
+                               sizeof(HydraulicState) + sizeof(ShrinkState) + sizeof(Counters) +
+                               sizeof(std::vector<BreakEvent>));
+}
+
+TEST_F(CheckpointTest, ReplacesAnExistingCheckpointAndLeavesNoTemporaryFiles) {
+  const std::string path = Path("b.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  s_.time = 99.0;
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  State r;
+  ASSERT_TRUE(ReadCheckpoint(path, m_, &r).ok());
+  EXPECT_EQ(r.time, 99.0);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir_)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 1);
+}
+
+TEST_F(CheckpointTest, MissingDirectoryIsAnIoErrorNamingIt) {
+  const Status st = WriteCheckpoint(Path("no/such/dir/c.h5"), m_, s_);
+  EXPECT_EQ(st.code(), Status::Code::kIoError);
+  EXPECT_NE(st.message().find("no/such/dir"), std::string::npos) << st.message();
+}
+
+TEST_F(CheckpointTest, ModelWithOtherCountsIsRejectedWithTheCounts) {
+  const std::string path = Path("d.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  Model other;
+  State os;
+  testing::MakeLattice(9, 3, 3, 1e-3, 0.75e-3, &other, &os);
+  State r;
+  r.time = -1;
+  const Status st = ReadCheckpoint(path, other, &r);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find(std::to_string(m_.n_particles) + " particles"), std::string::npos) << st.message();
+  EXPECT_EQ(r.time, -1) << "the state is untouched on failure";
+}
+
+TEST_F(CheckpointTest, SameCountsButAnotherPackingIsRejected) {
+  const std::string path = Path("e.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  Model moved = m_;
+  moved.position0[0].x() += 1e-9;
+  State r;
+  const Status st = ReadCheckpoint(path, moved, &r);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("different packing"), std::string::npos) << st.message();
+}
+
+TEST_F(CheckpointTest, GarbageAndMissingFilesAreErrorsNotCrashes) {
+  State r;
+  EXPECT_FALSE(ReadCheckpoint(Path("missing.h5"), m_, &r).ok());
+  const std::string junk = Path("junk.h5");
+  std::FILE* f = std::fopen(junk.c_str(), "wb");
+  std::fputs("not hdf5 at all", f);
+  std::fclose(f);
+  const Status st = ReadCheckpoint(junk, m_, &r);
+  EXPECT_EQ(st.code(), Status::Code::kIoError);
+}
+
+}  // namespace
+}  // namespace mudcrack
