@@ -25,7 +25,22 @@ Status ResolveCase(const std::string& json, const std::vector<std::string>& over
 // Same, from a preset name instead of JSON text.
 Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out);
 // Same, from a Case message (the service's Submit): preset, then the message's set fields, then overrides.
+// A proto3 scalar without `optional` counts as set when it differs from its default (0, false, ""), so
+// such a field cannot set a preset's value back to 0; a JSON case file can.
 Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overrides, CaseSpec* out);
+
+// The same three, also handing back each problem as a FieldViolation (JSON path "" for the case text as
+// a whole: malformed JSON, a malformed override). The Status message has one "path: description" line
+// per problem. None of them runs ValidateCase: the caller does (Simulation::Create does too).
+Status ResolveCase(const std::string& json, const std::vector<std::string>& overrides, CaseSpec* out,
+                   std::vector<FieldViolation>* problems);
+Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out,
+                     std::vector<FieldViolation>* problems);
+Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overrides, CaseSpec* out,
+                        std::vector<FieldViolation>* problems);
+
+// "path: description" lines, one per violation (just the description where the path is empty).
+std::string FormatViolations(const std::vector<FieldViolation>& problems);
 
 }  // namespace mudcrack
 

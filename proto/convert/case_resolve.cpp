@@ -1,0 +1,137 @@
+// Resolving a case: the preset (or CaseSpec defaults) as the base, the case's own fields merged on top
+// at the JSON level (a present field wins even when 0 or false), then the "dotted.path=value"
+// overrides, then protobuf JSON -> Case -> CaseSpec. Problems are collected, not stopped at.
+#include <google/protobuf/util/json_util.h>
+
+#include <nlohmann/json.hpp>
+
+#include "case_convert.h"
+#include "case_json_schema.h"
+#include "mudcrack/scene.h"
+
+namespace mudcrack {
+namespace {
+
+using nlohmann::json;
+
+std::string PresetNames() {
+  std::string names;
+  for (const PresetInfo& p : Presets()) names += (names.empty() ? "" : ", ") + std::string(p.name);
+  return names.empty() ? "(none registered)" : names;
+}
+
+// The named preset with its name recorded; a violation on "preset" when there is none.
+bool LoadPreset(const std::string& name, CaseSpec* base, std::vector<FieldViolation>* problems) {
+  CaseSpec c;
+  const Status s = GetPreset(name, &c);
+  if (!s.ok()) {
+    problems->push_back({"preset", "unknown preset \"" + name + "\"; presets: " + PresetNames()});
+    return false;
+  }
+  c.preset = name;
+  *base = std::move(c);
+  return true;
+}
+
+// base (a complete case) ← user fields ← overrides, then into *out when nothing went wrong.
+Status Finish(const CaseSpec& base, const json& user, const std::vector<std::string>& overrides, CaseSpec* out,
+              std::vector<FieldViolation>* problems) {
+  const google::protobuf::Descriptor* d = v1::Case::descriptor();
+  json merged = json::parse(CaseToJson(base));
+  merged.merge_patch(user);
+  for (const std::string& o : overrides) case_json::ApplyOverride(d, o, &merged, problems);
+  if (!problems->empty()) return Status::InvalidArgument(FormatViolations(*problems));
+
+  v1::Case message;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const std::string text = merged.dump(-1, ' ', false, json::error_handler_t::replace);
+  const auto parsed = google::protobuf::util::JsonStringToMessage(text, &message, options);
+  if (!parsed.ok()) {
+    // the schema check should have caught it; say what protobuf said rather than guess
+    problems->push_back({"", "the case could not be read as mudcrack.v1.Case: " + parsed.ToString()});
+    return Status::InvalidArgument(FormatViolations(*problems));
+  }
+  CaseSpec c;
+  CaseFromProto(message, &c);
+  *out = std::move(c);
+  return Status::Ok();
+}
+
+// Checked user JSON (an object; bad fields already dropped and reported) → base from its "preset" → Finish.
+Status ResolveChecked(json user, const std::vector<std::string>& overrides, CaseSpec* out,
+                      std::vector<FieldViolation>* problems) {
+  CaseSpec base;
+  if (user.contains("preset") && user["preset"].is_string()) {
+    const std::string& name = user["preset"].get_ref<const std::string&>();
+    if (!name.empty()) LoadPreset(name, &base, problems);  // keeps collecting problems on the defaults
+  }
+  return Finish(base, user, overrides, out, problems);
+}
+
+}  // namespace
+
+std::string FormatViolations(const std::vector<FieldViolation>& problems) {
+  std::string text;
+  for (const FieldViolation& v : problems) {
+    if (!text.empty()) text += '\n';
+    text += v.field.empty() ? v.description : v.field + ": " + v.description;
+  }
+  return text;
+}
+
+Status ResolveCase(const std::string& json_text, const std::vector<std::string>& overrides, CaseSpec* out,
+                   std::vector<FieldViolation>* problems) {
+  problems->clear();
+  json user;
+  if (!case_json::ParseText(json_text, &user, problems)) return Status::InvalidArgument(FormatViolations(*problems));
+  if (!user.is_object()) {
+    case_json::CheckMessage(v1::Case::descriptor(), &user, "", problems);
+    return Status::InvalidArgument(FormatViolations(*problems));
+  }
+  case_json::CheckMessage(v1::Case::descriptor(), &user, "", problems);
+  return ResolveChecked(std::move(user), overrides, out, problems);
+}
+
+Status ResolveCase(const std::string& json_text, const std::vector<std::string>& overrides, CaseSpec* out) {
+  std::vector<FieldViolation> problems;
+  return ResolveCase(json_text, overrides, out, &problems);
+}
+
+Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out,
+                     std::vector<FieldViolation>* problems) {
+  problems->clear();
+  CaseSpec base;
+  if (!LoadPreset(preset, &base, problems)) return Status::NotFound(FormatViolations(*problems));
+  return Finish(base, json::object(), overrides, out, problems);
+}
+
+Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out) {
+  std::vector<FieldViolation> problems;
+  return ResolvePreset(preset, overrides, out, &problems);
+}
+
+Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overrides, CaseSpec* out,
+                        std::vector<FieldViolation>* problems) {
+  problems->clear();
+  // only the message's set fields are printed, so they alone go over the preset
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  std::string text;
+  const auto printed = google::protobuf::util::MessageToJsonString(p, &text, options);
+  if (!printed.ok()) {
+    problems->push_back({"", "the case message could not be printed as JSON: " + printed.ToString()});
+    return Status::InvalidArgument(FormatViolations(*problems));
+  }
+  json user;
+  if (!case_json::ParseText(text, &user, problems)) return Status::InvalidArgument(FormatViolations(*problems));
+  case_json::CheckMessage(v1::Case::descriptor(), &user, "", problems);
+  return ResolveChecked(std::move(user), overrides, out, problems);
+}
+
+Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overrides, CaseSpec* out) {
+  std::vector<FieldViolation> problems;
+  return ResolveCaseProto(p, overrides, out, &problems);
+}
+
+}  // namespace mudcrack
