@@ -2,6 +2,8 @@
 #ifndef MUDCRACK_SCENES_SCENES_H_
 #define MUDCRACK_SCENES_SCENES_H_
 
+#include <string>
+
 #include "mudcrack/case.h"
 #include "mudcrack/model.h"
 #include "mudcrack/state.h"
@@ -14,7 +16,21 @@ Status BuildColumnScene(const CaseSpec& c, Model* m, State* s);             // c
 Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s);  // three_point_bending.cpp
 Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s);   // bonded_bar_tension.cpp
 
+// The SI parameters every scene shares, converted once from the case's lab units (scene_params.cpp):
+// soil, hydraulics (law from the registry, α to 1/m), evaporation table (h, mm/h → s, m/s; the
+// crack-opening gap in metres from the mean radius at the case's resolution), bond tables (w % →
+// fraction, kPa → Pa, µm → m), friction, motion, coupling and stop criteria, run flags, and the source
+// case. Leaves geometry, particles, bonds and top_area0 to the scene. InvalidArgument naming the field
+// for an unknown hydraulic law or α unit.
+Status ModelParamsFromCase(const CaseSpec& c, Model* m);
+// Particle radius scale of a case: radii are the geometry's r_min/r_max divided by c.resolution, so
+// resolution 2 halves the particle size (8× the particles) and 0.5 doubles it [-].
+inline double RadiusScale(const CaseSpec& c) { return 1.0 / c.resolution; }
+
 // Each scene file also defines its presets (listed in presets.cpp): named, complete cases.
+CaseSpec ColumnPreset();             // column.cpp: "column"
+// drying.cpp: "sr1", "sr2", "sc1", "sc2", "free-shrink", "demo"; false when `name` is none of them.
+bool DryingPreset(const std::string& name, CaseSpec* c);
 CaseSpec ThreePointBendingPreset();  // three_point_bending.cpp: "three-point-bending"
 CaseSpec BondedBarTensionPreset();   // bonded_bar_tension.cpp: "bonded-bar-tension"
 

@@ -1,0 +1,100 @@
+// ModelParamsFromCase: the one place where a case's lab units (mm, h, %, kPa, µm) become the Model's
+// SI parameters shared by every scene.
+#include <string>
+
+#include "mudcrack/hydraulic_law.h"
+#include "scenes/scenes.h"
+
+namespace mudcrack {
+
+namespace {
+
+constexpr double kSecondsPerHour = 3600.0;
+
+Table ToTable(const CaseTable& t, double x_scale, double y_scale) {
+  Table out;
+  out.x.reserve(t.x.size());
+  out.y.reserve(t.y.size());
+  for (double v : t.x) out.x.push_back(v * x_scale);
+  for (double v : t.y) out.y.push_back(v * y_scale);
+  return out;
+}
+
+}  // namespace
+
+Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
+  m->scene = c.scene;
+  m->dimension = c.geometry.dimension;
+  m->run_hydraulics = c.coupling.hydraulics;
+  m->run_mechanics = c.coupling.mechanics;
+  m->source = c;
+
+  SoilParams& soil = m->soil;
+  soil.w0 = c.soil.w0_pct / 100.0;
+  soil.specific_gravity = c.soil.specific_gravity;
+  soil.water_density = c.soil.water_density;
+  soil.shrinkage_coefficient = c.soil.shrinkage_coefficient * 100.0;  // per % → per unit w
+  soil.shrinkage_limit = c.soil.shrinkage_limit_pct / 100.0;
+
+  HydraulicParams& hp = m->hydraulics;
+  m->hydraulic_law = FindHydraulicLaw(c.hydraulics.law);
+  if (m->hydraulic_law == nullptr) {
+    std::string names;
+    for (const HydraulicLawInfo& l : HydraulicLaws()) names += std::string(names.empty() ? "" : ", ") + "\"" + l.name + "\"";
+    return Status::InvalidArgument("hydraulics.law: unknown law \"" + c.hydraulics.law + "\" (registered: " + names + ")");
+  }
+  hp.theta_s = c.hydraulics.theta_s;
+  hp.theta_r = c.hydraulics.theta_r;
+  if (Status st = AlphaPerMetre(c.hydraulics.alpha, c.hydraulics.alpha_unit, &hp.alpha_per_m); !st.ok()) return st;
+  hp.n = c.hydraulics.n;
+  hp.ks = c.hydraulics.ks_m_per_h / kSecondsPerHour;
+  hp.constant_diffusivity = c.hydraulics.constant_diffusivity_mm2_per_h * 1e-6 / kSecondsPerHour;
+  hp.saturation_guard = c.hydraulics.saturation_guard;
+  hp.fourier_number = c.hydraulics.fourier_number;
+  hp.max_step = c.hydraulics.max_step_s;
+
+  const double mean_radius = 0.5 * (c.geometry.r_min_mm + c.geometry.r_max_mm) * 1e-3 * RadiusScale(c);
+  EvaporationParams& ev = m->evaporation;
+  ev.enabled = c.evaporation.enabled;
+  ev.rate = ToTable(c.evaporation.rate_mm_per_h, kSecondsPerHour, 1e-3 / kSecondsPerHour);
+  ev.crack_flux_factor = c.evaporation.crack_flux_factor;
+  ev.crack_open_gap = c.evaporation.crack_open_gap * mean_radius;
+
+  BondParams& bp = m->bond;
+  bp.young_modulus = ToTable(c.bond.young_modulus_kpa, 0.01, 1e3);
+  bp.tensile_strength = ToTable(c.bond.tensile_strength_kpa, 0.01, 1e3);
+  bp.softening = ToTable(c.bond.softening_um, 0.01, 1e-6);
+  bp.stiffness_ratio = c.bond.stiffness_ratio;
+  bp.tan_friction = c.bond.tan_friction;
+  bp.tan_dilatancy = c.bond.tan_dilatancy;
+  bp.break_damage = c.bond.break_damage;
+  bp.mould_stiffness_factor = c.bond.mould_stiffness_factor;
+  bp.mould_strength_factor = c.bond.mould_strength_factor;
+  bp.mould_softening_factor = c.bond.mould_softening_factor;
+  bp.yield_tolerance = c.bond.yield_tolerance;
+
+  FrictionParams& fp = m->friction;
+  fp.normal_stiffness_factor = c.contact.normal_stiffness_factor;
+  fp.stiffness_ratio = c.contact.stiffness_ratio;
+  fp.friction = c.contact.friction;
+  fp.mould_friction = c.contact.mould_friction;
+
+  MotionParams& mp = m->motion;
+  mp.local_damping = c.motion.local_damping;
+  mp.gravity = Vec3(0.0, 0.0, -c.motion.gravity_m_per_s2);
+  mp.safety_factor = c.motion.safety_factor;
+  mp.relaxation = c.motion.relaxation;
+  mp.relax_tolerance = c.motion.relax_tolerance;
+  mp.relax_max_steps = c.motion.relax_max_steps;
+  m->particle_density = c.motion.density;
+
+  CouplingParams& cp = m->coupling;
+  cp.radius_threshold = c.coupling.radius_threshold;
+  cp.end_time = c.stop.end_time_h * kSecondsPerHour;
+  cp.end_w = c.stop.end_w_pct / 100.0;
+  cp.max_wall = c.stop.max_wall_s;
+  cp.sample_every = c.output.sample_every_h * kSecondsPerHour;
+  return Status::Ok();
+}
+
+}  // namespace mudcrack

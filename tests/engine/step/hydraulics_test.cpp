@@ -1,0 +1,185 @@
+// Tests for engine/src/step/hydraulics.cpp.
+#include "step/hydraulics.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "scenes/scenes.h"
+#include "step/shrinkage.h"
+#include "step/surfaces.h"
+
+namespace mudcrack {
+namespace {
+
+class HydraulicsTest : public ::testing::Test {
+ protected:
+  // A lattice column (see scenes/column.cpp): `across` particles a side, `high` tall, spacing 1 mm.
+  static CaseSpec LatticeCase(int across, int high, const char* law = "constant") {
+    CaseSpec c;
+    c.scene = "column";
+    c.geometry.r_min_mm = c.geometry.r_max_mm = 0.5;
+    c.geometry.height_mm = high * 1.0;
+    c.geometry.width_mm = across * 1.0;
+    c.hydraulics.law = law;
+    c.hydraulics.constant_diffusivity_mm2_per_h = 36.0;  // 1e-8 m²/s
+    c.evaporation.rate_mm_per_h = {{0.0}, {0.18}};
+    c.soil.shrinkage_coefficient = 0.0;
+    return c;
+  }
+  void Build(const CaseSpec& c) { ASSERT_TRUE(BuildColumnScene(c, &m_, &s_).ok()); }
+  void SetTheta(double (*theta)(const Vec3&)) {
+    for (int32_t i = 0; i < m_.n_soil; ++i) s_.hydraulics.water[i] = theta(s_.particles.x[i]) * ContinuumVolume(m_, s_, i);
+  }
+  double Step() {
+    const double dt = std::min(PrepareHydraulicStep(m_, s_), m_.hydraulics.max_step);
+    ComputeEvaporationDemand(m_, s_, time_, dt);
+    UpdateHydraulics(m_, s_, dt);
+    ApplyShrinkage(m_, s_);
+    time_ += dt;
+    return dt;
+  }
+  int32_t SoilAt(double x, double y, double z) const {
+    for (int32_t i = 0; i < m_.n_soil; ++i)
+      if ((s_.particles.x[i] - Vec3(x, y, z)).norm() < 1e-9) return i;
+    return -1;
+  }
+  double NetFlux(int32_t i) const {  // Σ_j Q_ij [m³/s] from the last PrepareHydraulicStep
+    double q = 0.0;
+    for (int32_t b = 0; b < m_.n_bonds0(); ++b) {
+      if (m_.bond_i[b] == i) q += s_.hydraulics.conductance[b] * (s_.hydraulics.theta[m_.bond_j[b]] - s_.hydraulics.theta[i]);
+      if (m_.bond_j[b] == i) q += s_.hydraulics.conductance[b] * (s_.hydraulics.theta[m_.bond_i[b]] - s_.hydraulics.theta[i]);
+    }
+    return q;
+  }
+  Model m_;
+  State s_;
+  double time_ = 0.0;
+};
+
+TEST_F(HydraulicsTest, CubicLatticeParticleFluxEqualsTheContinuumFlux) {
+  Build(LatticeCase(5, 5));
+  const double h = 1e-3, d = 1e-8;
+  SetTheta([](const Vec3& x) { return 0.5 + 40.0 * x.x() + 2e4 * x.y() * x.y(); });
+  PrepareHydraulicStep(m_, s_);
+  const int32_t c = SoilAt(2.5e-3, 2.5e-3, 2.5e-3), east = SoilAt(3.5e-3, 2.5e-3, 2.5e-3);
+  ASSERT_GE(c, 0);
+  ASSERT_GE(east, 0);
+  EXPECT_NEAR(s_.hydraulics.micro_diffusivity[c] / (d * h * h), 1.0, 1e-12);  // Eq. 39: d_i = D h²
+  // face flux = D · ∂θ/∂x · h² (the continuum flux through the face between the two cells)
+  for (int32_t b = 0; b < m_.n_bonds0(); ++b)
+    if (m_.bond_i[b] == c && m_.bond_j[b] == east) {
+      const double q = s_.hydraulics.conductance[b] * (s_.hydraulics.theta[east] - s_.hydraulics.theta[c]);
+      EXPECT_NEAR(q / (d * 40.0 * h * h), 1.0, 1e-9);
+    }
+  // net inflow = D ∇²θ V = D · 4e4 · h³ (linear part cancels, the quadratic one is exact on the lattice)
+  EXPECT_NEAR(NetFlux(c) / (d * 4e4 * h * h * h), 1.0, 1e-9);
+}
+
+TEST_F(HydraulicsTest, WaterIsConservedToRoundOffWhileEvaporating) {
+  Build(LatticeCase(3, 8, "van-genuchten"));
+  SetTheta([](const Vec3& x) { return 0.6 + 0.15 * std::sin(3e3 * x.x() + 7e3 * x.z()); });
+  s_.hydraulics.water_initial = TotalWater(s_);
+  for (int k = 0; k < 500; ++k) Step();
+  ASSERT_GT(s_.hydraulics.evaporated, 0.0);
+  const double lost = s_.hydraulics.water_initial - TotalWater(s_);
+  EXPECT_LT(std::abs(lost - s_.hydraulics.evaporated) / s_.hydraulics.water_initial, 1e-13);
+  EXPECT_NEAR(s_.hydraulics.evaporated + s_.hydraulics.shortfall, m_.evaporation.rate.Integral(0.0, time_) * m_.evaporation.top_area0,
+              1e-12 * s_.hydraulics.evaporated);
+}
+
+TEST_F(HydraulicsTest, ResidualLimiterKeepsWaterAboveResidualAndRecordsTheShortfall) {
+  CaseSpec c = LatticeCase(2, 6);
+  c.hydraulics.constant_diffusivity_mm2_per_h = 0.36;  // far too slow to feed 50 mm/h
+  c.evaporation.rate_mm_per_h = {{0.0}, {50.0}};
+  Build(c);
+  for (int k = 0; k < 2000; ++k) Step();
+  const double theta_r = m_.hydraulics.theta_r;
+  for (int32_t i = 0; i < m_.n_soil; ++i)
+    EXPECT_GE(s_.hydraulics.water[i], theta_r * ContinuumVolume(m_, s_, i) * (1.0 - 1e-14)) << i;
+  const double prescribed = m_.evaporation.rate.Integral(0.0, time_) * m_.evaporation.top_area0;
+  EXPECT_GT(s_.hydraulics.shortfall, 0.5 * prescribed);
+  EXPECT_NEAR((s_.hydraulics.evaporated + s_.hydraulics.shortfall) / prescribed, 1.0, 1e-12);
+  EXPECT_NEAR((s_.hydraulics.water_initial - TotalWater(s_)) / s_.hydraulics.evaporated, 1.0, 1e-12);
+}
+
+TEST_F(HydraulicsTest, SaturatedStartGivesAFiniteStepAndNoInfOrNaN) {
+  CaseSpec c = LatticeCase(3, 6, "van-genuchten");
+  c.soil.w0_pct = 200.0;  // θ = e/(1+e) = 0.842 > θs: Se = 1 everywhere
+  c.soil.shrinkage_coefficient = 0.0056;
+  Build(c);
+  const double dt = PrepareHydraulicStep(m_, s_);
+  EXPECT_TRUE(std::isfinite(dt));
+  EXPECT_GT(dt, 0.0);
+  for (int k = 0; k < 300; ++k) Step();
+  for (int32_t i = 0; i < m_.n_soil; ++i) {
+    EXPECT_TRUE(std::isfinite(s_.hydraulics.water[i]));
+    EXPECT_TRUE(std::isfinite(s_.particles.radius[i]));
+    EXPECT_GE(s_.hydraulics.water[i], m_.hydraulics.theta_r * ContinuumVolume(m_, s_, i));
+  }
+}
+
+TEST_F(HydraulicsTest, StepOfEquation40KeepsTheUpdateMonotone) {
+  // an odd–even checkerboard, the mode an explicit step amplifies first, must decay without overshoot
+  CaseSpec c = LatticeCase(4, 8);
+  c.evaporation.enabled = false;
+  Build(c);
+  SetTheta([](const Vec3& x) {
+    const long k = std::lround(x.x() * 1e3 - 0.5) + std::lround(x.y() * 1e3 - 0.5) + std::lround(x.z() * 1e3 - 0.5);
+    return k % 2 == 0 ? 0.7 : 0.5;
+  });
+  double spread = 0.2;
+  for (int k = 0; k < 50; ++k) {
+    Step();
+    double lo = 1.0, hi = 0.0;
+    for (int32_t i = 0; i < m_.n_soil; ++i) {
+      const double th = s_.hydraulics.water[i] / ContinuumVolume(m_, s_, i);
+      lo = std::min(lo, th), hi = std::max(hi, th);
+    }
+    EXPECT_GE(lo, 0.5 - 1e-12);
+    EXPECT_LE(hi, 0.7 + 1e-12);
+    EXPECT_LE(hi - lo, spread + 1e-15);
+    spread = hi - lo;
+  }
+  EXPECT_LT(spread, 0.01);
+}
+
+TEST_F(HydraulicsTest, OpenedCrackCarriesNoWaterButATouchingBrokenBondDoes) {
+  Build(LatticeCase(4, 2));
+  SetTheta([](const Vec3& x) { return 0.4 + 100.0 * x.x(); });
+  PrepareHydraulicStep(m_, s_);
+  const std::vector<double> intact = s_.hydraulics.conductance;
+  // break every bond across the plane x = 2 mm: first closed, then opened by 0.3 mm
+  std::vector<int32_t> cut;
+  for (int32_t b = 0; b < m_.n_bonds0(); ++b)
+    if (m_.bond_j[b] < m_.n_soil && (s_.particles.x[m_.bond_i[b]].x() < 2e-3) != (s_.particles.x[m_.bond_j[b]].x() < 2e-3))
+      cut.push_back(b);
+  ASSERT_EQ(cut.size(), 4u * 2u);
+  for (int32_t b : cut) s_.bonds.broken[b] = 1;
+  PrepareHydraulicStep(m_, s_);
+  for (int32_t b : cut) EXPECT_EQ(s_.hydraulics.conductance[b], intact[b]);
+  for (int32_t i = 0; i < m_.n_particles; ++i)
+    if (s_.particles.x[i].x() > 2e-3) s_.particles.x[i].x() += 0.3e-3;
+  PrepareHydraulicStep(m_, s_);
+  for (int32_t b : cut) EXPECT_EQ(s_.hydraulics.conductance[b], 0.0);
+}
+
+TEST_F(HydraulicsTest, ResultsAreBitIdenticalForOneAndTwoThreads) {
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Build(LatticeCase(20, 12, "van-genuchten"));  // 4800 particles: above the serial cut-off
+    time_ = 0.0;
+    for (int k = 0; k < 200; ++k) Step();
+    return s_.hydraulics.water;
+  };
+  const std::vector<double> one = run(1), two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(one.size(), two.size());
+  for (size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << i;
+}
+
+}  // namespace
+}  // namespace mudcrack
