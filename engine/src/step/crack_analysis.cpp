@@ -311,18 +311,19 @@ const TopView& CrackAnalyzer::RasterizeTopView(const Model& m, const State& s) {
 
   // local surface: the highest soil within the window; cracked where one sees deeper than the depth
   const int k = std::max(1, static_cast<int>(std::ceil(options_.surface_window_radii * r_max / cell)));
-  row_max_.resize(cells);
+  v.surface.resize(cells);
   scratch_.resize(3 * static_cast<size_t>(std::max(v.nx, v.ny) + 2 * k));
   for (int iy = 0; iy < v.ny; ++iy)
-    WindowMax(&v.height[static_cast<size_t>(iy) * v.nx], &row_max_[static_cast<size_t>(iy) * v.nx], v.nx, 1, k,
+    WindowMax(&v.height[static_cast<size_t>(iy) * v.nx], &v.surface[static_cast<size_t>(iy) * v.nx], v.nx, 1, k,
               scratch_.data());
   if (v.ny > 1)
-    for (int ix = 0; ix < v.nx; ++ix) WindowMax(&row_max_[ix], &row_max_[ix], v.ny, v.nx, k, scratch_.data());
+    for (int ix = 0; ix < v.nx; ++ix) WindowMax(&v.surface[ix], &v.surface[ix], v.ny, v.nx, k, scratch_.data());
   const double depth = options_.crack_depth_radii * r_mean;
+  v.crack_depth = depth;
   v.mould_cells = 0;
   v.cracked_cells = 0;
   for (size_t c = 0; c < cells; ++c) {
-    const bool cracked = v.in_mould[c] && (v.owner[c] < 0 || v.height[c] < row_max_[c] - depth);
+    const bool cracked = v.in_mould[c] && (v.owner[c] < 0 || v.height[c] < v.surface[c] - depth);
     v.cracked[c] = cracked ? 1 : 0;
     v.mould_cells += v.in_mould[c];
     v.cracked_cells += cracked;

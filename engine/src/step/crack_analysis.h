@@ -88,10 +88,12 @@ struct TopView {
   double x0 = 0.0, y0 = 0.0;        // lower-left corner of cell (0, 0) [m]
   std::vector<double> height;       // top of the highest soil cap over the cell centre [m]; −inf: none
   std::vector<int32_t> owner;       // the soil particle seen there; −1: none
+  std::vector<double> surface;      // local surface: highest height within the window [m]; −inf: none
   std::vector<uint8_t> in_mould;    // 1: cell centre inside the initial mould interior
   std::vector<uint8_t> cracked;     // 1: mould cell where one sees a crack (or the mould's base)
   int64_t mould_cells = 0;
   int64_t cracked_cells = 0;
+  double crack_depth = 0.0;         // depth below the local surface that reads as a crack [m]
   // mould outline, for drawing: circular (centre, radius) or the rectangle [lo, hi]
   bool circular = false;
   double cx = 0.0, cy = 0.0, radius = 0.0;  // [m]
@@ -150,7 +152,6 @@ class CrackAnalyzer {
   int64_t blocks_ = 0;
   // top view workspace
   TopView view_;
-  std::vector<double> row_max_;
   std::vector<double> scratch_;
 };
 
