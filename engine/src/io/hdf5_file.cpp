@@ -60,7 +60,6 @@ class Handle {
 };
 
 constexpr size_t kTargetChunkBytes = 256 * 1024;
-constexpr unsigned kDeflateLevel = 4;
 
 }  // namespace
 
@@ -147,14 +146,14 @@ Status H5File::Write(const std::string& path, const T* data, const std::vector<u
                H5Sclose);
   if (!space.ok()) return Fail("cannot make the dataspace of " + path);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (!hd.empty() && count > 0) {
+  if (!hd.empty() && count > 0 && compression_ > 0) {
     // chunks of whole rows, about kTargetChunkBytes each
     std::vector<hsize_t> chunk = hd;
     size_t row_bytes = sizeof(T);
     for (size_t k = 1; k < hd.size(); ++k) row_bytes *= hd[k];
     chunk[0] = std::clamp<hsize_t>(kTargetChunkBytes / std::max<size_t>(1, row_bytes), 1, hd[0]);
     if (H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) < 0 || H5Pset_shuffle(dcpl.get()) < 0 ||
-        H5Pset_deflate(dcpl.get(), kDeflateLevel) < 0)
+        H5Pset_deflate(dcpl.get(), static_cast<unsigned>(std::min(compression_, 9))) < 0)
       return Fail("cannot set chunking and compression of " + path);
   }
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);

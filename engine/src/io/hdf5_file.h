@@ -57,6 +57,9 @@ class H5File {
   Status ReadAttribute(const std::string& object, const std::string& name, int64_t* v) const;
   Status ReadAttribute(const std::string& object, const std::string& name, std::string* v) const;
 
+  // Deflate level of datasets written from now on (0: contiguous and uncompressed; default 4).
+  void set_compression(int level) { compression_ = level; }
+
   const std::string& path() const { return path_; }
 
  private:
@@ -64,6 +67,7 @@ class H5File {
   Status Fail(const std::string& what) const;
   std::string path_;
   int64_t id_ = -1;  // hid_t
+  int compression_ = 4;
 };
 
 }  // namespace mudcrack
