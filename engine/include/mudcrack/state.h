@@ -91,6 +91,26 @@ struct ShrinkState {     // written by ApplyShrinkage (n_soil each)
   std::vector<double> radius_at_update;  // radius at the last mechanical update [m]
 };
 
+// Derived adjacency and work arrays of the mechanical stages (engine/src/step/). Rebuilt from the bonds
+// and the contact list whenever `valid` is false or a size disagrees, so a checkpoint need not hold it.
+struct MechanicsWork {
+  bool valid = false;
+  bool rebuild_contacts = true;          // force a neighbour-list rebuild at the next step (a bond broke)
+  std::vector<int32_t> bond_offset;      // CSR over particles of bond ends (n_particles + 1)
+  std::vector<int32_t> bond_entry;       // 2·bond + side (0: the particle is i, 1: j), ascending per particle
+  std::vector<int32_t> contact_offset;   // CSR over particles of contact ends (n_particles + 1)
+  std::vector<int32_t> contact_entry;    // 2·contact + side, ascending per particle
+  std::vector<Vec3> contact_normal;      // unit normal i→j of the last step (n_contacts)
+  std::vector<double> contact_kn;        // per-area normal stiffness of the pair k_n [Pa/m] (n_contacts)
+  std::vector<double> contact_area;      // contact area A_c [m²] (n_contacts)
+  std::vector<double> contact_friction;  // Coulomb μ of the pair [-] (n_contacts)
+  std::vector<double> inertial_mass;     // mass used for inertia, density scaling included [kg] (n_particles)
+  std::vector<double> inertial_inertia;  // moment of inertia used for rotation [kg·m²] (n_particles)
+  double unbalanced = 0.0;               // mean |net force| of free soil particles / force_scale, last step [-]
+  double kinetic_energy = 0.0;           // Σ ½ m v² + ½ I ω² at the last step (inertial masses) [J]
+  int64_t last_rebuild_step = -1;        // mechanical step of the last neighbour-list rebuild
+};
+
 struct Counters {
   int64_t hydraulic_steps = 0;
   int64_t mechanical_steps = 0;
@@ -110,6 +130,7 @@ struct State {
   ShrinkState shrink;
   Counters counters;
   std::vector<BreakEvent> breaks;  // every bond break so far, in order
+  MechanicsWork mech;              // derived, rebuilt on demand (not part of a checkpoint)
 };
 
 }  // namespace mudcrack

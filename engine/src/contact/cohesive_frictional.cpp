@@ -1,0 +1,252 @@
+// CohesiveFrictionalLaw: elastic trial, then the implicit return mapping derived in the header.
+#include "contact/cohesive_frictional.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mudcrack {
+namespace {
+
+struct Material {
+  double kn, ks;   // stiffness per unit area [Pa/m]
+  double c, t;     // shear and tensile strength [Pa]
+  double tan_phi;  // T
+  double psi;      // Ψ
+  double u0;       // softening [m]
+  double c0;       // (c − tT)² [Pa²]
+  double tol;      // absolute tolerance on F [Pa²]
+};
+
+// Safeguarded Newton for a decreasing function r on [lo, hi] with r(lo) > 0 ≥ r(hi). Returns a point
+// with r ≤ tol_r (the feasible side when the bracket collapses first).
+template <typename Fn>
+double SolveDecreasing(Fn&& r_and_slope, double lo, double hi, double tol_r) {
+  double x = lo, slope = 0.0;
+  double rx = r_and_slope(x, &slope);
+  // first Newton step from lo
+  double next = slope < 0.0 ? x - rx / slope : 0.5 * (lo + hi);
+  for (int it = 0; it < 100; ++it) {
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    x = next;
+    rx = r_and_slope(x, &slope);
+    if (rx > 0.0) {
+      lo = x;
+    } else {
+      hi = x;
+      if (-rx <= tol_r) return x;
+    }
+    if (hi - lo <= 1e-15 * hi) break;
+    next = slope < 0.0 ? x - rx / slope : 0.5 * (lo + hi);
+  }
+  return hi;
+}
+
+// Tension branch in effective stress. On success sets δλ̄ and the end effective normal stress.
+struct TensionReturn {
+  bool ok = false;
+  double dl = 0.0;       // δλ̄
+  double sbn = 0.0;      // σ̄_n at the end
+  double shear_scale = 1.0;  // τ̄ / τ̄^tr
+};
+
+TensionReturn ReturnTension(const Material& m, double sbn_tr, double taub_tr) {
+  const double e = 2.0 * m.kn * m.psi * m.psi;
+  const double b = 2.0 * m.kn * m.psi * m.c;
+  const double dl_sing = 1.0 / e;
+  auto r = [&](double dl, double* slope) {
+    const double den = 1.0 - e * dl;
+    const double sbn = (sbn_tr - b * dl) / den;
+    const double q = 1.0 + 2.0 * m.ks * dl;
+    const double taub = taub_tr / q;
+    const double mm = std::max(m.c - sbn * m.tan_phi, 0.0);
+    const double dsbn = (e * sbn_tr - b) / (den * den);
+    *slope = -4.0 * m.ks * taub_tr * taub_tr / (q * q * q) + 2.0 * mm * m.tan_phi * dsbn;
+    return taub * taub - mm * mm + m.c0;
+  };
+  TensionReturn out;
+  double slope;
+  // bracket: grow hi geometrically, staying below the singular multiplier
+  double hi = std::min(0.5 / (2.0 * m.ks + e), 0.5 * dl_sing) * 1e-6;
+  bool found = false;
+  for (int k = 0; k < 200; ++k) {
+    if (r(hi, &slope) <= 0.0) {
+      found = true;
+      break;
+    }
+    hi = std::min(4.0 * hi, 0.5 * (hi + dl_sing));
+  }
+  if (!found) return out;
+  out.dl = SolveDecreasing(r, 0.0, hi, 1e-3 * m.tol);
+  out.sbn = (sbn_tr - b * out.dl) / (1.0 - e * out.dl);
+  out.shear_scale = 1.0 / (1.0 + 2.0 * m.ks * out.dl);
+  out.ok = true;
+  return out;
+}
+
+// Compression branch for a given end-of-step ξ: δλ, σ_n, τ and the damage increment Δκ.
+struct CompressionAt {
+  double dl = 0.0, sn = 0.0, tau = 0.0, dkappa = 0.0;
+};
+
+CompressionAt CompressionForXi(const Material& m, double sn_tr, double taub_tr, double xi) {
+  const double e = 2.0 * m.kn * m.psi * m.psi;
+  const double b = 2.0 * m.kn * m.psi * m.c * xi;
+  auto state = [&](double dl, double* sn, double* tau) {
+    *sn = (sn_tr - b * dl) / (1.0 - e * dl);
+    *tau = xi * taub_tr / (1.0 + 2.0 * xi * m.ks * dl);
+  };
+  auto r = [&](double dl, double* slope) {
+    double sn, tau;
+    state(dl, &sn, &tau);
+    const double den = 1.0 - e * dl;
+    const double q = 1.0 + 2.0 * xi * m.ks * dl;
+    const double mm = m.c * xi - sn * m.tan_phi;
+    const double dsn = (e * sn_tr - b) / (den * den);
+    *slope = -4.0 * xi * xi * xi * m.ks * taub_tr * taub_tr / (q * q * q) + 2.0 * mm * m.tan_phi * dsn;
+    return tau * tau - mm * mm + xi * xi * m.c0;
+  };
+  CompressionAt out;
+  double slope;
+  const double r0 = r(0.0, &slope);
+  if (r0 > m.tol * 1e-3) {
+    const double dl_sing = e > 0.0 ? 1.0 / e : 1e300;
+    double hi = std::min(0.5 / (2.0 * xi * m.ks + e + 1e-300), 0.5 * dl_sing) * 1e-6;
+    for (int k = 0; k < 400 && r(hi, &slope) > 0.0; ++k) hi = std::min(4.0 * hi, 0.5 * (hi + dl_sing));
+    out.dl = SolveDecreasing(r, 0.0, hi, 1e-3 * m.tol);
+  }
+  state(out.dl, &out.sn, &out.tau);
+  out.dkappa = out.dl * (2.0 * m.psi * (m.c * xi - out.sn * m.psi) + 2.0 * out.tau) / m.u0;
+  return out;
+}
+
+}  // namespace
+
+double CohesiveFrictionalLaw::Yield(double sigma_n, double tau, double damage, double c, double t, double tan_phi) {
+  const double xi = 1.0 - damage;
+  const double a = c * xi - sigma_n * tan_phi;
+  const double b = c * xi - t * xi * tan_phi;
+  return tau * tau - a * a + b * b;
+}
+
+ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHistory& h) const {
+  const BondParams& bp = *in.bond;
+  Material m;
+  m.kn = in.pair.kn;
+  m.ks = in.pair.kn / bp.stiffness_ratio;
+  m.c = in.pair.strength;
+  m.t = in.pair.strength;
+  m.tan_phi = bp.tan_friction;
+  m.psi = std::max(bp.tan_dilatancy, 1e-6);
+  m.u0 = std::max(in.pair.softening, 1e-300);
+  m.c0 = (m.c - m.t * m.tan_phi) * (m.c - m.t * m.tan_phi);
+  m.tol = bp.yield_tolerance * m.c * m.c;
+
+  ContactForce out;
+  out.kn = m.kn * in.pair.area;
+  out.ks = m.ks * in.pair.area;
+  h.us += in.dus;
+  const double xi0 = 1.0 - h.damage;
+  const double en = in.un - h.un_plastic;
+  const Vec3 es = h.us - h.us_plastic;
+  const double es_norm = es.norm();
+  const double sbn_tr = m.kn * en;        // effective (undamaged) normal trial stress
+  const double taub_tr = m.ks * es_norm;  // effective shear trial stress
+
+  double sigma_n, xi = xi0, shear_scale = 1.0;  // end-of-step σ_s = ξ τ̄^tr·shear_scale along es
+  auto finish = [&](double dun_p, double dus_p_factor, double dkappa) {
+    // dus_p_factor: δu_s^p = dus_p_factor · es (the shear return is radial)
+    const Vec3 dus_p = dus_p_factor * es;
+    h.un_plastic += dun_p;
+    h.us_plastic += dus_p;
+    h.plastic_n += std::abs(dun_p);
+    h.plastic_s += dus_p.norm();
+    (void)dkappa;
+  };
+
+  bool elastic;
+  if (en > 0.0) {
+    const double mm = std::max(m.c - sbn_tr * m.tan_phi, 0.0);
+    elastic = taub_tr * taub_tr - mm * mm + m.c0 <= m.tol;
+  } else {
+    elastic = Yield(sbn_tr, xi0 * taub_tr, h.damage, m.c, m.t, m.tan_phi) <= m.tol;
+  }
+  if (elastic) {
+    sigma_n = en > 0.0 ? xi0 * sbn_tr : sbn_tr;
+  } else {
+    bool done = false;
+    if (en > 0.0) {
+      const TensionReturn tr = ReturnTension(m, sbn_tr, taub_tr);
+      if (!tr.ok) {
+        // the trial lies beyond the range the potential can return from (an opening of more than
+        // c/(Ψ k_n) in one step): the bond has opened far past its softening length, so it breaks
+        h.damage = 1.0;
+        out.broken = true;
+        out.sigma_n = 0.0;
+        return out;
+      }
+      if (tr.sbn >= 0.0) {
+        const double dun_p = tr.dl * 2.0 * m.psi * (m.c - tr.sbn * m.psi);
+        const double taub = taub_tr * tr.shear_scale;
+        const double dus_p_mag = tr.dl * 2.0 * taub;
+        const double dkappa = (std::abs(dun_p) + dus_p_mag) / m.u0;
+        xi = xi0 * std::exp(-dkappa);
+        finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0, dkappa);
+        sigma_n = xi * tr.sbn;
+        shear_scale = tr.shear_scale;
+        done = true;
+      }
+    }
+    if (!done) {
+      // compression branch: outer Illinois iteration on ξ ∈ (0, ξ0] for h(ξ) = ξ − ξ0 exp(−Δκ(ξ))
+      double a = 0.0, ha = -xi0;
+      double b = xi0;
+      CompressionAt cb = CompressionForXi(m, sbn_tr, taub_tr, b);
+      double hb = b - xi0 * std::exp(-cb.dkappa);
+      CompressionAt best = cb;
+      double best_xi = b;
+      int side = 0;
+      for (int it = 0; it < 200 && hb != 0.0; ++it) {
+        double x = (a * hb - b * ha) / (hb - ha);
+        if (!(x > a && x < b)) x = 0.5 * (a + b);
+        const CompressionAt cx = CompressionForXi(m, sbn_tr, taub_tr, x);
+        const double hx = x - xi0 * std::exp(-cx.dkappa);
+        best = cx;
+        best_xi = x;
+        if (std::abs(hx) <= 1e-15 * xi0 || b - a <= 1e-15 * xi0) break;
+        if ((hx > 0.0) == (hb > 0.0)) {
+          b = x;
+          hb = hx;
+          if (side == -1) ha *= 0.5;
+          side = -1;
+        } else {
+          a = x;
+          ha = hx;
+          if (side == 1) hb *= 0.5;
+          side = 1;
+        }
+      }
+      xi = best_xi;
+      const double dun_p = best.dl * 2.0 * m.psi * (m.c * xi - best.sn * m.psi);
+      const double dus_p_mag = best.dl * 2.0 * best.tau;
+      finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0, best.dkappa);
+      sigma_n = best.sn;
+      // τ = ξ τ̄^tr / (1 + 2 ξ k_s δλ): as a fraction of ξ τ̄^tr
+      shear_scale = 1.0 / (1.0 + 2.0 * xi * m.ks * best.dl);
+    }
+  }
+  h.damage = std::clamp(1.0 - xi, h.damage, 1.0);
+  xi = 1.0 - h.damage;
+  // end-of-step shear stress vector: ξ k_s (u_s − u_s^p) along es
+  const Vec3 sigma_s = (xi * m.ks * shear_scale) * es;
+  out.sigma_n = sigma_n;
+  out.force = in.pair.area * (sigma_n * in.normal + sigma_s);
+  if (h.damage >= bp.break_damage) out.broken = true;
+  return out;
+}
+
+const ContactLaw* CohesiveFrictionalLaw::Instance() {
+  static const CohesiveFrictionalLaw kLaw;
+  return &kLaw;
+}
+
+}  // namespace mudcrack

@@ -1,0 +1,50 @@
+// The paper's cohesive-frictional damage-plasticity bond (physics.md §4; Nguyen et al. 2017), with an
+// implicit (backward-Euler) return mapping that leaves F ≤ tol·c² after every step.
+//
+// Stresses (tension +), ξ = 1 − D, k_s = k_n / k*:
+//   σ_n = ξ k_n (u_n − u_n^p) in tension, k_n (u_n − u_n^p) in compression;  σ_s = ξ k_s (u_s − u_s^p)
+// Yield and potential, τ = |σ_s|, c = σs0, t = σt0, T = tanφ, Ψ = tanψ:
+//   F = τ² − (cξ − σ_n T)² + (cξ − tξT)²          G = τ² − (cξ − σ_n Ψ)² + (cξ − tξΨ)²
+// Flow δu^p = δλ ∂G/∂σ: δu_n^p = 2δλ Ψ (cξ − σ_n Ψ),  δu_s^p = 2δλ σ_s.
+// Damage D = 1 − exp(−κ), dκ = (|δu_n^p| + |δu_s^p|) / u0, accumulated incrementally so that D never
+// decreases when u0(w) changes (κ = −ln(1 − D) is recovered from the stored D). At D ≥ D_break the bond
+// breaks. The elastic part of the displacement is what is carried when k_n0(w) changes.
+//
+// Return mapping (all in one step, trial state at the start-of-step damage):
+// * Tension (u_n − u_n^p > 0). With σ = ξ σ̄, F = ξ² F̄(σ̄) where F̄ = τ̄² − (c − σ̄_n T)² + (c − tT)² is a
+//   FIXED surface in effective stress σ̄ = k (u − u^p), and ∂G/∂σ = ξ ∂Ḡ/∂σ̄: the tension branch is perfect
+//   plasticity in σ̄ (multiplier δλ̄ = ξ δλ) followed by the damage update. Backward Euler gives
+//     σ̄_n(δλ̄) = (σ̄_n^tr − 2 k_n δλ̄ Ψ c) / (1 − 2 k_n δλ̄ Ψ²),   τ̄(δλ̄) = τ̄^tr / (1 + 2 k_s δλ̄),
+//   and F̄(δλ̄) = 0 is one monotone scalar equation (safeguarded Newton inside a bracket). F = 0 then holds
+//   exactly whatever D becomes. (For σ̄_n > c/T the (c − σ̄_n T)² term is replaced by 0, keeping F̄
+//   monotone; this is the inadmissible region beyond the tension cut-off.)
+// * Compression (σ_n ≤ 0): σ_n is not damaged, so ξ does not factor out. For a given end-of-step ξ,
+//     σ_n = (σ_n^tr − 2 k_n δλ Ψ c ξ) / (1 − 2 k_n δλ Ψ²),   τ = ξ τ̄^tr / (1 + 2 ξ k_s δλ),
+//   F(δλ; ξ) = 0 is monotone in δλ (inner safeguarded Newton), and the damage consistency
+//   h(ξ) = ξ − ξ_n exp(−Δκ(δλ(ξ), ξ)) = 0 has h(0) < 0 ≤ h(ξ_n): an outer Illinois iteration brackets it.
+//   The returned state takes the feasible side, so F ≤ tol·c².
+// * If the tension return ends in compression, the step is redone on the compression branch.
+// Ψ is floored at 1e-6 (with Ψ = 0 the potential has no normal component and a bond cannot yield in
+// pure tension).
+#ifndef MUDCRACK_CONTACT_COHESIVE_FRICTIONAL_H_
+#define MUDCRACK_CONTACT_COHESIVE_FRICTIONAL_H_
+
+#include "mudcrack/contact_law.h"
+
+namespace mudcrack {
+
+class CohesiveFrictionalLaw final : public ContactLaw {
+ public:
+  const char* name() const override { return "cohesive-frictional"; }
+  bool bonded() const override { return true; }
+  ContactForce Compute(const ContactInput& in, ContactHistory& h) const override;
+
+  // The yield function F(σ_n, τ, D) for the given strengths and friction (tests, diagnostics).
+  static double Yield(double sigma_n, double tau, double damage, double c, double t, double tan_phi);
+
+  static const ContactLaw* Instance();
+};
+
+}  // namespace mudcrack
+
+#endif  // MUDCRACK_CONTACT_COHESIVE_FRICTIONAL_H_

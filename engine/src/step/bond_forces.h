@@ -1,0 +1,28 @@
+// ComputeBondForces: kinematics and the bond law for every intact bond, breakage events.
+//
+// Per bond (in parallel, each bond writes only its own arrays): normal n = (x_j − x_i)/|x_j − x_i|, gap
+// g, opening u_n = g − gap0; the shear increment from the relative velocity of the contact points
+// (rotations included) over the step, projected on the contact plane; the stored shear vectors are
+// rotated into the current plane (projected, length kept). Then the model's bond law. A bond whose
+// damage reaches D_break is marked broken, its force is zero from this step on, an event is appended
+// to s.breaks (in bond order, so deterministically) and the neighbour list is flagged for a rebuild.
+#ifndef MUDCRACK_STEP_BOND_FORCES_H_
+#define MUDCRACK_STEP_BOND_FORCES_H_
+
+#include "mudcrack/model.h"
+#include "mudcrack/state.h"
+
+namespace mudcrack {
+
+void ComputeBondForces(const Model& m, State& s);
+
+// Elastic energy stored in the intact bonds [J]: Σ ½ A (ξ^(σ>0) k_n e_n² + ξ k_s |e_s|²).
+double BondElasticEnergy(const Model& m, const State& s);
+
+// The mode of a break from the accumulated plastic displacements: tensile when the normal part is
+// ≥ 75 % of the total, shear when ≤ 25 %, mixed otherwise.
+BreakMode ClassifyBreak(double plastic_n, double plastic_s);
+
+}  // namespace mudcrack
+
+#endif  // MUDCRACK_STEP_BOND_FORCES_H_

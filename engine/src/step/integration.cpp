@@ -1,0 +1,244 @@
+// IntegrateMotion: gather through the CSR adjacency, local damping, leap-frog, next critical step,
+// instability detection (design in integration.h).
+#include "step/integration.h"
+
+#include <algorithm>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "step/mechanics_init.h"
+
+namespace mudcrack {
+namespace {
+
+constexpr int32_t kBlock = 1024;  // fixed reduction block: sums do not depend on the thread count
+
+enum Fault : int { kNoFault = 0, kForceNotFinite, kTorqueNotFinite, kVelocityNotFinite, kMovedTooFar };
+
+struct BlockResult {
+  double unbalanced = 0.0;  // Σ |F*| over free soil particles [N]
+  double kinetic = 0.0;     // Σ ½ m v² + ½ I ω² (inertial masses) [J]
+  int32_t n_free = 0;
+  double min_dt2 = std::numeric_limits<double>::infinity();  // min m/k over particles [s²]
+  double max_move = 0.0;    // max |x − x_build| [m]
+  double max_grow = 0.0;    // max r − r_build [m]
+  int32_t bad = std::numeric_limits<int32_t>::max();
+  int fault = kNoFault;
+  double fault_value = 0.0;
+};
+
+inline double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+// Sums the forces, torques and stiffness of particle q's bonds and contacts, in entry order.
+inline void Gather(const Model& m, const State& s, int32_t q, Vec3* f, Vec3* t, double* k, double* ks) {
+  const MechanicsWork& w = s.mech;
+  const BondState& b = s.bonds;
+  const double rq = s.particles.radius[q];
+  const double inv_ratio_b = 1.0 / m.bond.stiffness_ratio;
+  Vec3 fs = Vec3::Zero(), ts = Vec3::Zero();
+  double ksum = 0.0, kssum = 0.0;
+  for (int32_t e = w.bond_offset[q]; e < w.bond_offset[q + 1]; ++e) {
+    const int32_t entry = w.bond_entry[e];
+    const int32_t bi = entry >> 1;
+    if (b.broken[bi]) continue;
+    const Vec3& fb = b.force[bi];
+    fs += (entry & 1) ? Vec3(-fb) : fb;
+    ts += rq * b.normal[bi].cross(fb);
+    const double kn = b.kn[bi] * b.area[bi];
+    ksum += kn * (1.0 + inv_ratio_b);
+    kssum += kn * inv_ratio_b;
+  }
+  if (static_cast<int32_t>(w.contact_offset.size()) == m.n_particles + 1) {
+    const ContactState& c = s.contacts;
+    const double inv_ratio_c = 1.0 / m.friction.stiffness_ratio;
+    for (int32_t e = w.contact_offset[q]; e < w.contact_offset[q + 1]; ++e) {
+      const int32_t entry = w.contact_entry[e];
+      const int32_t ci = entry >> 1;
+      const Vec3& fc = c.force[ci];
+      if (fc.x() == 0.0 && fc.y() == 0.0 && fc.z() == 0.0) continue;  // not touching
+      fs += (entry & 1) ? Vec3(-fc) : fc;
+      ts += rq * w.contact_normal[ci].cross(fc);
+      const double kn = w.contact_kn[ci] * w.contact_area[ci];
+      ksum += kn * (1.0 + inv_ratio_c);
+      kssum += kn * inv_ratio_c;
+    }
+  }
+  *f = fs;
+  *t = ts;
+  *k = ksum;
+  *ks = kssum;
+}
+
+inline double ParticleDt2(double mass, double inertia, double r, double k, double ks) {
+  double dt2 = std::numeric_limits<double>::infinity();
+  if (k > 0.0) dt2 = mass / k;
+  if (ks > 0.0 && r > 0.0) dt2 = std::min(dt2, inertia / (ks * r * r));
+  return dt2;
+}
+
+const char* FaultName(int f) {
+  switch (f) {
+    case kForceNotFinite: return "force is not finite";
+    case kTorqueNotFinite: return "torque is not finite";
+    case kVelocityNotFinite: return "velocity is not finite";
+    case kMovedTooFar: return "moved more than half its radius in one step";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+void ComputeParticleStiffness(const Model& m, State& s) {
+  const int32_t n = m.n_particles;
+  s.particles.stiffness.assign(n, 0.0);
+  if (static_cast<int32_t>(s.mech.bond_offset.size()) != n + 1) return;
+  for (int32_t q = 0; q < n; ++q) {
+    Vec3 f, t;
+    double k, ks;
+    Gather(m, s, q, &f, &t, &k, &ks);
+    // before the first step contact forces are zero: count bonds only, plus overlapping contacts
+    s.particles.stiffness[q] = k;
+  }
+}
+
+double CriticalTimeStep(const Model& m, const State& s) {
+  const ParticleState& p = s.particles;
+  const MechanicsWork& w = s.mech;
+  double dt2 = std::numeric_limits<double>::infinity();
+  const double inv_ratio = 1.0 / m.bond.stiffness_ratio;
+  for (int32_t q = 0; q < m.n_particles; ++q) {
+    if (q >= m.n_soil) continue;  // boundary particles do not integrate forces
+    const double k = q < static_cast<int32_t>(p.stiffness.size()) ? p.stiffness[q] : 0.0;
+    const double mass = q < static_cast<int32_t>(w.inertial_mass.size()) ? w.inertial_mass[q] : p.mass[q];
+    const double inertia = q < static_cast<int32_t>(w.inertial_inertia.size()) ? w.inertial_inertia[q] : p.inertia[q];
+    // k counts K_n + K_s = K_n (1 + 1/k*); its shear share bounds the rotational stiffness
+    dt2 = std::min(dt2, ParticleDt2(mass, inertia, p.radius[q], k, k * inv_ratio / (1.0 + inv_ratio)));
+  }
+  if (!std::isfinite(dt2)) return 0.0;
+  return m.motion.safety_factor * std::sqrt(dt2);
+}
+
+double KineticEnergy(const Model& m, const State& s, const std::vector<Vec3>& v, const std::vector<Vec3>& omega) {
+  double e = 0.0;
+  for (int32_t q = 0; q < m.n_particles; ++q)
+    e += 0.5 * s.particles.mass[q] * v[q].squaredNorm() + 0.5 * s.particles.inertia[q] * omega[q].squaredNorm();
+  return e;
+}
+
+Status IntegrateMotion(const Model& m, State& s) {
+  ParticleState& p = s.particles;
+  MechanicsWork& w = s.mech;
+  const int32_t n = m.n_particles;
+  const double dt = s.dt_mech;
+  const double alpha = m.motion.local_damping;
+  const Vec3 g = m.motion.gravity;
+  const bool two_d = m.dimension == 2;
+  const bool has_presc = static_cast<int32_t>(m.prescribed_velocity.size()) == n;
+  const ContactState& c = s.contacts;
+  const bool have_build = static_cast<int32_t>(c.x_at_build.size()) == n;
+  const int32_t nblocks = (n + kBlock - 1) / kBlock;
+  std::vector<BlockResult> res(nblocks);
+  p.force.resize(n);
+  p.torque.resize(n);
+  p.stiffness.resize(n);
+
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m))
+  for (int32_t blk = 0; blk < nblocks; ++blk) {
+    BlockResult r;
+    const int32_t q_end = std::min(n, (blk + 1) * kBlock);
+    for (int32_t q = blk * kBlock; q < q_end; ++q) {
+      Vec3 f, t;
+      double k, ks;
+      Gather(m, s, q, &f, &t, &k, &ks);
+      p.force[q] = f;
+      p.torque[q] = t;
+      p.stiffness[q] = k;
+      const double rq = p.radius[q];
+      if (q >= m.n_soil) {  // boundary: fixed or prescribed velocity
+        const Vec3 v = has_presc ? m.prescribed_velocity[q] : Vec3::Zero();
+        p.v[q] = v;
+        p.omega[q].setZero();
+        p.x[q] += v * dt;
+      } else {
+        const Vec3 fstar = f + p.mass[q] * g;
+        if (!std::isfinite(fstar.squaredNorm())) {
+          if (q < r.bad) { r.bad = q; r.fault = kForceNotFinite; r.fault_value = fstar.norm(); }
+          continue;
+        }
+        if (!std::isfinite(t.squaredNorm())) {
+          if (q < r.bad) { r.bad = q; r.fault = kTorqueNotFinite; r.fault_value = t.norm(); }
+          continue;
+        }
+        r.unbalanced += fstar.norm();
+        ++r.n_free;
+        const double mi = w.inertial_mass[q], ii = w.inertial_inertia[q];
+        Vec3 v = p.v[q], om = p.omega[q];
+        for (int a = 0; a < 3; ++a) {
+          v[a] += (fstar[a] - alpha * std::abs(fstar[a]) * Sign(v[a])) / mi * dt;
+          om[a] += (t[a] - alpha * std::abs(t[a]) * Sign(om[a])) / ii * dt;
+        }
+        if (two_d) {
+          v.y() = 0.0;
+          om.x() = 0.0;
+          om.z() = 0.0;
+        }
+        const double move = v.norm() * dt;
+        if (!std::isfinite(move) || !std::isfinite(om.squaredNorm())) {
+          if (q < r.bad) { r.bad = q; r.fault = kVelocityNotFinite; r.fault_value = move; }
+          continue;
+        }
+        if (move > 0.5 * rq) {
+          if (q < r.bad) { r.bad = q; r.fault = kMovedTooFar; r.fault_value = move; }
+          continue;
+        }
+        p.v[q] = v;
+        p.omega[q] = om;
+        p.x[q] += v * dt;
+        r.kinetic += 0.5 * mi * v.squaredNorm() + 0.5 * ii * om.squaredNorm();
+        r.min_dt2 = std::min(r.min_dt2, ParticleDt2(mi, ii, rq, k, ks));
+      }
+      if (have_build) {
+        r.max_move = std::max(r.max_move, (p.x[q] - c.x_at_build[q]).squaredNorm());
+        r.max_grow = std::max(r.max_grow, rq - c.r_at_build[q]);
+      }
+    }
+    res[blk] = r;
+  }
+
+  BlockResult total;
+  for (const BlockResult& r : res) {
+    total.unbalanced += r.unbalanced;
+    total.kinetic += r.kinetic;
+    total.n_free += r.n_free;
+    total.min_dt2 = std::min(total.min_dt2, r.min_dt2);
+    total.max_move = std::max(total.max_move, r.max_move);
+    total.max_grow = std::max(total.max_grow, r.max_grow);
+    if (r.bad < total.bad) {
+      total.bad = r.bad;
+      total.fault = r.fault;
+      total.fault_value = r.fault_value;
+    }
+  }
+  w.kinetic_energy = total.kinetic;
+  w.unbalanced = total.n_free > 0 && s.force_scale > 0.0 ? total.unbalanced / (total.n_free * s.force_scale) : 0.0;
+  if (total.fault != kNoFault) {
+    char buf[320];
+    std::snprintf(buf, sizeof(buf),
+                  "mechanical step %lld: particle %d (radius %.3g m): %s (value %.3g, dt = %.3g s); "
+                  "the time step is too large for the stiffness or the model blew up",
+                  static_cast<long long>(s.counters.mechanical_steps), total.bad, p.radius[total.bad],
+                  FaultName(total.fault), total.fault_value, dt);
+    return Status::Unstable(buf);
+  }
+  if (std::isfinite(total.min_dt2)) s.dt_mech = m.motion.safety_factor * std::sqrt(total.min_dt2);
+  if (have_build && (std::sqrt(total.max_move) > 0.5 * c.skin || total.max_grow > 0.25 * c.skin))
+    w.rebuild_contacts = true;
+  return Status::Ok();
+}
+
+}  // namespace mudcrack

@@ -1,0 +1,43 @@
+// IntegrateMotion: per-particle gather of bond and contact forces, Cundall local damping, leap-frog
+// update of translation and rotation, the critical step for the next step, and instability detection.
+//
+// Gather: each particle sums its bond and contact forces through the CSR adjacency in MechanicsWork,
+// in ascending entry order: no atomics, no thread-count-dependent order, so results are bit-identical
+// for any number of threads. Reductions that steer the run (the unbalanced-force ratio, the kinetic
+// energy) are summed per fixed block of particles and then over blocks in order.
+//
+// Leap-frog (velocities at half steps): F* = F_contacts + m g (physical mass), damped per component
+// F_d = F* − α |F*| sign(v), v += F_d / m_inertial Δt, x += v Δt (and the same for ω with torques).
+// 2D (x–z plane): v_y = 0 and only ω_y. Boundary particles move only by their prescribed velocity.
+//
+// Critical step (Eq. 41): Δt = safety · min_i min(√(m_i/k_i), √(I_i/(r_i² k_s,i))), k_i = Σ (K_n + K_s)
+// over the particle's intact bonds and touching contacts (undamaged stiffness, a bound on the damaged
+// one), recomputed every step from the stiffness just gathered.
+//
+// Instability: any non-finite force, velocity or position, or a particle moving more than half its
+// radius in one step, stops the run with Status::Unstable naming the step, the particle (lowest index)
+// and the quantity; positions are not updated past that point, so outputs never see NaN.
+#ifndef MUDCRACK_STEP_INTEGRATION_H_
+#define MUDCRACK_STEP_INTEGRATION_H_
+
+#include "mudcrack/model.h"
+#include "mudcrack/state.h"
+#include "mudcrack/status.h"
+
+namespace mudcrack {
+
+Status IntegrateMotion(const Model& m, State& s);
+
+// The critical step of Eq. 41 × safety factor from the current stiffness array; 0 if nothing touches.
+double CriticalTimeStep(const Model& m, const State& s);
+
+// Per-particle stiffness k_i (Σ K_n + K_s of intact bonds and touching contacts) into
+// s.particles.stiffness, without moving anything (used before the first step).
+void ComputeParticleStiffness(const Model& m, State& s);
+
+// Kinetic energy Σ ½ m v² + ½ I ω² with the given velocities and physical masses [J].
+double KineticEnergy(const Model& m, const State& s, const std::vector<Vec3>& v, const std::vector<Vec3>& omega);
+
+}  // namespace mudcrack
+
+#endif  // MUDCRACK_STEP_INTEGRATION_H_

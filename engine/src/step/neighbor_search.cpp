@@ -1,0 +1,160 @@
+// BuildNeighborList: cell-list construction of the contact candidate list, history carry-over and the
+// per-particle contact adjacency.
+#include "step/neighbor_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "step/mechanics_init.h"
+
+namespace mudcrack {
+namespace {
+
+// True when i and j share an intact bond (scan of i's few bond ends).
+bool IntactBond(const Model& m, const State& s, int32_t i, int32_t j) {
+  const MechanicsWork& w = s.mech;
+  for (int32_t e = w.bond_offset[i]; e < w.bond_offset[i + 1]; ++e) {
+    const int32_t b = w.bond_entry[e] >> 1;
+    const int32_t other = (w.bond_entry[e] & 1) ? m.bond_i[b] : m.bond_j[b];
+    if (other == j && !s.bonds.broken[b]) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+double DefaultSkin(const Model& m, const State& s) {
+  double sum = 0.0;
+  const int32_t n = m.n_soil > 0 ? m.n_soil : m.n_particles;
+  for (int32_t i = 0; i < n; ++i) sum += s.particles.radius[i];
+  return n > 0 ? 0.1 * sum / n : 0.0;
+}
+
+bool NeighborListStale(const Model& m, const State& s) {
+  const ContactState& c = s.contacts;
+  return s.mech.rebuild_contacts || static_cast<int32_t>(c.x_at_build.size()) != m.n_particles ||
+         static_cast<int32_t>(c.r_at_build.size()) != m.n_particles;
+}
+
+void BuildNeighborList(const Model& m, State& s) {
+  EnsureMechanicsWork(m, s);
+  const int32_t n = m.n_particles;
+  ContactState& c = s.contacts;
+  const std::vector<Vec3>& x = s.particles.x;
+  const std::vector<double>& r = s.particles.radius;
+  if (c.skin <= 0.0) c.skin = DefaultSkin(m, s);
+  const double skin = c.skin;
+
+  // grid over the current bounding box; cells of 2 r_max + skin, enlarged if there would be > 2N + 64
+  Vec3 lo = n > 0 ? x[0] : Vec3::Zero(), hi = lo;
+  double rmax = 0.0;
+  for (int32_t i = 0; i < n; ++i) {
+    lo = lo.cwiseMin(x[i]);
+    hi = hi.cwiseMax(x[i]);
+    rmax = std::max(rmax, r[i]);
+  }
+  double cell = 2.0 * rmax + skin;
+  if (!(cell > 0.0)) cell = 1.0;
+  int nc[3];
+  for (;;) {
+    double total = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
+      total *= nc[d];
+    }
+    if (total <= 2.0 * n + 64) break;
+    cell *= 1.26;
+  }
+  auto cell_of = [&](const Vec3& p, int d) { return std::clamp(static_cast<int>((p[d] - lo[d]) / cell), 0, nc[d] - 1); };
+  const size_t ncells = static_cast<size_t>(nc[0]) * nc[1] * nc[2];
+  std::vector<int32_t> start(ncells + 1, 0), cid(n), list(n);
+  for (int32_t i = 0; i < n; ++i) {
+    cid[i] = (cell_of(x[i], 2) * nc[1] + cell_of(x[i], 1)) * nc[0] + cell_of(x[i], 0);
+    ++start[cid[i] + 1];
+  }
+  for (size_t k = 0; k < ncells; ++k) start[k + 1] += start[k];
+  {
+    std::vector<int32_t> fill(start.begin(), start.end() - 1);
+    for (int32_t i = 0; i < n; ++i) list[fill[cid[i]]++] = i;
+  }
+
+  // candidates of each i (j > i), two passes over the same deterministic traversal
+  auto visit = [&](int32_t i, auto&& emit) {
+    const int cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
+    const bool bi = i >= m.n_soil;
+    for (int z = std::max(0, cz - 1); z <= std::min(nc[2] - 1, cz + 1); ++z)
+      for (int y = std::max(0, cy - 1); y <= std::min(nc[1] - 1, cy + 1); ++y)
+        for (int xx = std::max(0, cx - 1); xx <= std::min(nc[0] - 1, cx + 1); ++xx) {
+          const int cc = (z * nc[1] + y) * nc[0] + xx;
+          for (int32_t k = start[cc]; k < start[cc + 1]; ++k) {
+            const int32_t j = list[k];
+            if (j <= i || (bi && j >= m.n_soil)) continue;
+            const double cut = r[i] + r[j] + skin;
+            if ((x[j] - x[i]).squaredNorm() >= cut * cut) continue;
+            if (IntactBond(m, s, i, j)) continue;
+            emit(j);
+          }
+        }
+  };
+  const int nt = MechanicsThreads(m);
+  std::vector<int32_t> count(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(nt)
+  for (int32_t i = 0; i < n; ++i) {
+    int32_t k = 0;
+    visit(i, [&](int32_t) { ++k; });
+    count[i + 1] = k;
+  }
+  for (int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
+  std::vector<int32_t> ni(count[n]), nj(count[n]);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(nt)
+  for (int32_t i = 0; i < n; ++i) {
+    int32_t k = count[i];
+    visit(i, [&](int32_t j) {
+      ni[k] = i;
+      nj[k++] = j;
+    });
+    std::sort(nj.begin() + count[i], nj.begin() + k);
+  }
+
+  // carry the tangential springs over (both lists are sorted by (i, j))
+  std::vector<Vec3> shear(ni.size(), Vec3::Zero());
+  {
+    size_t a = 0;
+    for (size_t k = 0; k < ni.size(); ++k) {
+      while (a < c.i.size() && (c.i[a] < ni[k] || (c.i[a] == ni[k] && c.j[a] < nj[k]))) ++a;
+      if (a < c.i.size() && c.i[a] == ni[k] && c.j[a] == nj[k] && a < c.shear.size()) shear[k] = c.shear[a];
+    }
+  }
+  c.i = std::move(ni);
+  c.j = std::move(nj);
+  c.shear = std::move(shear);
+  c.force.assign(c.i.size(), Vec3::Zero());
+  c.x_at_build = x;
+  c.r_at_build = r;
+  ++c.rebuilds;
+
+  // contact adjacency
+  MechanicsWork& w = s.mech;
+  const int32_t ncon = static_cast<int32_t>(c.i.size());
+  w.contact_offset.assign(n + 1, 0);
+  for (int32_t k = 0; k < ncon; ++k) {
+    ++w.contact_offset[c.i[k] + 1];
+    ++w.contact_offset[c.j[k] + 1];
+  }
+  for (int32_t p = 0; p < n; ++p) w.contact_offset[p + 1] += w.contact_offset[p];
+  w.contact_entry.assign(2 * static_cast<size_t>(ncon), 0);
+  {
+    std::vector<int32_t> fill(w.contact_offset.begin(), w.contact_offset.end() - 1);
+    for (int32_t k = 0; k < ncon; ++k) {
+      w.contact_entry[fill[c.i[k]]++] = 2 * k;
+      w.contact_entry[fill[c.j[k]]++] = 2 * k + 1;
+    }
+  }
+  w.contact_normal.assign(ncon, Vec3::UnitZ());
+  UpdateContactParameters(m, s);
+  w.rebuild_contacts = false;
+  w.last_rebuild_step = s.counters.mechanical_steps;
+}
+
+}  // namespace mudcrack
