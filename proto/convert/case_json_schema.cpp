@@ -162,6 +162,7 @@ bool CheckScalar(const FieldDescriptor* f, json* v, const std::string& path, std
         Add(problems, path, "expects a finite number (got a number beyond the double range)");
         return false;
       }
+      if (v->get<double>() == 0.0) *v = 0.0;  // -0 reads back as the integer 0: keep one zero
       return true;
     case FieldDescriptor::CPPTYPE_BOOL:
       if (!v->is_boolean()) {
