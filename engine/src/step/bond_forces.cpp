@@ -118,16 +118,18 @@ void ComputeBondForces(const Model& m, State& s) {
 
 double BondElasticEnergy(const Model& m, const State& s) {
   const BondState& b = s.bonds;
-  const ParticleState& p = s.particles;
   double e = 0.0;
   for (int32_t k = 0; k < m.n_bonds0(); ++k) {
-    if (b.broken[k]) continue;
-    const int32_t i = m.bond_i[k], j = m.bond_j[k];
-    const double un = (p.x[j] - p.x[i]).norm() - p.radius[i] - p.radius[j] - b.gap0[k];
-    const double en = un - b.un_plastic[k];
+    if (b.broken[k] || !(b.kn[k] > 0.0)) continue;
+    // from the stresses of the last evaluation: ½ A σ²/k_eff for the normal and the shear part
     const double xi = 1.0 - b.damage[k];
-    const double kn = b.kn[k], ks = b.kn[k] / m.bond.stiffness_ratio;
-    e += 0.5 * b.area[k] * ((en > 0.0 ? xi : 1.0) * kn * en * en + xi * ks * (b.us[k] - b.us_plastic[k]).squaredNorm());
+    const double sn = b.normal_stress[k];
+    const double kn_eff = sn > 0.0 ? xi * b.kn[k] : b.kn[k];
+    const double ks_eff = xi * b.kn[k] / m.bond.stiffness_ratio;
+    const Vec3 fs = b.force[k] - b.force[k].dot(b.normal[k]) * b.normal[k];
+    const double ss = fs.norm() / b.area[k];
+    if (kn_eff > 0.0) e += 0.5 * b.area[k] * sn * sn / kn_eff;
+    if (ks_eff > 0.0) e += 0.5 * b.area[k] * ss * ss / ks_eff;
   }
   return e;
 }

@@ -16,7 +16,8 @@ namespace mudcrack {
 
 void ComputeBondForces(const Model& m, State& s);
 
-// Elastic energy stored in the intact bonds [J]: Σ ½ A (ξ^(σ>0) k_n e_n² + ξ k_s |e_s|²).
+// Elastic energy stored in the intact bonds at the last force evaluation [J]:
+// Σ ½ A (σ_n²/k_n,eff + τ²/k_s,eff), k_n,eff = ξ k_n in tension, k_n in compression, k_s,eff = ξ k_s.
 double BondElasticEnergy(const Model& m, const State& s);
 
 // The mode of a break from the accumulated plastic displacements: tensile when the normal part is

@@ -56,13 +56,14 @@ void ComputeContactForces(const Model& m, State& s) {
 double ContactElasticEnergy(const Model& m, const State& s) {
   const ContactState& c = s.contacts;
   const MechanicsWork& w = s.mech;
-  const ParticleState& p = s.particles;
   double e = 0.0;
   for (size_t k = 0; k < c.i.size(); ++k) {
-    const double g = (p.x[c.j[k]] - p.x[c.i[k]]).norm() - p.radius[c.i[k]] - p.radius[c.j[k]];
-    if (g >= 0.0) continue;
     const double kn = w.contact_kn[k] * w.contact_area[k];
-    e += 0.5 * kn * g * g + 0.5 * kn / m.friction.stiffness_ratio * c.shear[k].squaredNorm();
+    if (!(kn > 0.0)) continue;
+    const Vec3& n = w.contact_normal[k];
+    const double fn = c.force[k].dot(n);
+    const Vec3 fs = c.force[k] - fn * n;
+    e += 0.5 * fn * fn / kn + 0.5 * fs.squaredNorm() / (kn / m.friction.stiffness_ratio);
   }
   return e;
 }

@@ -14,7 +14,7 @@ namespace mudcrack {
 
 void ComputeContactForces(const Model& m, State& s);
 
-// Elastic energy in the touching contacts' springs [J].
+// Elastic energy in the touching contacts' springs at the last force evaluation [J].
 double ContactElasticEnergy(const Model& m, const State& s);
 
 }  // namespace mudcrack

@@ -68,12 +68,31 @@ void WindowMax(const double* in, double* out, int n, int stride, int k, double* 
 
 }  // namespace
 
+double MeanWaterContent(const Model& m, const State& s) {
+  const size_t n = static_cast<size_t>(m.n_soil);
+  if (n == 0 || s.hydraulics.water.size() < n || m.solid_volume.size() < n || !(m.soil.specific_gravity > 0))
+    return m.soil.w0;
+  double w = 0, vs = 0;
+  for (size_t i = 0; i < n; ++i) {
+    w += s.hydraulics.water[i];
+    vs += m.solid_volume[i];
+  }
+  return vs > 0 ? w / (m.soil.specific_gravity * vs) : m.soil.w0;
+}
+
 BreakMode ClassifyBreakMode(double plastic_n, double plastic_s) {
   const double un = std::abs(plastic_n), us = std::abs(plastic_s);
   if (!(un > 0.0) && !(us > 0.0)) return BreakMode::kNone;
   if (un >= 3.0 * us) return BreakMode::kTensile;
   if (us >= 3.0 * un) return BreakMode::kShear;
   return BreakMode::kMixed;
+}
+
+BreakMode EffectiveBreakMode(const State& s, const BreakEvent& e) {
+  if (e.mode != BreakMode::kNone) return e.mode;
+  const size_t nb = s.bonds.plastic_n.size();
+  if (e.bond < 0 || static_cast<size_t>(e.bond) >= nb || s.bonds.plastic_s.size() != nb) return BreakMode::kNone;
+  return ClassifyBreakMode(s.bonds.plastic_n[e.bond], s.bonds.plastic_s[e.bond]);
 }
 
 const char* BreakModeName(BreakMode mode) {
@@ -205,13 +224,9 @@ const MicrocrackTally& CrackAnalyzer::TallyBreaks(const State& s) {
     tally_cursor_ = 0;
     tally_state_ = &s;
   }
-  const size_t nb = s.bonds.plastic_n.size();
-  const bool have_plastic = s.bonds.plastic_s.size() == nb;
   for (size_t e = tally_cursor_; e < s.breaks.size(); ++e) {
     const BreakEvent& ev = s.breaks[e];
-    BreakMode mode = ev.mode;
-    if (mode == BreakMode::kNone && have_plastic && ev.bond >= 0 && static_cast<size_t>(ev.bond) < nb)
-      mode = ClassifyBreakMode(s.bonds.plastic_n[ev.bond], s.bonds.plastic_s[ev.bond]);
+    const BreakMode mode = EffectiveBreakMode(s, ev);
     const int t = ev.type == BondType::kSoilBoundary ? 1 : 0;
     const int md = std::clamp(static_cast<int>(mode), 0, 3);
     ++tally_.count[t][md];

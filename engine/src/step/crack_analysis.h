@@ -51,9 +51,15 @@ namespace mudcrack {
 // per-thread workspace (no incremental state is carried between calls).
 void AnalyzeCracks(const Model& m, const State& s, Sample* sample);
 
+// Solids-weighted mean gravimetric water content of the soil [-] (the model's w0 without water).
+double MeanWaterContent(const Model& m, const State& s);
+
 // Break mode from the bond's accumulated plastic normal and shear displacements ū_n^p, ū_s^p [m]:
 // tensile when ū_n^p ≥ 3 ū_s^p, shear when ū_s^p ≥ 3 ū_n^p, mixed in between; kNone when both are 0.
 BreakMode ClassifyBreakMode(double plastic_n, double plastic_s);
+// The mode of a recorded break: its own, or when that is kNone the one classified from its bond's
+// plastic displacements in s (the same rule everywhere: tallies, events.csv, summary.json).
+BreakMode EffectiveBreakMode(const State& s, const BreakEvent& e);
 const char* BreakModeName(BreakMode mode);  // "tensile" | "shear" | "mixed" | "none"
 const char* BondTypeName(BondType type);    // "soil-soil" | "soil-boundary"
 

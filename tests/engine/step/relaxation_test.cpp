@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "lattice.h"
+#include "sample/packing.h"
 #include "step/mechanics.h"
 
 namespace mudcrack {
@@ -44,6 +45,57 @@ TEST_F(RelaxationTest, LatticeUnderGravityRelaxesToTheStaticSettlement) {
     }
   sink /= top;
   EXPECT_NEAR(sink, expected, 0.02 * expected);
+}
+
+// A packed layer on a fixed base with weak bonds and a strong pseudo-gravity: bonds break, particles
+// fall and touch, so every stage (breaks, contacts, rebuilds) runs. Returns the state after `steps`.
+State RunBreakingLayer(int threads, int steps) {
+  PackingSpec spec;
+  spec.length = 8e-3;
+  spec.width = 5e-3;
+  spec.height = 4e-3;
+  spec.r_min = 0.45e-3;
+  spec.r_max = 0.7e-3;
+  spec.walls = false;
+  spec.seed = 3;
+  static Packing pk;
+  if (pk.size() == 0) EXPECT_TRUE(GeneratePacking(spec, &pk).ok());
+  Model m;
+  m.run_hydraulics = false;
+  m.particle_density = 2000;
+  m.n_particles = pk.size();
+  m.n_soil = pk.n_soil;
+  m.position0 = pk.position;
+  m.radius0 = pk.radius;
+  m.prescribed_velocity.assign(m.n_particles, Vec3::Zero());
+  BondPairs pairs;
+  FindBondPairs(pk, 0.05, &pairs);
+  m.bond_i = pairs.i;
+  m.bond_j = pairs.j;
+  m.bond_type = pairs.type;
+  SetConstantBondTables(&m, 1e6, 2e3, 2e-6);
+  m.motion.gravity = Vec3(0, 0, -2e4);
+  m.source.threads = threads;
+  State s;
+  InitMechanics(m, s);
+  for (int k = 0; k < steps; ++k) EXPECT_TRUE(StepMechanics(m, s, nullptr).ok());
+  return s;
+}
+
+TEST_F(RelaxationTest, StepsAreBitIdenticalForAFixedSeedAndAcrossThreadCounts) {
+  const State a = RunBreakingLayer(1, 600), b = RunBreakingLayer(2, 600), c = RunBreakingLayer(2, 600);
+  ASSERT_GT(a.breaks.size(), 20u) << "the scenario must break bonds";
+  ASSERT_GT(a.contacts.rebuilds, 1);
+  ASSERT_EQ(a.breaks.size(), b.breaks.size());
+  for (size_t k = 0; k < a.breaks.size(); ++k) EXPECT_EQ(a.breaks[k].bond, b.breaks[k].bond);
+  for (size_t i = 0; i < a.particles.x.size(); ++i) {
+    ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << "particle " << i;
+    ASSERT_EQ(b.particles.x[i], c.particles.x[i]) << "particle " << i;
+    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << "particle " << i;
+  }
+  EXPECT_EQ(a.bonds.damage, b.bonds.damage);
+  EXPECT_EQ(a.dt_mech, b.dt_mech);
+  EXPECT_EQ(a.mech.unbalanced, b.mech.unbalanced);
 }
 
 }  // namespace
