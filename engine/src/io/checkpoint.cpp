@@ -1,8 +1,8 @@
 // Checkpoints: every field of State as an HDF5 dataset under /state, plus a fingerprint of the model
 // it belongs to (counts and a hash of the initial geometry and bond list), written to a temporary
 // file and renamed over the target. Doubles are stored as doubles, so a restored State is bit-for-bit
-// the saved one. A field added to State must be added to VisitState below (the checkpoint test
-// compares sizeof(State) to catch a forgotten one).
+// the saved one (the mechanics work arrays included, though derived). A field added to State must be
+// added to VisitState below (the checkpoint test compares sizeof(State) to catch a forgotten one).
 #include "io/checkpoint.h"
 
 #include <cstdio>
@@ -22,7 +22,7 @@ constexpr int64_t kVersion = 1;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
 
 // Which model count an array's length must equal (or be empty).
-enum class Len { kParticles, kSoil, kSoilPlusOne, kBonds, kAny };
+enum class Len { kParticles, kParticlesPlusOne, kSoil, kSoilPlusOne, kBonds, kAny };
 
 // Calls v(name, field, expected length) for every persistent field of a State (const or not).
 template <typename S, typename V>
@@ -87,6 +87,24 @@ void VisitState(S& s, V&& v) {
   v("counters/relaxations", k.relaxations, Len::kAny);
   v("counters/broken_soil_soil", k.broken_soil_soil, Len::kAny);
   v("counters/broken_soil_boundary", k.broken_soil_boundary, Len::kAny);
+  // the mechanics work arrays are derived, but saving them too makes the restored state the saved one
+  // whatever the stages choose to rebuild
+  auto& w = s.mech;
+  v("mech/valid", w.valid, Len::kAny);
+  v("mech/rebuild_contacts", w.rebuild_contacts, Len::kAny);
+  v("mech/bond_offset", w.bond_offset, Len::kParticlesPlusOne);
+  v("mech/bond_entry", w.bond_entry, Len::kAny);
+  v("mech/contact_offset", w.contact_offset, Len::kParticlesPlusOne);
+  v("mech/contact_entry", w.contact_entry, Len::kAny);
+  v("mech/contact_normal", w.contact_normal, Len::kAny);
+  v("mech/contact_kn", w.contact_kn, Len::kAny);
+  v("mech/contact_area", w.contact_area, Len::kAny);
+  v("mech/contact_friction", w.contact_friction, Len::kAny);
+  v("mech/inertial_mass", w.inertial_mass, Len::kParticles);
+  v("mech/inertial_inertia", w.inertial_inertia, Len::kParticles);
+  v("mech/unbalanced", w.unbalanced, Len::kAny);
+  v("mech/kinetic_energy", w.kinetic_energy, Len::kAny);
+  v("mech/last_rebuild_step", w.last_rebuild_step, Len::kAny);
 }
 
 // FNV-1a over bytes: identifies the model's initial geometry and bond list.
@@ -120,6 +138,7 @@ int64_t ModelFingerprint(const Model& m) {
 uint64_t Expected(Len len, const Model& m) {
   switch (len) {
     case Len::kParticles: return static_cast<uint64_t>(m.n_particles);
+    case Len::kParticlesPlusOne: return static_cast<uint64_t>(m.n_particles) + 1;
     case Len::kSoil: return static_cast<uint64_t>(m.n_soil);
     case Len::kSoilPlusOne: return static_cast<uint64_t>(m.n_soil) + 1;
     case Len::kBonds: return static_cast<uint64_t>(m.n_bonds0());
@@ -131,6 +150,7 @@ uint64_t Expected(Len len, const Model& m) {
 const char* LenName(Len len) {
   switch (len) {
     case Len::kParticles: return "particles";
+    case Len::kParticlesPlusOne: return "particles + 1";
     case Len::kSoil: return "soil particles";
     case Len::kSoilPlusOne: return "soil particles + 1";
     case Len::kBonds: return "bonds";
@@ -148,7 +168,10 @@ struct Writer {
   template <typename T>
   void operator()(const char* name, const T& value, Len) {
     if (!st.ok()) return;
-    if constexpr (std::is_arithmetic_v<T>) {
+    if constexpr (std::is_same_v<T, bool>) {
+      const uint8_t b = value ? 1 : 0;
+      st = f->Write(Name(name), &b, {});
+    } else if constexpr (std::is_arithmetic_v<T>) {
       st = f->Write(Name(name), &value, {});
     } else if constexpr (std::is_same_v<T, std::vector<Vec3>>) {
       st = f->Write(Name(name), value.empty() ? nullptr : value.front().data(), {value.size(), 3});
@@ -175,11 +198,12 @@ struct Reader {
     if (!st.ok()) return;
     std::vector<uint64_t> dims;
     if constexpr (std::is_arithmetic_v<T>) {
-      std::vector<T> v;
+      using Stored = std::conditional_t<std::is_same_v<T, bool>, uint8_t, T>;
+      std::vector<Stored> v;
       st = f->Read(Name(name), &v, &dims);
       if (st.ok() && (!dims.empty() || v.size() != 1))
         st = Status::IoError(f->path() + ": checkpoint field " + name + " is not a scalar");
-      if (st.ok()) value = v[0];
+      if (st.ok()) value = static_cast<T>(v[0]);
     } else if constexpr (std::is_same_v<T, std::vector<Vec3>>) {
       std::vector<double> v;
       st = f->Read(Name(name), &v, &dims);
@@ -281,7 +305,8 @@ Status WriteCheckpoint(const std::string& path, const Model& m, const State& s) 
     std::unique_ptr<H5File> f;
     st = H5File::Open(tmp, H5File::Mode::kCreate, &f);
     if (!st.ok()) return st;
-    if (st.ok()) st = f->CreateGroup("/state");
+    f->set_compression(0);  // checkpoints are written often and read once: speed over size
+    st = f->CreateGroup("/state");
     if (st.ok()) st = f->WriteAttribute("/", "format", std::string(kFormat));
     if (st.ok()) st = f->WriteAttribute("/", "version", kVersion);
     if (st.ok()) st = f->WriteAttribute("/", "scene", m.scene);

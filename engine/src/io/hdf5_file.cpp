@@ -116,6 +116,13 @@ Status H5File::CreateGroup(const std::string& path) {
   return Status::Ok();
 }
 
+Status H5File::Remove(const std::string& path) {
+  Quiet();
+  if (!Exists(path)) return Status::Ok();
+  if (H5Ldelete(id_, path.c_str(), H5P_DEFAULT) < 0) return Fail("cannot remove " + path);
+  return Status::Ok();
+}
+
 bool H5File::Exists(const std::string& path) const {
   Quiet();
   if (path.empty() || path == "/") return true;

@@ -32,6 +32,8 @@ class H5File {
 
   // Creates the group and any missing parents ("/a/b/c"); OK when it exists.
   Status CreateGroup(const std::string& path);
+  // Unlinks a group or dataset (OK when absent).
+  Status Remove(const std::string& path);
   // True when a link of that path exists (every parent too).
   bool Exists(const std::string& path) const;
 

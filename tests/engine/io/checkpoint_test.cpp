@@ -93,6 +93,21 @@ class CheckpointTest : public ::testing::Test {
     fill(s->shrink.strain);
     fill(s->shrink.radius_at_update);
     s->counters = {11, 22, 33, 0, 0};
+    s->mech.valid = true;
+    s->mech.rebuild_contacts = false;
+    s->mech.bond_offset.assign(s->particles.x.size() + 1, 2);
+    s->mech.bond_entry = {1, 2, 3, 4};
+    s->mech.contact_offset.assign(s->particles.x.size() + 1, 1);
+    s->mech.contact_entry = {7, 8};
+    s->mech.contact_normal = s->contacts.shear;
+    s->mech.contact_kn = {1.5, 2.5, 3.5, 4.5};
+    s->mech.contact_area = {1e-6, 2e-6, 3e-6, 4e-6};
+    s->mech.contact_friction = {0.5, 0.5, 0.25, 0.0};
+    s->mech.inertial_mass = s->particles.mass;
+    s->mech.inertial_inertia = s->particles.inertia;
+    s->mech.unbalanced = 1.25e-3;
+    s->mech.kinetic_energy = 7.5e-12;
+    s->mech.last_rebuild_step = 4321;
     for (int32_t b : {3, 9, 14}) testing::BreakBond(m_, s, b, 100.0 + b, BreakMode::kMixed);
   }
   std::string Path(const char* name) const { return (dir_ / name).string(); }
@@ -163,6 +178,21 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
   EXPECT_EQ(r.counters.relaxations, s_.counters.relaxations);
   EXPECT_EQ(r.counters.broken_soil_soil, s_.counters.broken_soil_soil);
   EXPECT_EQ(r.counters.broken_soil_boundary, s_.counters.broken_soil_boundary);
+  EXPECT_EQ(r.mech.valid, s_.mech.valid);
+  EXPECT_EQ(r.mech.rebuild_contacts, s_.mech.rebuild_contacts);
+  EXPECT_TRUE(SameBits(r.mech.bond_offset, s_.mech.bond_offset));
+  EXPECT_TRUE(SameBits(r.mech.bond_entry, s_.mech.bond_entry));
+  EXPECT_TRUE(SameBits(r.mech.contact_offset, s_.mech.contact_offset));
+  EXPECT_TRUE(SameBits(r.mech.contact_entry, s_.mech.contact_entry));
+  EXPECT_TRUE(SameBits(r.mech.contact_normal, s_.mech.contact_normal));
+  EXPECT_TRUE(SameBits(r.mech.contact_kn, s_.mech.contact_kn));
+  EXPECT_TRUE(SameBits(r.mech.contact_area, s_.mech.contact_area));
+  EXPECT_TRUE(SameBits(r.mech.contact_friction, s_.mech.contact_friction));
+  EXPECT_TRUE(SameBits(r.mech.inertial_mass, s_.mech.inertial_mass));
+  EXPECT_TRUE(SameBits(r.mech.inertial_inertia, s_.mech.inertial_inertia));
+  EXPECT_TRUE(SameBits(r.mech.unbalanced, s_.mech.unbalanced));
+  EXPECT_TRUE(SameBits(r.mech.kinetic_energy, s_.mech.kinetic_energy));
+  EXPECT_EQ(r.mech.last_rebuild_step, s_.mech.last_rebuild_step);
   ASSERT_EQ(r.breaks.size(), s_.breaks.size());
   for (size_t k = 0; k < r.breaks.size(); ++k) {
     const BreakEvent &a = r.breaks[k], &b = s_.breaks[k];
@@ -187,9 +217,10 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double));
   EXPECT_EQ(sizeof(ShrinkState), 2 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(Counters), 5 * sizeof(int64_t));
+  EXPECT_EQ(sizeof(MechanicsWork), 8 + 10 * sizeof(std::vector<double>) + 3 * sizeof(double));
   EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
                                sizeof(HydraulicState) + sizeof(ShrinkState) + sizeof(Counters) +
-                               sizeof(std::vector<BreakEvent>));
+                               sizeof(std::vector<BreakEvent>) + sizeof(MechanicsWork));
 }
 
 TEST_F(CheckpointTest, ReplacesAnExistingCheckpointAndLeavesNoTemporaryFiles) {

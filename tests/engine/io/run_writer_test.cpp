@@ -1,0 +1,378 @@
+// Tests for engine/src/io/run_writer.cpp.
+#include "mudcrack/outputs.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "io/crack_map.h"
+#include "io/hdf5_file.h"
+#include "io/png_image.h"
+#include "io/tables.h"
+#include "lattice_sample.h"
+#include "step/crack_analysis.h"
+
+namespace mudcrack {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+// A CSV file as a header→column map of text cells.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  size_t Col(const std::string& name) const {
+    for (size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return k;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  double Num(size_t row, const std::string& name) const { return std::stod(rows[row][Col(name)]); }
+};
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+Csv ReadCsv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  if (std::getline(in, line)) csv.header = Split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) csv.rows.push_back(Split(line));
+  return csv;
+}
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class RunWriterTest : public ::testing::Test {
+ protected:
+  static constexpr double kH = 1e-3;
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("mudcrack_run_writer_test_" + std::to_string(::getpid()));
+    dir_ = root_ / "run";
+    testing::MakeLattice(40, 6, 4, kH, 0.75 * kH, &m_, &s_);
+    m_.soil.shrinkage_limit = 0.13;
+    m_.soil.water_density = 1000.0;
+    m_.source.scene = "drying";
+    m_.source.hydraulics.alpha_unit = "1/m";
+    m_.hydraulics.saturation_guard = 2e-3;
+    for (int k = 0; k < static_cast<int>(StageType::kCount); ++k) profile_.Add(static_cast<StageType>(k), 0.5 + k);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // Sends a sample of the current state (as the driver does after AnalyzeCracks).
+  void SendSample(RunWriter* w) {
+    Sample sample;
+    AnalyzeCracks(m_, s_, &sample);
+    sample.time = s_.time;
+    sample.hydraulic_steps = s_.counters.hydraulic_steps;
+    sample.mechanical_steps = s_.counters.mechanical_steps;
+    sample.wall_seconds = 0.01 * s_.counters.hydraulic_steps;
+    w->OnSample(m_, s_, sample);
+  }
+  void BreakAndReport(RunWriter* w, int32_t b, BreakMode mode) {
+    testing::BreakBond(m_, &s_, b, s_.time, mode);
+    w->OnBreak(m_, s_, s_.breaks.back());
+  }
+  // Dries by 2 % per 15 minutes of physical time.
+  void Advance() {
+    s_.time += 900.0;
+    s_.counters.hydraulic_steps += 15;
+    s_.counters.mechanical_steps += 300;
+    testing::Dry(m_, &s_, 0.02);
+  }
+
+  // A scripted run: 12 samples; soil–boundary breaks, then a cut at x = 20 h completed at sample 6
+  // and opened, then a second cut at x = 30 h (shear labels and unlabelled ones), then more drying.
+  void ScriptedRun(RunWriter* w) {
+    w->OnStart(m_, s_);
+    SendSample(w);
+    for (int step = 1; step <= 11; ++step) {
+      Advance();
+      if (step == 2)
+        for (int32_t b = 0; b < m_.n_bonds0(); ++b)
+          if (m_.bond_type[b] == BondType::kSoilBoundary && m_.position0[m_.bond_i[b]].x() < 2 * kH)
+            BreakAndReport(w, b, BreakMode::kShear);
+      const std::vector<int32_t> cut = testing::BondsCrossingX(m_, 20 * kH);
+      if (step == 5)
+        for (size_t k = 0; k < cut.size() / 2; ++k) BreakAndReport(w, cut[k], BreakMode::kTensile);
+      if (step == 6) {
+        for (size_t k = cut.size() / 2; k < cut.size(); ++k) BreakAndReport(w, cut[k], BreakMode::kMixed);
+        testing::ShiftBeyondX(m_, &s_, 20 * kH, 2 * kH);
+      }
+      if (step == 8) {
+        const std::vector<int32_t> cut2 = testing::BondsCrossingX(m_, 30 * kH);
+        for (size_t k = 0; k < cut2.size(); ++k) {
+          const int32_t b = cut2[k];
+          if (k % 2) {
+            s_.bonds.plastic_s[b] = 1e-5;  // unlabelled: the writer classifies it as shear
+            BreakAndReport(w, b, BreakMode::kNone);
+          } else {
+            BreakAndReport(w, b, BreakMode::kTensile);
+          }
+        }
+        testing::ShiftBeyondX(m_, &s_, 30 * kH, 2 * kH);
+      }
+      SendSample(w);
+    }
+    w->OnFinish(m_, s_, Status::Ok());
+  }
+
+  std::unique_ptr<RunWriter> MakeWriter(const RunOutputOptions& o) {
+    std::unique_ptr<RunWriter> w;
+    const Status st = RunWriter::Create(dir_.string(), &profile_, &w, o);
+    EXPECT_TRUE(st.ok()) << st.ToString();
+    return w;
+  }
+  static RunOutputOptions Options() {
+    RunOutputOptions o;
+    o.from_case = false;
+    o.snapshot_w_pct = {150.0, 135.0, 10.0};  // 10 % is never reached
+    o.crack_map_w_pct = {155.0, 140.0};
+    return o;
+  }
+
+  fs::path root_, dir_;
+  Model m_;
+  State s_;
+  StageProfile profile_;
+};
+
+TEST_F(RunWriterTest, SummaryTimeseriesAndEventsAgree) {
+  auto w = MakeWriter(Options());
+  ScriptedRun(w.get());
+  ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  const Csv ts = ReadCsv(dir_ / kTimeseriesFile);
+  const Csv ev = ReadCsv(dir_ / kEventsFile);
+  ASSERT_EQ(ts.rows.size(), 12u);
+  EXPECT_EQ(ts.header, Split(SampleHeader(false)));
+  EXPECT_EQ(ev.header, Split(EventHeader()));
+  EXPECT_EQ(sum["outputs"]["timeseries_rows"], 12);
+
+  // counts: events rows = summary = last time-series row, by type and by mode
+  const size_t last = ts.rows.size() - 1;
+  std::map<std::string, int64_t> by_type, by_mode;
+  for (const auto& r : ev.rows) {
+    ++by_type[r[ev.Col("type")]];
+    ++by_mode[r[ev.Col("mode")]];
+  }
+  EXPECT_EQ(static_cast<int64_t>(ev.rows.size()), static_cast<int64_t>(s_.breaks.size()));
+  EXPECT_EQ(sum["outputs"]["event_rows"], ev.rows.size());
+  EXPECT_EQ(sum["microcracks"]["total"], ev.rows.size());
+  EXPECT_EQ(sum["microcracks"]["soil_soil"], by_type["soil-soil"]);
+  EXPECT_EQ(sum["microcracks"]["soil_boundary"], by_type["soil-boundary"]);
+  EXPECT_EQ(ts.Num(last, "microcracks_soil_soil"), by_type["soil-soil"]);
+  EXPECT_EQ(ts.Num(last, "microcracks_soil_boundary"), by_type["soil-boundary"]);
+  EXPECT_GT(by_type["soil-boundary"], 0);
+  for (const char* mode : {"tensile", "shear", "mixed"}) EXPECT_EQ(sum["microcracks"]["by_mode"][mode], by_mode[mode]);
+  EXPECT_EQ(by_mode["none"], 0) << "unlabelled breaks are classified";
+  EXPECT_EQ(sum["microcracks"]["soil_soil_by_mode"]["shear"], 12) << "the 12 unlabelled bonds of the second cut";
+
+  // final values: the last sample is the final state
+  EXPECT_NEAR(sum["final"]["w_mean_pct"].get<double>(), ts.Num(last, "w_mean_pct"), 1e-9);
+  EXPECT_NEAR(sum["final"]["w_top_pct"].get<double>(), ts.Num(last, "w_top_pct"), 1e-9);
+  EXPECT_NEAR(sum["final"]["time_h"].get<double>(), ts.Num(last, "time_h"), 1e-12);
+  EXPECT_NEAR(sum["final"]["cif"].get<double>(), ts.Num(last, "cif"), 1e-12);
+  EXPECT_EQ(sum["final"]["blocks"], ts.Num(last, "blocks"));
+  EXPECT_EQ(sum["blocks"]["final"], 3);
+  EXPECT_NEAR(sum["water"]["evaporated_g"].get<double>(), ts.Num(last, "evaporated_g"), 1e-9);
+  EXPECT_NEAR(sum["water"]["balance_error_g"].get<double>(), 0.0, 1e-9);
+  EXPECT_EQ(sum["steps"]["hydraulic"], ts.Num(last, "hydraulic_steps"));
+  EXPECT_EQ(sum["steps"]["mechanical"], ts.Num(last, "mechanical_steps"));
+
+  // the first macro-crack is the break that completed the first cut (the last bond broken at step 6)
+  const Json& first = sum["first_macro_crack"];
+  ASSERT_FALSE(first.is_null());
+  const int64_t k = first["break_index"];
+  const int64_t n_boundary = by_type["soil-boundary"];
+  EXPECT_EQ(k, n_boundary + 24 - 1);
+  EXPECT_NEAR(first["w_mean_pct"].get<double>(), ev.Num(k, "w_mean_pct"), 1e-9);
+  EXPECT_NEAR(first["time_h"].get<double>(), ev.Num(k, "time_h"), 1e-12);
+  EXPECT_EQ(sum["blocks"]["rises"].size(), 2u);
+  EXPECT_EQ(sum["blocks"]["rises"][1]["blocks"], 3);
+
+  // run facts
+  EXPECT_EQ(sum["particles"]["soil"], m_.n_soil);
+  EXPECT_EQ(sum["bonds"]["total"], m_.n_bonds0());
+  EXPECT_EQ(sum["saturation_guard"], 2e-3);
+  EXPECT_EQ(sum["stage_seconds"]["crack_analysis"], profile_.seconds[static_cast<int>(StageType::kAnalyzeCracks)]);
+  EXPECT_EQ(sum["status"]["code"], "ok");
+  EXPECT_EQ(sum["case"]["hydraulics"]["alpha_unit"], "1/m");
+  EXPECT_TRUE(sum["output_errors"].empty());
+  EXPECT_EQ(sum["outputs"]["snapshot_w_pct_not_reached"], Json::array({10.0}));
+}
+
+TEST_F(RunWriterTest, EveryDatasetTheXdmfNamesExistsWithItsShape) {
+  auto w = MakeWriter(Options());
+  ScriptedRun(w.get());
+  ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  const std::string xmf = ReadText(dir_ / kResultXdmfFile);
+  std::unique_ptr<H5File> f;
+  ASSERT_TRUE(H5File::Open((dir_ / kResultFile).string(), H5File::Mode::kRead, &f).ok());
+  const std::regex item("<DataItem Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<]+)</DataItem>");
+  int items = 0;
+  for (auto it = std::sregex_iterator(xmf.begin(), xmf.end(), item); it != std::sregex_iterator(); ++it) {
+    ++items;
+    EXPECT_EQ((*it)[2].str(), kResultFile);
+    std::vector<uint64_t> shape;
+    const std::string path = (*it)[3].str();
+    ASSERT_TRUE(f->Shape(path, &shape).ok()) << path;
+    std::string dims;
+    for (uint64_t d : shape) {
+      if (!dims.empty()) dims += ' ';
+      dims += std::to_string(d);
+    }
+    EXPECT_EQ(dims, (*it)[1].str()) << path;
+  }
+  // initial, w=150, w=135, final: 4 steps of particles and of bonds
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  EXPECT_EQ(sum["outputs"]["snapshots"].size(), 4u);
+  const std::regex grid("<Grid Name=\"(particles|bonds) [^\"]*\" GridType=\"Uniform\">");
+  EXPECT_EQ(std::distance(std::sregex_iterator(xmf.begin(), xmf.end(), grid), std::sregex_iterator()), 8);
+  EXPECT_EQ(items, 4 * (2 + 8) + 4 * (2 + 5)) << "topology, geometry and attributes of every grid";
+  // times increase through the collection
+  const std::regex time("<Time Value=\"([^\"]+)\"/>");
+  std::vector<double> times;
+  for (auto it = std::sregex_iterator(xmf.begin(), xmf.end(), time); it != std::sregex_iterator(); ++it)
+    times.push_back(std::stod((*it)[1].str()));
+  ASSERT_EQ(times.size(), 8u);
+  for (size_t k = 1; k < 4; ++k) EXPECT_GT(times[k], times[k - 1]);
+  // the snapshot's contents are the state's: the final bonds' broken flags
+  std::vector<uint8_t> broken;
+  ASSERT_TRUE(f->Read("/snapshots/0003/bonds/broken", &broken).ok());
+  EXPECT_EQ(broken, s_.bonds.broken);
+  std::vector<double> w_pct;
+  ASSERT_TRUE(f->Read("/snapshots/0003/particles/w_pct", &w_pct).ok());
+  EXPECT_NEAR(w_pct[0], 100.0 * s_.hydraulics.water[0] / (2.66 * m_.solid_volume[0]), 1e-9);
+  EXPECT_TRUE(std::isnan(w_pct[m_.n_soil])) << "boundary particles carry no water";
+  // the tables at the end: one time-series entry per row
+  std::vector<double> col;
+  ASSERT_TRUE(f->Read("/timeseries/blocks", &col).ok());
+  EXPECT_EQ(col.size(), 12u);
+  ASSERT_TRUE(f->Read("/events/w_mean_pct", &col).ok());
+  EXPECT_EQ(col.size(), s_.breaks.size());
+}
+
+TEST_F(RunWriterTest, CrackMapsShowTheCrackOnlyOnceItIsOpen) {
+  auto w = MakeWriter(Options());
+  ScriptedRun(w.get());
+  auto crack_pixels = [&](const std::string& name) {
+    RgbImage img;
+    EXPECT_TRUE(ReadPng((dir_ / name).string(), &img).ok()) << name;
+    int64_t n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) n += img.At(x, y) == kCrackColour;
+    return n;
+  };
+  EXPECT_EQ(crack_pixels(CrackMapFileName(155.0)), 0) << "before any crack opened";
+  EXPECT_GT(crack_pixels(CrackMapFileName(140.0)), 0) << "after the first cut opened";
+  EXPECT_GT(crack_pixels("crack_map_final.png"), crack_pixels(CrackMapFileName(140.0))) << "two cracks";
+}
+
+TEST_F(RunWriterTest, TargetReachedAtTheEndGivesOneSnapshotNotTwo) {
+  RunOutputOptions o = Options();
+  o.snapshot_w_pct = {129.0};  // first reached by the last sample (w = 128.1 %)
+  auto w = MakeWriter(o);
+  ScriptedRun(w.get());
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  ASSERT_EQ(sum["outputs"]["snapshots"].size(), 2u);
+  EXPECT_EQ(sum["outputs"]["snapshots"][1]["name"], "w=129%");
+  EXPECT_NEAR(sum["outputs"]["snapshots"][1]["time_h"].get<double>(), s_.time / 3600.0, 1e-12);
+}
+
+TEST_F(RunWriterTest, DirectoryThatCannotBeMadeIsAClearError) {
+  fs::create_directories(root_);
+  std::ofstream(root_ / "file") << "x";
+  std::unique_ptr<RunWriter> w;
+  const Status st = RunWriter::Create((root_ / "file" / "sub").string(), &profile_, &w);
+  EXPECT_EQ(st.code(), Status::Code::kIoError);
+  EXPECT_NE(st.message().find((root_ / "file").string()), std::string::npos) << st.message();
+  EXPECT_EQ(w, nullptr);
+  const Status st2 = RunWriter::Create((root_ / "file").string(), &profile_, &w);
+  EXPECT_EQ(st2.code(), Status::Code::kIoError);
+  EXPECT_NE(st2.message().find("not a directory"), std::string::npos) << st2.message();
+}
+
+TEST_F(RunWriterTest, DirectoryRemovedDuringTheRunIsReportedNotACrash) {
+  auto w = MakeWriter(Options());
+  w->OnStart(m_, s_);
+  SendSample(w.get());
+  fs::remove_all(dir_);
+  for (int k = 0; k < 6; ++k) {
+    Advance();
+    SendSample(w.get());
+  }
+  w->OnFinish(m_, s_, Status::Cancelled("stopped"));
+  EXPECT_EQ(w->status().code(), Status::Code::kIoError);
+  EXPECT_FALSE(w->status().message().empty());
+}
+
+TEST_F(RunWriterTest, OptionsFromTheCaseSwitchOffHdf5AndPng) {
+  m_.source.output.hdf5 = false;
+  m_.source.output.png = false;
+  m_.source.output.snapshot_w_pct = {150.0};
+  m_.source.output.crack_map_w_pct = {150.0};
+  auto w = MakeWriter(RunOutputOptions());
+  ScriptedRun(w.get());
+  ASSERT_TRUE(w->status().ok());
+  EXPECT_TRUE(fs::exists(dir_ / kSummaryFile));
+  EXPECT_FALSE(fs::exists(dir_ / kResultFile));
+  EXPECT_FALSE(fs::exists(dir_ / "crack_map_final.png"));
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  EXPECT_TRUE(sum["outputs"]["snapshots"].empty());
+}
+
+TEST_F(RunWriterTest, CaseJsonGivenByTheCallerIsEmbedded) {
+  RunOutputOptions o = Options();
+  o.case_json = R"({"preset": "demo", "seed": "7"})";
+  auto w = MakeWriter(o);
+  ScriptedRun(w.get());
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  EXPECT_EQ(sum["case"]["preset"], "demo");
+  EXPECT_EQ(sum["case"]["seed"], "7");
+}
+
+TEST_F(RunWriterTest, MechanicsScenesGetLoadColumnsAndThePeak) {
+  m_.run_hydraulics = false;
+  m_.run_mechanics = true;
+  auto w = MakeWriter(Options());
+  w->OnStart(m_, s_);
+  const double loads[] = {0.0, 1.5, 3.0, 2.0};
+  for (int k = 0; k < 4; ++k) {
+    Sample sample;
+    AnalyzeCracks(m_, s_, &sample);
+    sample.load = loads[k];
+    sample.displacement = 1e-4 * k;
+    w->OnSample(m_, s_, sample);
+  }
+  w->OnFinish(m_, s_, Status::Ok());
+  const Csv ts = ReadCsv(dir_ / kTimeseriesFile);
+  EXPECT_EQ(ts.header.back(), "displacement_mm");
+  EXPECT_NEAR(ts.Num(2, "load_n"), 3.0, 1e-12);
+  EXPECT_NEAR(ts.Num(3, "displacement_mm"), 0.3, 1e-12);
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  EXPECT_EQ(sum["loading"]["peak_load_n"], 3.0);
+  EXPECT_NEAR(sum["loading"]["displacement_at_peak_mm"].get<double>(), 0.2, 1e-12);
+}
+
+}  // namespace
+}  // namespace mudcrack
