@@ -1,0 +1,158 @@
+// BuildThreePointBendingScene and its preset: a notched bonded beam on two supports, loaded at mid-span
+// by a plate moving down at a constant pseudo-rate (the paper's calibration test, Fig. 8; Amarasiri et
+// al. 2011). Mechanics only.
+//
+// Geometry (x along the beam, y across, z up; 3D, or a 2D x–z slice of discs 1 m thick):
+//   beam [0, length] × [0, width] × [0, height] from geometry.length_mm/width_mm/height_mm (preset
+//   140 × 30 × 30 mm), a dense random packing of radii [r_min, r_max] ÷ resolution (sample/packing.h),
+//   every pair within bond.bond_gap_tolerance bonded (soil–soil);
+//   notch: the particles whose centre lies in a slot max(2 mm, 2.5 r_max) wide at mid-span and below
+//   z = loading.notch_mm are removed;
+//   supports: two fixed lines of boundary particles of radius r_max under the beam at x = L/2 ± span/2
+//   (loading.span_mm), touching its bottom face; plate: two lines of boundary particles on the top face
+//   at x = L/2 ± r_max moving at −loading.rate_mm_per_s along z. Supports and plate only touch the beam
+//   (frictional contact law, with the soil–mould stiffness factor), they are not bonded.
+// Bond tables are evaluated at loading.water_content_pct. RunLoading reports the plate force and travel
+// as Sample::load and Sample::displacement.
+//
+// Resolution: radii are the geometry's r_min/r_max ÷ resolution (scenes.h RadiusScale): resolution 1 is
+// the paper's 0.45–0.70 mm (~99k particles for the 3D beam), 0.25 gives 4× larger particles (~1.6k).
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "mudcrack/contact_law.h"
+#include "sample/packing.h"
+#include "scenes/scenes.h"
+#include "step/mechanics.h"
+
+namespace mudcrack {
+
+Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s) {
+  *m = Model();
+  *s = State();
+  if (Status st = ModelParamsFromCase(c, m); !st.ok()) return st;
+  m->scene = "three-point-bending";
+  m->run_hydraulics = false;
+  m->run_mechanics = true;
+  m->bond_law = FindContactLaw(c.bond.law);
+  if (m->bond_law == nullptr) return Status::InvalidArgument("bond.law: unknown contact law \"" + c.bond.law + "\"");
+  m->friction_law = FindContactLaw(c.contact.law);
+  if (m->friction_law == nullptr)
+    return Status::InvalidArgument("contact.law: unknown contact law \"" + c.contact.law + "\"");
+  if (m->bond.young_modulus.empty() || m->bond.tensile_strength.empty() || m->bond.softening.empty())
+    return Status::InvalidArgument("bond: young_modulus_kpa, tensile_strength_kpa and softening_um tables are required");
+
+  const GeometrySpec& g = c.geometry;
+  const double length = g.length_mm * 1e-3, width = g.width_mm * 1e-3, height = g.height_mm * 1e-3;
+  const double notch = c.loading.notch_mm * 1e-3, span = c.loading.span_mm * 1e-3;
+  if (!(span > 0.0 && span < length))
+    return Status::InvalidArgument("loading.span_mm must be in (0, geometry.length_mm) for three-point bending");
+  if (!(notch >= 0.0 && notch < height))
+    return Status::InvalidArgument("loading.notch_mm must be in [0, geometry.height_mm) for three-point bending");
+  PackingSpec spec;
+  spec.shape = MouldShape::kBox;
+  spec.dimension = g.dimension;
+  spec.length = length;
+  spec.width = width;
+  spec.height = height;
+  spec.r_min = g.r_min_mm * 1e-3 * RadiusScale(c);
+  spec.r_max = g.r_max_mm * 1e-3 * RadiusScale(c);
+  spec.boundary_layers = 0.0;
+  spec.base = spec.walls = false;
+  spec.seed = c.seed;
+  spec.threads = c.threads;
+  Packing p;
+  if (Status st = GenerateOrLoadPacking(spec, &p); !st.ok()) return st;
+
+  // beam particles outside the notch slot
+  const double rmax = spec.r_max;
+  const double slot = std::max(2e-3, 2.5 * rmax);
+  const double xc = 0.5 * length;
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  for (int32_t i = 0; i < p.size(); ++i) {
+    if (std::abs(p.position[i].x() - xc) < 0.5 * slot && p.position[i].z() < notch) continue;
+    x.push_back(p.position[i]);
+    r.push_back(p.radius[i]);
+  }
+  const int32_t n_soil = static_cast<int32_t>(x.size());
+  if (n_soil < 10) return Status::InvalidArgument("resolution: the beam has fewer than 10 particles");
+  double zmax = 0.0;
+  for (int32_t i = 0; i < n_soil; ++i) zmax = std::max(zmax, x[i].z() + r[i]);
+
+  // supports and plate: lines of radius-r_max particles along y (one particle in 2D)
+  std::vector<Vec3> v(n_soil, Vec3::Zero());
+  const bool flat = g.dimension == 2;
+  const int ny = flat ? 1 : std::max(1, static_cast<int>(std::ceil(width / (2.0 * rmax))));
+  const double rate = c.loading.rate_mm_per_s * 1e-3;
+  auto line = [&](double xl, double zl, const Vec3& vel) {
+    for (int k = 0; k < ny; ++k) {
+      const double y = flat ? 0.0 : (ny == 1 ? 0.5 * width : width * k / (ny - 1));
+      x.push_back(Vec3(xl, y, zl));
+      r.push_back(rmax);
+      v.push_back(vel);
+    }
+  };
+  line(xc - 0.5 * span, -rmax, Vec3::Zero());
+  line(xc + 0.5 * span, -rmax, Vec3::Zero());
+  line(xc - rmax, zmax + rmax, Vec3(0, 0, -rate));
+  line(xc + rmax, zmax + rmax, Vec3(0, 0, -rate));
+
+  m->n_particles = static_cast<int32_t>(x.size());
+  m->n_soil = n_soil;
+  m->position0 = x;
+  m->radius0 = r;
+  m->prescribed_velocity = v;
+  m->box_lo = Vec3(0, 0, 0);
+  m->box_hi = Vec3(length, flat ? 0.0 : width, height);
+  BondPairs pairs;
+  FindBondPairs(x, r, n_soil, c.bond.bond_gap_tolerance, &pairs);
+  for (size_t k = 0; k < pairs.i.size(); ++k) {
+    if (pairs.type[k] != BondType::kSoilSoil) continue;  // supports and plate only touch
+    m->bond_i.push_back(pairs.i[k]);
+    m->bond_j.push_back(pairs.j[k]);
+    m->bond_type.push_back(pairs.type[k]);
+  }
+  s->particles.x = m->position0;
+  s->particles.radius = m->radius0;
+  InitMechanics(*m, *s);
+  return Status::Ok();
+}
+
+CaseSpec ThreePointBendingPreset() {
+  CaseSpec c;
+  c.preset = "three-point-bending";
+  c.scene = "three-point-bending";
+  c.geometry.mould = "rectangular";
+  c.geometry.length_mm = 140.0;
+  c.geometry.width_mm = 30.0;
+  c.geometry.height_mm = 30.0;
+  c.geometry.r_min_mm = 0.45;
+  c.geometry.r_max_mm = 0.70;
+  c.geometry.boundary_layers = 1.0;  // unused: the beam has no mould
+  // Werribee clay bond tables (../shared/data/werribee-clay-parameters.md §3.3): w [%] → E* [kPa],
+  // σt0 = σs0 [kPa], u0 [µm]; evaluated at the beam's water content
+  const std::vector<double> w = {13, 21.3, 26, 40, 60, 80, 100, 120, 127, 140, 150, 160};
+  c.bond.young_modulus_kpa = {w, {36200, 24800, 20000, 10600, 4250, 1710, 688, 277, 201, 111, 71, 45}};
+  c.bond.tensile_strength_kpa = {w, {217, 149, 120, 63.4, 25.5, 10.3, 4.13, 1.66, 1.21, 0.67, 0.42, 0.27}};
+  c.bond.softening_um = {w, {10, 10.7, 13, 20, 30, 40, 50, 60, 63.5, 70, 75, 80}};
+  c.coupling.hydraulics = false;
+  c.coupling.mechanics = true;
+  c.evaporation.enabled = false;
+  c.loading.water_content_pct = 21.3;  // Amarasiri et al. (2011) beam
+  c.loading.notch_mm = 10.0;
+  c.loading.span_mm = 100.0;
+  // pseudo-rate: ~1e-8 m of plate travel per step at resolution 1 (dt ≈ 8e-7 s), ~1e-4 of the wave speed
+  c.loading.rate_mm_per_s = 12.5;
+  c.loading.max_displacement_mm = 0.6;
+  // bulk density of the saturated clay at w = 21.3 %: Gs ρw (1 + w) / (1 + w Gs) ≈ 2060 kg/m³
+  c.motion.density = 2060.0;
+  c.output.sample_every_h = 0.25;
+  c.output.hdf5 = true;
+  c.output.png = false;
+  c.stop.end_time_h = 1.0;
+  return c;
+}
+
+}  // namespace mudcrack
