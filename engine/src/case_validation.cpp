@@ -9,17 +9,14 @@
 #include <vector>
 
 #include "mudcrack/case.h"
+#include "mudcrack/contact_law.h"
 #include "mudcrack/hydraulic_law.h"
 #include "mudcrack/scene.h"
 
 namespace mudcrack {
 namespace {
 
-// The names a case may use for laws and options, in one place. Hydraulic laws and scenes are looked up
-// in their registries; the contact-law registry has no public lookup yet, so its two lists live here
-// until it does.
-const std::vector<std::string> kBondLaws = {"cohesive-frictional"};
-const std::vector<std::string> kContactLaws = {"linear-coulomb"};
+// The names a case may use for options, in one place. Laws and scenes are looked up in their registries.
 const std::vector<std::string> kMoulds = {"rectangular", "circular"};
 const std::vector<std::string> kAlphaUnits = {"1/m", "1/kPa", "1/cm"};
 const std::vector<std::string> kRelaxations = {"local-damping", "density-scaling", "fire"};
@@ -128,6 +125,16 @@ class Checker {
 };
 
 bool Finite(double v) { return std::isfinite(v); }
+
+// A registered contact law of the wanted kind (bonded: a bond law; else a law for unbonded pairs).
+void CheckContactLaw(const std::string& field, const std::string& name, bool bonded, Checker& k) {
+  const ContactLaw* law = FindContactLaw(name);
+  if (law != nullptr && law->bonded() == bonded) return;
+  std::vector<std::string> names;
+  for (const ContactLawInfo& l : ContactLaws())
+    if (l.instance()->bonded() == bonded) names.emplace_back(l.name);
+  k.OneOf(field, name, names, bonded ? "a registered bond law:" : "a registered law for unbonded pairs:");
+}
 
 void CheckTop(const CaseSpec& c, Checker& k) {
   if (!c.preset.empty()) {
@@ -268,7 +275,7 @@ void CheckBond(const CaseSpec& c, Checker& k) {
   const BondSpec& b = c.bond;
   const bool required = c.coupling.mechanics;
   const Interval w = Closed(0.0, 1000.0);
-  k.OneOf("bond.law", b.law, kBondLaws, "a registered bond law:");
+  CheckContactLaw("bond.law", b.law, true, k);
   k.Table("bond.young_modulus_kpa", b.young_modulus_kpa, required, w, "%", Positive(1e9), "kPa");
   k.Table("bond.tensile_strength_kpa", b.tensile_strength_kpa, required, w, "%", Positive(1e7), "kPa");
   k.Table("bond.softening_um", b.softening_um, required, w, "%", Positive(1e5), "µm");
@@ -286,7 +293,7 @@ void CheckBond(const CaseSpec& c, Checker& k) {
 
 void CheckContact(const CaseSpec& c, Checker& k) {
   const ContactSpec& t = c.contact;
-  k.OneOf("contact.law", t.law, kContactLaws, "a registered contact law:");
+  CheckContactLaw("contact.law", t.law, false, k);
   k.Range("contact.normal_stiffness_factor", t.normal_stiffness_factor, Positive(100.0));
   k.Range("contact.stiffness_ratio", t.stiffness_ratio, Positive(100.0));
   k.Range("contact.friction", t.friction, Closed(0.0, 10.0));

@@ -198,6 +198,12 @@ TEST_F(CaseValidationTest, NamesMustBeOneOfTheAllowedAndTheMessageListsThem) {
   c.geometry.mould = "hexagonal";
   ExpectProblem(c, "geometry.mould", {"\"rectangular\"", "\"circular\""});
   c = Valid();
+  c.bond.law = "glue";
+  ExpectProblem(c, "bond.law", {"\"cohesive-frictional\""});
+  c = Valid();
+  c.contact.law = "cohesive-frictional";  // a bond law is no law for unbonded pairs
+  ExpectProblem(c, "contact.law", {"\"linear-coulomb\""});
+  c = Valid();
   c.preset = "no-such-preset";
   ExpectProblem(c, "preset", {Presets().front().name});
 }
