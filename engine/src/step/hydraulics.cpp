@@ -73,12 +73,6 @@ double TotalWater(const State& s) {
   return sum;
 }
 
-double MeanWaterContent(const Model& m, const State& s) {
-  double solids = 0.0;
-  for (int32_t i = 0; i < m.n_soil; ++i) solids += m.solid_volume[i];
-  return solids > 0.0 ? TotalWater(s) / (m.soil.specific_gravity * solids) : 0.0;
-}
-
 double BondOpening(const Model& m, const State& s, int32_t b) {
   const int32_t i = m.bond_i[b], j = m.bond_j[b];
   const double gap = (s.particles.x[j] - s.particles.x[i]).norm() - s.particles.radius[i] - s.particles.radius[j];

@@ -50,10 +50,9 @@ inline double ContinuumVolume(const Model& m, const State& s, int32_t i) {
 inline double WaterContent(const Model& m, const State& s, int32_t i) {
   return s.hydraulics.water[i] / (m.soil.specific_gravity * m.solid_volume[i]);
 }
-// Σ W_i [m³], summed in particle order.
+// Σ W_i [m³], summed in particle order. (The solids-weighted mean w is MeanWaterContent in
+// step/crack_analysis.h.)
 double TotalWater(const State& s);
-// Mean gravimetric water content of the soil by solids: Σ W / (Gs Σ Vs) [-].
-double MeanWaterContent(const Model& m, const State& s);
 
 // Opening of bond b beyond its bonded gap: |x_j − x_i| − r_i − r_j − gap0 [m] (gap0 = 0 when the
 // mechanical state is absent, as in hydraulics-only scenes).
