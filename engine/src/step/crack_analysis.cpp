@@ -294,31 +294,59 @@ const TopView& CrackAnalyzer::RasterizeTopView(const Model& m, const State& s) {
     }
   }
 
-  // stamp every soil sphere's cap height over the cells its enlarged disc covers
+  // stamp every soil sphere's cap height over the cells its enlarged disc covers, highest spheres
+  // first (a counting sort by top height), so that most lower caps fail the cheap z + r test
   const double grow = std::max(1.0, options_.coverage_radius_factor);
+  double top_hi = -std::numeric_limits<double>::infinity(), top_lo = -top_hi;
   for (int32_t i = 0; i < n_soil; ++i) {
+    const double top = s.particles.x[i].z() + (have_radius ? s.particles.radius[i] : m.radius0[i]);
+    if (std::isfinite(top)) {
+      top_hi = std::max(top_hi, top);
+      top_lo = std::min(top_lo, top);
+    }
+  }
+  constexpr int kBins = 256;
+  const double bin_scale = top_hi > top_lo ? (kBins - 1) / (top_hi - top_lo) : 0.0;
+  auto bin_of = [&](int32_t i) {
+    const double top = s.particles.x[i].z() + (have_radius ? s.particles.radius[i] : m.radius0[i]);
+    return std::isfinite(top) ? std::clamp(static_cast<int>((top_hi - top) * bin_scale), 0, kBins - 1) : kBins - 1;
+  };
+  bin_start_.assign(kBins + 1, 0);
+  for (int32_t i = 0; i < n_soil; ++i) ++bin_start_[bin_of(i) + 1];
+  for (int b = 0; b < kBins; ++b) bin_start_[b + 1] += bin_start_[b];
+  order_.resize(n_soil);
+  for (int32_t i = 0; i < n_soil; ++i) order_[bin_start_[bin_of(i)]++] = i;
+  const int nx = v.nx, ny = v.ny;
+  const double x0 = v.x0, y0 = v.y0;
+  double* height = v.height.data();
+  int32_t* owner = v.owner.data();
+  for (int32_t k = 0; k < n_soil; ++k) {
+    const int32_t i = order_[k];
     const Vec3& p = s.particles.x[i];
     const double r = have_radius ? s.particles.radius[i] : m.radius0[i];
     if (!(r > 0.0) || !p.allFinite()) continue;
-    const double rc = grow * r;
-    const int ix_lo = std::max(0, static_cast<int>(std::ceil((p.x() - rc - v.x0) / cell - 0.5)));
-    const int ix_hi = std::min(v.nx - 1, static_cast<int>(std::floor((p.x() + rc - v.x0) / cell - 0.5)));
+    const double rc = grow * r, rc2 = rc * rc, r2 = r * r, top = p.z() + r;
+    const int ix_lo = std::max(0, static_cast<int>(std::ceil((p.x() - rc - x0) / cell - 0.5)));
+    const int ix_hi = std::min(nx - 1, static_cast<int>(std::floor((p.x() + rc - x0) / cell - 0.5)));
     int iy_lo = 0, iy_hi = 0;
     if (!two_d) {
-      iy_lo = std::max(0, static_cast<int>(std::ceil((p.y() - rc - v.y0) / cell - 0.5)));
-      iy_hi = std::min(v.ny - 1, static_cast<int>(std::floor((p.y() + rc - v.y0) / cell - 0.5)));
+      iy_lo = std::max(0, static_cast<int>(std::ceil((p.y() - rc - y0) / cell - 0.5)));
+      iy_hi = std::min(ny - 1, static_cast<int>(std::floor((p.y() + rc - y0) / cell - 0.5)));
     }
+    const double dx0 = x0 + (ix_lo + 0.5) * cell - p.x();
     for (int iy = iy_lo; iy <= iy_hi; ++iy) {
-      const double dy = two_d ? 0.0 : v.CellCentreY(iy) - p.y();
+      const double dy = two_d ? 0.0 : y0 + (iy + 0.5) * cell - p.y();
+      double* hrow = height + static_cast<size_t>(iy) * nx;
+      int32_t* orow = owner + static_cast<size_t>(iy) * nx;
       for (int ix = ix_lo; ix <= ix_hi; ++ix) {
-        const double dx = v.CellCentreX(ix) - p.x();
+        if (top <= hrow[ix]) continue;  // this cap cannot rise above what is there
+        const double dx = dx0 + (ix - ix_lo) * cell;
         const double d2 = dx * dx + dy * dy;
-        if (d2 > rc * rc) continue;
-        const double h = p.z() + std::sqrt(std::max(0.0, r * r - d2));
-        const size_t c = static_cast<size_t>(iy) * v.nx + ix;
-        if (h > v.height[c]) {
-          v.height[c] = h;
-          v.owner[c] = i;
+        if (d2 > rc2) continue;
+        const double h = p.z() + std::sqrt(std::max(0.0, r2 - d2));
+        if (h > hrow[ix]) {
+          hrow[ix] = h;
+          orow[ix] = i;
         }
       }
     }

@@ -159,6 +159,8 @@ class CrackAnalyzer {
   // top view workspace
   TopView view_;
   std::vector<double> scratch_;
+  std::vector<int32_t> order_;      // soil particles by descending top height
+  std::vector<int32_t> bin_start_;
 };
 
 }  // namespace mudcrack
