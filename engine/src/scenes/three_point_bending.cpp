@@ -8,9 +8,11 @@
 //   every pair within bond.bond_gap_tolerance bonded (soil–soil);
 //   notch: the particles whose centre lies in a slot max(2 mm, 2.5 r_max) wide at mid-span and below
 //   z = loading.notch_mm are removed;
+//   only the largest bond-connected piece is kept (loose grains of the packing would fall off);
 //   supports: two fixed lines of boundary particles of radius r_max under the beam at x = L/2 ± span/2
-//   (loading.span_mm), touching its bottom face; plate: two lines of boundary particles on the top face
-//   at x = L/2 ± r_max moving at −loading.rate_mm_per_s along z. Supports and plate only touch the beam
+//   (loading.span_mm), each just touching the lowest beam particle above it; plate: two lines of
+//   boundary particles at x = L/2 ± r_max just touching the highest beam particle under them, moving at
+//   −loading.rate_mm_per_s along z. Supports and plate only touch the beam
 //   (frictional contact law, with the soil–mould stiffness factor), they are not bonded.
 // Bond tables are evaluated at loading.water_content_pct. RunLoading reports the plate force and travel
 // as Sample::load and Sample::displacement.
@@ -76,28 +78,71 @@ Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s) {
     x.push_back(p.position[i]);
     r.push_back(p.radius[i]);
   }
+  {
+    // keep the largest bond-connected piece (loose grains and small clusters would fall off)
+    BondPairs pairs;
+    FindBondPairs(x, r, static_cast<int32_t>(x.size()), c.bond.bond_gap_tolerance, &pairs);
+    std::vector<int32_t> parent(x.size());
+    for (size_t i = 0; i < x.size(); ++i) parent[i] = static_cast<int32_t>(i);
+    auto find = [&](int32_t a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    for (size_t k = 0; k < pairs.i.size(); ++k) {
+      const int32_t a = find(pairs.i[k]), b = find(pairs.j[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+    std::vector<int32_t> size(x.size(), 0);
+    for (size_t i = 0; i < x.size(); ++i) ++size[find(static_cast<int32_t>(i))];
+    const int32_t root = static_cast<int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    size_t kept = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      if (find(static_cast<int32_t>(i)) != root) continue;
+      x[kept] = x[i];
+      r[kept++] = r[i];
+    }
+    x.resize(kept);
+    r.resize(kept);
+  }
   const int32_t n_soil = static_cast<int32_t>(x.size());
   if (n_soil < 10) return Status::InvalidArgument("resolution: the beam has fewer than 10 particles");
-  double zmax = 0.0;
-  for (int32_t i = 0; i < n_soil; ++i) zmax = std::max(zmax, x[i].z() + r[i]);
 
-  // supports and plate: lines of radius-r_max particles along y (one particle in 2D)
+  // supports and plate: lines of radius-r_max particles along y (one particle in 2D), each line placed
+  // so that it just touches the beam (the highest particle under the plate, the lowest over a support)
   std::vector<Vec3> v(n_soil, Vec3::Zero());
   const bool flat = g.dimension == 2;
   const int ny = flat ? 1 : std::max(1, static_cast<int>(std::ceil(width / (2.0 * rmax))));
   const double rate = c.loading.rate_mm_per_s * 1e-3;
+  auto line_y = [&](int k) { return flat ? 0.0 : (ny == 1 ? 0.5 * width : width * k / (ny - 1)); };
+  // contact height of a line at xl: above (sign +1) or below (−1) the beam
+  auto touch_z = [&](const std::vector<double>& xls, double sign) {
+    double best = sign > 0 ? -1e300 : 1e300;
+    for (double xl : xls)
+      for (int k = 0; k < ny; ++k)
+        for (int32_t i = 0; i < n_soil; ++i) {
+          const double dx = x[i].x() - xl, dy = x[i].y() - line_y(k), reach = r[i] + rmax;
+          const double h2 = reach * reach - dx * dx - dy * dy;
+          if (h2 <= 0.0) continue;
+          const double z = x[i].z() + sign * std::sqrt(h2);
+          best = sign > 0 ? std::max(best, z) : std::min(best, z);
+        }
+    return best;
+  };
   auto line = [&](double xl, double zl, const Vec3& vel) {
     for (int k = 0; k < ny; ++k) {
-      const double y = flat ? 0.0 : (ny == 1 ? 0.5 * width : width * k / (ny - 1));
-      x.push_back(Vec3(xl, y, zl));
+      x.push_back(Vec3(xl, line_y(k), zl));
       r.push_back(rmax);
       v.push_back(vel);
     }
   };
-  line(xc - 0.5 * span, -rmax, Vec3::Zero());
-  line(xc + 0.5 * span, -rmax, Vec3::Zero());
-  line(xc - rmax, zmax + rmax, Vec3(0, 0, -rate));
-  line(xc + rmax, zmax + rmax, Vec3(0, 0, -rate));
+  for (double xs : {xc - 0.5 * span, xc + 0.5 * span}) {
+    const double z = touch_z({xs}, -1.0);
+    if (!(z < 1e299)) return Status::InvalidArgument("loading.span_mm: a support is not under the beam");
+    line(xs, z, Vec3::Zero());
+  }
+  const double zp = touch_z({xc - rmax, xc + rmax}, +1.0);
+  line(xc - rmax, zp, Vec3(0, 0, -rate));
+  line(xc + rmax, zp, Vec3(0, 0, -rate));
 
   m->n_particles = static_cast<int32_t>(x.size());
   m->n_soil = n_soil;
