@@ -1,0 +1,50 @@
+// HttpEndpoint: the small read-only HTTP server for dashboards beside gRPC (off unless --http-listen).
+//   GET /api/v1/jobs[?state=RUNNING&owner=NAME&all=1&page_size=N&page_token=T]  → {"jobs": [...], …}
+//   GET /api/v1/jobs/{id}   → {"job": {...}, "series": [...], "cracks": {...}, "summary": {...}}
+//   GET /metrics            → Prometheus text format 0.0.4
+//   GET /healthz            → "ok" (the only route without a token)
+// Every other route needs `Authorization: Bearer <token>` and answers with the caller's visibility
+// (401 without a valid token). JSON uses the proto field names and units; times are Unix ms plus an
+// ISO-8601 UTC copy (`*_time`) for tools that want one. Uses cpp-httplib; no gRPC.
+#ifndef MUDCRACK_SERVER_HTTP_ENDPOINT_H_
+#define MUDCRACK_SERVER_HTTP_ENDPOINT_H_
+
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "job_service.h"
+#include "service_status.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace mudcrack::server {
+
+// Splits "host:port" (or "[v6]:port"); kInvalidArgument naming `field` otherwise.
+ServiceStatus ParseHostPort(const std::string& addr, const std::string& field, std::string* host, int* port);
+
+class HttpEndpoint {
+ public:
+  explicit HttpEndpoint(JobService* service);
+  ~HttpEndpoint();
+
+  // Binds `addr` (port 0: any free port) and serves on a background thread.
+  ServiceStatus Start(const std::string& addr);
+  void Stop();
+  int port() const { return port_; }
+
+  // The /metrics body (also used by tests).
+  std::string MetricsText();
+
+ private:
+  JobService* service_;
+  std::unique_ptr<httplib::Server> http_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+}  // namespace mudcrack::server
+
+#endif  // MUDCRACK_SERVER_HTTP_ENDPOINT_H_

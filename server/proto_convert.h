@@ -1,0 +1,34 @@
+// Domain records (SI units) → mudcrack.v1 messages (the lab's units: h, %, mm, mL), shared by the gRPC
+// adapter and the HTTP endpoint. Protobuf messages only; no gRPC.
+#ifndef MUDCRACK_SERVER_PROTO_CONVERT_H_
+#define MUDCRACK_SERVER_PROTO_CONVERT_H_
+
+#include <vector>
+
+#include "job_service.h"
+#include "job_types.h"
+#include "mudcrack/v1/job.pb.h"
+#include "mudcrack/v1/results.pb.h"
+#include "mudcrack/v1/simulation_service.pb.h"
+
+namespace mudcrack::server {
+
+// The google.rpc.Code (= grpc::StatusCode) number of a domain code.
+int RpcCode(ErrorCode c);
+
+v1::JobState StateToProto(JobState s);
+// False for JOB_STATE_UNSPECIFIED and unknown values.
+bool StateFromProto(int s, JobState* out);
+
+void JobToProto(const JobRecord& j, v1::Job* out);
+void UpdateToProto(const JobUpdate& u, v1::JobEvent* out);
+void SampleToProto(const Sample& s, v1::TimeSeriesPoint* out);
+void BreakToProto(const BreakEvent& e, int64_t index, v1::BreakEvent* out);
+void CracksToProto(const CrackStats& c, v1::CrackStatistics* out);
+void SummaryToProto(const RunSummary& s, v1::Summary* out);
+void ArtefactToProto(const ArtefactInfo& a, v1::Artefact* out);
+void ResultsToProto(const JobResults& r, const std::vector<ArtefactInfo>& artefacts, v1::GetResultsResponse* out);
+
+}  // namespace mudcrack::server
+
+#endif  // MUDCRACK_SERVER_PROTO_CONVERT_H_

@@ -1,0 +1,406 @@
+// SimulationServiceImpl: request protos → domain calls → ToGrpcStatus; the watch and download reactors.
+#include "simulation_service_impl.h"
+
+#include <spdlog/spdlog.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "case_convert.h"
+#include "proto_convert.h"
+#include "status_util.h"
+
+namespace mudcrack::server {
+namespace {
+
+constexpr int kMaxOverrides = 256;
+constexpr size_t kMaxOverrideBytes = 1024;
+constexpr int kDefaultChunk = 256 * 1024;
+constexpr int kMinChunk = 4096;
+constexpr int kMaxChunk = 1024 * 1024;
+
+grpc::ServerUnaryReactor* Done(grpc::CallbackServerContext* ctx, const ServiceStatus& st) {
+  grpc::ServerUnaryReactor* r = ctx->DefaultReactor();
+  r->Finish(ToGrpcStatus(st));
+  return r;
+}
+
+// The case of a submit request, resolved (not yet validated).
+ServiceStatus ResolveSubmit(const v1::SubmitJobRequest& req, SubmitArgs* args) {
+  std::vector<FieldViolation> bad;
+  if (req.overrides_size() > kMaxOverrides)
+    bad.push_back({"overrides", "at most " + std::to_string(kMaxOverrides) + " (got " + std::to_string(req.overrides_size()) + ")"});
+  for (int k = 0; k < req.overrides_size() && k < kMaxOverrides; ++k)
+    if (req.overrides(k).size() > kMaxOverrideBytes)
+      bad.push_back({"overrides[" + std::to_string(k) + "]", "at most " + std::to_string(kMaxOverrideBytes) + " bytes"});
+  if (!bad.empty()) return ServiceStatus{ErrorCode::kInvalidArgument, FormatViolations(bad), bad};
+
+  std::vector<std::string> overrides(req.overrides().begin(), req.overrides().end());
+  std::vector<FieldViolation> problems;
+  Status st;
+  std::string whole;  // the field that names the case as a whole
+  switch (req.source_case()) {
+    case v1::SubmitJobRequest::kCase:
+      whole = "case";
+      st = ResolveCaseProto(req.case_(), overrides, &args->spec, &problems);
+      break;
+    case v1::SubmitJobRequest::kCaseJson:
+      whole = "case_json";
+      if (req.case_json().empty()) return ServiceStatus::BadField("case_json", "the case file is empty");
+      st = ResolveCase(req.case_json(), overrides, &args->spec, &problems);
+      break;
+    case v1::SubmitJobRequest::kPreset:
+      whole = "preset";
+      if (req.preset().empty()) return ServiceStatus::BadField("preset", "a preset name is required");
+      st = ResolvePreset(req.preset(), overrides, &args->spec, &problems);
+      break;
+    case v1::SubmitJobRequest::SOURCE_NOT_SET:
+      return ServiceStatus::BadField("source", "one of case, case_json or preset is required");
+  }
+  if (st.ok()) return ServiceStatus::Ok();
+  if (problems.empty()) problems.push_back({whole, st.message()});
+  for (FieldViolation& v : problems)
+    if (v.field.empty()) v.field = whole;
+  ServiceStatus out{ErrorCode::kInvalidArgument, FormatViolations(problems), problems};
+  return out;
+}
+
+// A server-streaming watch: writes the Watcher's updates one at a time until a final state.
+class WatchReactor : public grpc::ServerWriteReactor<v1::JobEvent> {
+ public:
+  // The state shared with the Watcher's notify callback, which may outlive the reactor.
+  struct Link {
+    std::mutex mu;
+    WatchReactor* reactor = nullptr;
+  };
+
+  WatchReactor(JobService* service, int64_t job_id) : service_(service), job_id_(job_id), link_(std::make_shared<Link>()) {
+    link_->reactor = this;
+  }
+
+  std::function<void()> Notifier() {
+    std::weak_ptr<Link> weak = link_;
+    return [weak] {
+      std::shared_ptr<Link> link = weak.lock();
+      if (!link) return;
+      std::unique_lock<std::mutex> lock(link->mu);
+      if (link->reactor != nullptr) link->reactor->PumpLocked(lock);
+    };
+  }
+
+  void Attach(std::shared_ptr<Watcher> w) {
+    std::unique_lock<std::mutex> lock(link_->mu);
+    watcher_ = std::move(w);
+    PumpLocked(lock);
+  }
+
+  void Fail(const grpc::Status& st) {
+    std::unique_lock<std::mutex> lock(link_->mu);
+    finished_ = true;
+    lock.unlock();
+    Finish(st);
+  }
+
+  void OnWriteDone(bool ok) override {
+    std::unique_lock<std::mutex> lock(link_->mu);
+    writing_ = false;
+    if (!ok || cancelled_) {
+      FinishLocked(lock, grpc::Status(grpc::StatusCode::CANCELLED, "watch ended by the client"));
+      return;
+    }
+    if (final_sent_) {
+      FinishLocked(lock, grpc::Status::OK);
+      return;
+    }
+    PumpLocked(lock);
+  }
+
+  void OnCancel() override {
+    std::unique_lock<std::mutex> lock(link_->mu);
+    cancelled_ = true;
+    if (!writing_) FinishLocked(lock, grpc::Status(grpc::StatusCode::CANCELLED, "watch ended by the client"));
+  }
+
+  void OnDone() override {
+    {
+      std::lock_guard<std::mutex> lock(link_->mu);
+      link_->reactor = nullptr;
+    }
+    if (watcher_) service_->Unwatch(job_id_, watcher_.get());
+    delete this;
+  }
+
+ private:
+  // Starts the next write when none is in flight. Called with link_->mu held; releases it before
+  // calling into gRPC.
+  void PumpLocked(std::unique_lock<std::mutex>& lock) {
+    if (writing_ || finished_ || !watcher_) return;
+    JobUpdate u;
+    if (watcher_->Pop(&u)) {
+      UpdateToProto(u, &event_);
+      final_sent_ = u.final();
+      writing_ = true;
+      lock.unlock();
+      StartWrite(&event_);
+      return;
+    }
+    if (watcher_->closed()) FinishLocked(lock, grpc::Status(grpc::StatusCode::UNAVAILABLE, "mudcrackd is shutting down"));
+  }
+
+  void FinishLocked(std::unique_lock<std::mutex>& lock, const grpc::Status& st) {
+    if (finished_) return;
+    finished_ = true;
+    lock.unlock();
+    Finish(st);
+  }
+
+  JobService* service_;
+  int64_t job_id_;
+  std::shared_ptr<Link> link_;
+  std::shared_ptr<Watcher> watcher_;
+  v1::JobEvent event_;
+  bool writing_ = false;
+  bool finished_ = false;
+  bool final_sent_ = false;
+  bool cancelled_ = false;
+};
+
+// Streams one artefact in chunks.
+class DownloadReactor : public grpc::ServerWriteReactor<v1::ArtefactChunk> {
+ public:
+  DownloadReactor() = default;
+
+  void Start(std::unique_ptr<ArtefactFile> file, int64_t offset, int chunk) {
+    file_ = std::move(file);
+    offset_ = offset;
+    chunk_ = chunk;
+    total_ = file_->size();
+    Next();
+  }
+
+  void OnWriteDone(bool ok) override {
+    if (!ok) {
+      Finish(grpc::Status(grpc::StatusCode::CANCELLED, "download ended by the client"));
+      return;
+    }
+    Next();
+  }
+
+  void OnDone() override { delete this; }
+
+ private:
+  void Next() {
+    if (offset_ >= total_ && sent_any_) {
+      Finish(grpc::Status::OK);
+      return;
+    }
+    std::string data;
+    size_t want = static_cast<size_t>(std::min<int64_t>(chunk_, total_ - offset_));
+    ServiceStatus st = file_->Read(offset_, want, &data);
+    if (!st.ok()) {
+      Finish(ToGrpcStatus(st));
+      return;
+    }
+    msg_.set_offset(offset_);
+    msg_.set_total_bytes(total_);
+    offset_ += static_cast<int64_t>(data.size());
+    if (data.empty()) offset_ = total_;  // the file shrank: end here
+    *msg_.mutable_data() = std::move(data);
+    sent_any_ = true;
+    StartWrite(&msg_);
+  }
+
+  std::unique_ptr<ArtefactFile> file_;
+  int64_t offset_ = 0;
+  int64_t total_ = 0;
+  int chunk_ = kDefaultChunk;
+  bool sent_any_ = false;
+  v1::ArtefactChunk msg_;
+};
+
+}  // namespace
+
+ServiceStatus SimulationServiceImpl::Begin(grpc::CallbackServerContext* ctx, User* user) const {
+  if (shutting_down_) return ServiceStatus::Error(ErrorCode::kUnavailable, "mudcrackd is shutting down");
+  const auto& md = ctx->client_metadata();
+  auto it = md.find("authorization");
+  std::string_view value;
+  if (it != md.end()) value = std::string_view(it->second.data(), it->second.size());
+  return service_->Authenticate(value, user);
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::SubmitJob(grpc::CallbackServerContext* ctx,
+                                                           const v1::SubmitJobRequest* req, v1::Job* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  if (!st.ok()) return Done(ctx, st);
+  SubmitArgs args;
+  st = ResolveSubmit(*req, &args);
+  if (!st.ok()) {
+    spdlog::info("submit by {} refused: {}", user.name, st.message);
+    return Done(ctx, st);
+  }
+  args.name = req->name();
+  args.priority = req->priority();
+  args.request_id = req->request_id();
+  JobRecord job;
+  st = service_->Submit(user, std::move(args), &job);
+  if (!st.ok()) {
+    spdlog::info("submit by {} refused: {}", user.name, st.ToString());
+    return Done(ctx, st);
+  }
+  JobToProto(job, resp);
+  return Done(ctx, st);
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetJob(grpc::CallbackServerContext* ctx, const v1::GetJobRequest* req,
+                                                        v1::Job* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
+  JobRecord job;
+  if (st.ok()) st = service_->Get(user, id, &job);
+  if (st.ok()) JobToProto(job, resp);
+  return Done(ctx, st);
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::ListJobs(grpc::CallbackServerContext* ctx,
+                                                          const v1::ListJobsRequest* req, v1::ListJobsResponse* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  if (!st.ok()) return Done(ctx, st);
+  ListArgs args;
+  for (int k = 0; k < req->states_size(); ++k) {
+    JobState s;
+    if (!StateFromProto(req->states(k), &s))
+      return Done(ctx, ServiceStatus::BadField("states[" + std::to_string(k) + "]",
+                                               "must be one of QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED"));
+    args.states.push_back(s);
+  }
+  args.owner = req->owner();
+  args.all_users = req->all_users();
+  args.page_size = req->page_size();
+  args.page_token = req->page_token();
+  ListResult result;
+  st = service_->List(user, args, &result);
+  if (!st.ok()) return Done(ctx, st);
+  for (const JobRecord& j : result.jobs) JobToProto(j, resp->add_jobs());
+  resp->set_next_page_token(result.next_page_token);
+  resp->set_total_size(static_cast<int32_t>(result.total));
+  return Done(ctx, st);
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::CancelJob(grpc::CallbackServerContext* ctx,
+                                                           const v1::CancelJobRequest* req, v1::Job* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
+  JobRecord job;
+  if (st.ok()) st = service_->Cancel(user, id, &job);
+  if (st.ok()) JobToProto(job, resp);
+  return Done(ctx, st);
+}
+
+grpc::ServerWriteReactor<v1::JobEvent>* SimulationServiceImpl::WatchJob(grpc::CallbackServerContext* ctx,
+                                                                        const v1::WatchJobRequest* req) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
+  auto* reactor = new WatchReactor(service_, id);
+  if (!st.ok()) {
+    reactor->Fail(ToGrpcStatus(st));
+    return reactor;
+  }
+  std::shared_ptr<Watcher> watcher;
+  st = service_->Watch(user, id, req->resume_after_seq(), reactor->Notifier(), &watcher);
+  if (!st.ok()) {
+    reactor->Fail(ToGrpcStatus(st));
+    return reactor;
+  }
+  reactor->Attach(std::move(watcher));
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetResults(grpc::CallbackServerContext* ctx,
+                                                            const v1::GetResultsRequest* req,
+                                                            v1::GetResultsResponse* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
+  JobResults results;
+  std::vector<ArtefactInfo> artefacts;
+  if (st.ok()) st = service_->Results(user, id, ResultsArgs{req->max_points(), req->max_breaks()}, &results);
+  if (st.ok()) st = service_->Artefacts(user, id, &artefacts);
+  if (st.ok()) ResultsToProto(results, artefacts, resp);
+  return Done(ctx, st);
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::ListArtefacts(grpc::CallbackServerContext* ctx,
+                                                               const v1::ListArtefactsRequest* req,
+                                                               v1::ListArtefactsResponse* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
+  std::vector<ArtefactInfo> artefacts;
+  if (st.ok()) st = service_->Artefacts(user, id, &artefacts);
+  if (st.ok())
+    for (const ArtefactInfo& a : artefacts) ArtefactToProto(a, resp->add_artefacts());
+  return Done(ctx, st);
+}
+
+grpc::ServerWriteReactor<v1::ArtefactChunk>* SimulationServiceImpl::DownloadArtefact(
+    grpc::CallbackServerContext* ctx, const v1::DownloadArtefactRequest* req) {
+  auto* reactor = new DownloadReactor();
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
+  int chunk = req->chunk_bytes() == 0 ? kDefaultChunk : req->chunk_bytes();
+  if (st.ok() && (chunk < kMinChunk || chunk > kMaxChunk))
+    st = ServiceStatus::BadField("chunk_bytes", "must be 0 or in " + std::to_string(kMinChunk) + " … " +
+                                                    std::to_string(kMaxChunk) + " (got " + std::to_string(chunk) + ")");
+  auto file = std::make_unique<ArtefactFile>();
+  if (st.ok()) st = service_->OpenArtefact(user, id, req->name(), file.get());
+  if (st.ok() && (req->offset() < 0 || req->offset() > file->size()))
+    st = ServiceStatus::BadField("offset", "must be in 0 … " + std::to_string(file->size()) + " (the file's size; got " +
+                                               std::to_string(req->offset()) + ")");
+  if (!st.ok()) {
+    reactor->Finish(ToGrpcStatus(st));
+    return reactor;
+  }
+  reactor->Start(std::move(file), req->offset(), chunk);
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetServerInfo(grpc::CallbackServerContext* ctx,
+                                                               const v1::GetServerInfoRequest* req, v1::ServerInfo* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  if (!st.ok()) return Done(ctx, st);
+  const ServiceLimits& l = service_->limits();
+  ServerCounts counts;
+  st = service_->Counts(&counts);
+  if (!st.ok()) return Done(ctx, st);
+  resp->set_version(MUDCRACK_VERSION);
+  resp->set_user(user.name);
+  resp->set_admin(user.admin);
+  resp->set_workers(l.workers);
+  resp->set_cores(l.cores);
+  resp->set_default_engine_threads(l.default_engine_threads);
+  resp->set_max_queued_per_user(l.max_queued_per_user);
+  resp->set_max_running_per_user(l.max_running_per_user);
+  resp->set_max_particles(l.max_particles);
+  resp->set_max_wall_s(l.max_wall_s);
+  resp->set_queued(counts.scheduler.queued);
+  resp->set_running(counts.scheduler.running);
+  return Done(ctx, st);
+}
+
+}  // namespace mudcrack::server

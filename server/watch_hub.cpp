@@ -1,0 +1,137 @@
+// WatchHub: per-job channels of watchers with merging queues (see watch_hub.h).
+#include "watch_hub.h"
+
+#include <algorithm>
+
+namespace mudcrack::server {
+
+bool Watcher::Pop(JobUpdate* out) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (pending_.empty()) return false;
+  *out = std::move(pending_.front());
+  pending_.pop_front();
+  return true;
+}
+
+bool Watcher::closed() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return closed_;
+}
+
+uint64_t Watcher::merged() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return merged_;
+}
+
+bool Watcher::Push(const JobUpdate& u) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (closed_) return false;
+  if (u.kind == JobUpdate::Kind::kProgress && !pending_.empty() && pending_.back().kind == JobUpdate::Kind::kProgress) {
+    pending_.back() = u;  // the reader is behind: keep only the newest progress
+    ++merged_;
+  } else {
+    pending_.push_back(u);
+  }
+  return true;
+}
+
+void Watcher::Close() {
+  std::lock_guard<std::mutex> lock(mu_);
+  closed_ = true;
+}
+
+std::shared_ptr<Watcher> WatchHub::Subscribe(const JobRecord& current, uint64_t resume_after_seq,
+                                             std::function<void()> notify) {
+  auto w = std::make_shared<Watcher>(std::move(notify));
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (closed_) {
+      w->Close();
+    } else {
+      JobUpdate replay;
+      auto it = channels_.find(current.id);
+      if (it != channels_.end() && it->second.has_latest) {
+        replay = it->second.latest;
+      } else {
+        replay.seq = ++seq_;
+        replay.job = current;
+        replay.job.case_json.clear();
+      }
+      replay.kind = JobUpdate::Kind::kSnapshot;
+      bool final = replay.final();
+      if (replay.seq > resume_after_seq || final) wake = w->Push(replay);
+      if (!final) channels_[current.id].watchers.push_back(w);
+    }
+  }
+  if (wake) w->notify_();
+  return w;
+}
+
+void WatchHub::Unsubscribe(int64_t job_id, const Watcher* w) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = channels_.find(job_id);
+  if (it == channels_.end()) return;
+  auto& ws = it->second.watchers;
+  for (auto k = ws.begin(); k != ws.end(); ++k)
+    if (k->get() == w) {
+      merged_gone_ += (*k)->merged();
+      ws.erase(k);
+      break;
+    }
+  if (ws.empty() && !it->second.has_latest) channels_.erase(it);
+}
+
+void WatchHub::Publish(JobUpdate::Kind kind, const JobRecord& job) {
+  std::vector<std::shared_ptr<Watcher>> wake;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (closed_) return;
+    Channel& ch = channels_[job.id];
+    ch.latest.seq = ++seq_;
+    ch.latest.kind = kind;
+    ch.latest.job = job;
+    ch.latest.job.case_json.clear();
+    ch.has_latest = true;
+    for (auto& w : ch.watchers)
+      if (w->Push(ch.latest)) wake.push_back(w);
+    if (ch.latest.final()) {
+      // the job is over: its watchers end after this update, later ones replay the store's row
+      for (auto& w : ch.watchers) merged_gone_ += w->merged();
+      channels_.erase(job.id);
+    }
+  }
+  for (auto& w : wake) w->notify_();
+}
+
+void WatchHub::CloseAll() {
+  std::vector<std::shared_ptr<Watcher>> wake;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    closed_ = true;
+    for (auto& [id, ch] : channels_)
+      for (auto& w : ch.watchers) {
+        w->Close();
+        wake.push_back(w);
+      }
+    channels_.clear();
+  }
+  for (auto& w : wake) w->notify_();
+}
+
+size_t WatchHub::watcher_count() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  size_t n = 0;
+  for (const auto& [id, ch] : channels_) n += ch.watchers.size();
+  return n;
+}
+
+uint64_t WatchHub::merged_total() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  uint64_t n = merged_gone_;
+  for (const auto& [id, ch] : channels_)
+    for (const auto& w : ch.watchers) n += w->merged();
+  return n;
+}
+
+}  // namespace mudcrack::server
