@@ -21,6 +21,7 @@ PACKAGES=(
   libcpp-httplib-dev                # read-only dashboard HTTP endpoint
   libpng-dev zlib1g-dev             # crack-map PNGs
   libssl-dev                        # token hashing (SHA-256), optional TLS
+  python3-numpy python3-matplotlib  # report and study plots
 )
 
 missing=()
