@@ -23,6 +23,11 @@ struct RunContext {
   StageProfile* profile = nullptr;
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
   double until_time = std::numeric_limits<double>::infinity();  // RunUntil's bound [s]
+  // Observers have had OnStart (the driver sends it on its first call for this Simulation, fresh or
+  // resumed, and sets this; later RunUntil chunks of the same run do not repeat it).
+  bool started = false;
+  // The run reached its stop criterion (or failed) and observers have had OnFinish.
+  bool finished = false;
 
   double WallSeconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

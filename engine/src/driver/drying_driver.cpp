@@ -1,0 +1,252 @@
+// RunDrying: the coupled drying driver (physics.md §6). Physical time advances by hydraulic steps;
+// the mechanics relax to equilibrium only when the particles' radii have changed enough.
+//
+// One pass of the loop, the only place where the stages are ordered:
+//
+//   1. UpdateHydraulics   Δt = min(Eq. 40, max_step, next sample − t, end time − t); evaporation demand
+//                         from the current surfaces (Eqs. 43–44), fluxes, residual limiter.
+//   2. ApplyShrinkage     εsk and radii from the new water (Eqs. 42, 23).
+//   3. when max Δr/r since the last mechanical update > coupling.radius_threshold:
+//        mechanics scenes: UpdateMassProperties, UpdateBondParameters (E*, σt, u0 from w: only here),
+//                          RelaxToEquilibrium; new bond breaks stamped with t, the bond's w and the
+//                          sample's mean w, and reported by OnBreak;
+//        then FindSurfaces (the geometry or the bonds changed: only here) and the new reference radii.
+//   4. at every output.sample_every: AnalyzeCracks → Observer::OnSample.
+//
+// So nothing is recomputed that did not change: no relaxation while no radius changed by more than the
+// threshold, bond parameters only with a relaxation, surfaces only after the geometry moved. Between
+// mechanical updates the radii still follow the water, which the hydraulics use (Δz, Σ l_ic, A_i).
+//
+// A fresh run (t = 0, nothing done yet) first settles the bonded sample under gravity (one relaxation)
+// and samples t = 0. Scenes that run no hydraulics only settle. The stop criteria are the case's end
+// time, end mean w and wall-time budget, plus cancellation (Cancelled) and RunUntil's bound (which
+// stops at the first step boundary at or past it, without shortening a step, so that a run resumed
+// from a checkpoint taken there continues bit-identically to one that never stopped).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "driver/run_context.h"
+#include "step/crack_analysis.h"
+#include "step/hydraulics.h"
+#include "step/mechanics.h"
+#include "step/shrinkage.h"
+#include "step/surfaces.h"
+
+namespace mudcrack {
+
+namespace {
+
+// Adds the wall time of a scope to one stage of the profile.
+class StageTimer {
+ public:
+  StageTimer(StageProfile* profile, StageType stage)
+      : profile_(profile), stage_(stage), start_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    if (profile_ != nullptr)
+      profile_->Add(stage_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+  }
+
+ private:
+  StageProfile* profile_;
+  StageType stage_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+class DryingRun {
+ public:
+  DryingRun(const Model& m, State& s, RunContext& ctx) : m_(m), s_(s), ctx_(ctx) {
+    for (int32_t i = 0; i < m.n_soil; ++i) solids_ += m.solid_volume[i];
+    // sample k is at k · every exactly (a product, never a running sum, so that a resumed run lands
+    // on the same times as one that never stopped)
+    const double every = m.coupling.sample_every;
+    next_index_ = every > 0.0 ? std::floor(s.time / every + 1e-9) + 1.0 : 0.0;
+    next_sample_ = every > 0.0 ? next_index_ * every : kNever;
+    progress_start_ = Progress();
+  }
+
+  Status Run();
+
+ private:
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+
+  // Mean w from the conserved total: (W0 − evaporated) / (Gs Σ Vs), O(1).
+  double MeanW() const {
+    return solids_ > 0.0 ? (s_.hydraulics.water_initial - s_.hydraulics.evaporated) / (m_.soil.specific_gravity * solids_)
+                         : 0.0;
+  }
+  bool HasWater() const { return m_.run_hydraulics && m_.n_soil > 0 && !s_.hydraulics.water.empty(); }
+  double Progress() const;
+  bool StopCriterionMet() const;
+  Status Relax();
+  void StampNewBreaks(size_t first);
+  void EmitSample();
+  Status Finish(const Status& st);
+
+  const Model& m_;
+  State& s_;
+  RunContext& ctx_;
+  CrackAnalyzer analyzer_;
+  double solids_ = 0.0;
+  double next_index_ = 0.0;
+  double next_sample_ = kNever;
+  double last_sample_time_ = -1.0;
+  double progress_start_ = 0.0;
+};
+
+double DryingRun::Progress() const {
+  const CouplingParams& c = m_.coupling;
+  double p = 0.0;
+  if (c.end_time > 0.0) p = std::max(p, s_.time / c.end_time);
+  if (c.end_w > 0.0 && HasWater() && m_.soil.w0 > c.end_w) p = std::max(p, (m_.soil.w0 - MeanW()) / (m_.soil.w0 - c.end_w));
+  if (c.max_wall > 0.0) p = std::max(p, ctx_.WallSeconds() / c.max_wall);
+  return std::clamp(p, 0.0, 1.0);
+}
+
+bool DryingRun::StopCriterionMet() const {
+  const CouplingParams& c = m_.coupling;
+  if (c.end_time > 0.0 && s_.time >= c.end_time) return true;
+  if (c.end_w > 0.0 && HasWater() && MeanW() <= c.end_w) return true;
+  if (c.max_wall > 0.0 && ctx_.WallSeconds() >= c.max_wall) return true;
+  return false;
+}
+
+void DryingRun::StampNewBreaks(size_t first) {
+  if (first >= s_.breaks.size()) return;
+  const double w_mean = HasWater() ? MeanWaterContent(m_, s_) : m_.soil.w0;
+  for (size_t k = first; k < s_.breaks.size(); ++k) {
+    BreakEvent& e = s_.breaks[k];
+    e.time = s_.time;
+    e.w_mean = w_mean;
+    if (HasWater() && e.bond >= 0) {
+      const int32_t i = m_.bond_i[e.bond], j = m_.bond_j[e.bond];
+      e.w = m_.IsSoil(j) ? 0.5 * (WaterContent(m_, s_, i) + WaterContent(m_, s_, j)) : WaterContent(m_, s_, i);
+    } else {
+      e.w = w_mean;
+    }
+    for (Observer* o : ctx_.observers) o->OnBreak(m_, s_, e);
+  }
+}
+
+Status DryingRun::Relax() {
+  {
+    StageTimer t(ctx_.profile, StageType::kApplyShrinkage);
+    UpdateMassProperties(m_, s_);
+    UpdateBondParameters(m_, s_);
+  }
+  const size_t first = s_.breaks.size();
+  RelaxReport report;
+  Status st = RelaxToEquilibrium(m_, s_, ctx_.profile, &report, ctx_.cancel);
+  StampNewBreaks(first);
+  return st;
+}
+
+void DryingRun::EmitSample() {
+  Sample sample;
+  {
+    StageTimer t(ctx_.profile, StageType::kAnalyzeCracks);
+    analyzer_.Analyze(m_, s_, &sample);
+  }
+  sample.time = s_.time;
+  sample.mechanical_steps = s_.counters.mechanical_steps;
+  sample.hydraulic_steps = s_.counters.hydraulic_steps;
+  sample.wall_seconds = ctx_.WallSeconds();
+  sample.progress = Progress();
+  const double gained = sample.progress - progress_start_;
+  sample.eta_seconds = gained > 1e-9 ? sample.wall_seconds * (1.0 - sample.progress) / gained : -1.0;
+  last_sample_time_ = s_.time;
+  StageTimer t(ctx_.profile, StageType::kWriteOutput);
+  for (Observer* o : ctx_.observers) o->OnSample(m_, s_, sample);
+}
+
+Status DryingRun::Finish(const Status& st) {
+  if (st.ok() && last_sample_time_ != s_.time) EmitSample();
+  ctx_.finished = true;
+  for (Observer* o : ctx_.observers) o->OnFinish(m_, s_, st);
+  return st;
+}
+
+Status DryingRun::Run() {
+  const CouplingParams& c = m_.coupling;
+  if (ctx_.finished) return Status::Ok();
+  if (!ctx_.started) {
+    ctx_.started = true;
+    for (Observer* o : ctx_.observers) o->OnStart(m_, s_);
+  }
+  if (HasWater()) EnsureHydraulicWork(m_, s_);
+
+  // a fresh run settles the bonded sample under gravity, finds its surfaces and samples t = 0
+  const bool fresh = s_.time == 0.0 && s_.counters.hydraulic_steps == 0 && s_.counters.relaxations == 0;
+  if (fresh) {
+    if (m_.run_mechanics) {
+      if (Status st = Relax(); !st.ok()) return Finish(st);
+      if (HasWater()) MarkRadiusUpdate(m_, s_);
+    }
+    if (HasWater()) {
+      StageTimer t(ctx_.profile, StageType::kFindSurfaces);
+      FindSurfaces(m_, s_);
+    }
+    EmitSample();
+  }
+  if (!m_.run_hydraulics) return Finish(Status::Ok());
+  if (c.end_time <= 0.0 && c.end_w <= 0.0 && c.max_wall <= 0.0)
+    return Finish(Status::InvalidArgument("stop: a drying run needs end_time_h, end_w_pct or max_wall_s"));
+
+  while (true) {
+    if (ctx_.Cancelled()) return Finish(Status::Cancelled("cancelled at t = " + std::to_string(s_.time) + " s"));
+    if (StopCriterionMet()) return Finish(Status::Ok());
+    if (s_.time >= ctx_.until_time) return Status::Ok();
+
+    // 1. hydraulics
+    {
+      StageTimer t(ctx_.profile, StageType::kUpdateHydraulics);
+      double dt = std::min(PrepareHydraulicStep(m_, s_), m_.hydraulics.max_step);
+      if (!(dt > 0.0) || !std::isfinite(dt))
+        return Finish(Status::Unstable("hydraulic step " + std::to_string(s_.counters.hydraulic_steps) +
+                                       ": Eq. 40 gave Δt = " + std::to_string(dt) + " s"));
+      double t_next = s_.time + dt;
+      for (double mark : {next_sample_, c.end_time > 0.0 ? c.end_time : kNever}) {
+        if (mark > s_.time && t_next >= mark) {
+          dt = mark - s_.time;
+          t_next = mark;  // land exactly on output and end times
+        }
+      }
+      ComputeEvaporationDemand(m_, s_, s_.time, dt);
+      UpdateHydraulics(m_, s_, dt);
+      s_.time = t_next;
+    }
+    // 2. shrinkage
+    double change = 0.0;
+    {
+      StageTimer t(ctx_.profile, StageType::kApplyShrinkage);
+      ApplyShrinkage(m_, s_);
+      change = MaxRadiusChangeSinceUpdate(m_, s_);
+    }
+    // 3. mechanical update and surfaces, only when the radii moved enough
+    if (change > c.radius_threshold) {
+      if (m_.run_mechanics)
+        if (Status st = Relax(); !st.ok()) return Finish(st);
+      MarkRadiusUpdate(m_, s_);
+      StageTimer t(ctx_.profile, StageType::kFindSurfaces);
+      FindSurfaces(m_, s_);
+    }
+    // 4. samples
+    if (s_.time >= next_sample_) {
+      if (!std::isfinite(s_.hydraulics.evaporated) || !std::isfinite(TotalWater(s_)))
+        return Finish(Status::Unstable("hydraulics: water became non-finite by t = " + std::to_string(s_.time) + " s"));
+      EmitSample();
+      next_index_ += 1.0;
+      next_sample_ = next_index_ * c.sample_every;
+    }
+  }
+}
+
+}  // namespace
+
+Status RunDrying(const Model& m, State& s, RunContext& ctx) {
+  DryingRun run(m, s, ctx);
+  return run.Run();
+}
+
+}  // namespace mudcrack

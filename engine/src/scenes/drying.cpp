@@ -1,0 +1,210 @@
+// BuildDryingScene and the drying presets: a clay slurry layer in a rectangular or circular mould,
+// bonded, with a fixed particle layer for the mould's base and walls (the paper's §3.3 samples).
+//
+// Scene: a dense random packing (sample/packing.h) of radii in [r_min, r_max] ÷ resolution fills the
+// mould interior; soil particles (centre inside) carry water, the boundary layer is fixed. Every pair
+// closer than bond.bond_gap_tolerance mean radii is bonded (soil–soil and soil–boundary); when
+// bond.mould_strength_factor is 0 (a greased mould) the soil–boundary pairs get no bond at all, and with
+// contact.mould_friction = 0 the soil then slides freely on the mould. Equivalent continuum volumes are
+// the spheres' volumes scaled so that they sum to the mould interior's volume (physics.md §2), solids
+// those of a saturated slurry at w0, A_ss0 the mould's plan area. 2D scenes (x–z discs) are slices of
+// unit thickness (1 m) through the same mould.
+//
+// Presets (parameters: ../shared/data/werribee-clay-parameters.md):
+//  * sr1, sr2: rectangular 251 × 25 × 12.4 mm, w0 159.6 / 160.7 %, the rectangular E(t) (data §2).
+//  * sc1, sc2: circular Ø140 × 5 mm, w0 156.7 / 158.3 %, the circular E(t).
+//  * free-shrink: the greased circular mould (no soil–mould bond, no mould friction), w0 155.3 %.
+//  * demo: a small, coarse, fast-drying rectangular strip that cracks within a minute on 2 cores.
+// Bond tables E*(w), σt(w), u0(w): data §3.3 (estimates, the paper's Fig. 9 is not published).
+// E(t) tables: fitted so that the integrated mean w passes exactly through the paper's (t, w) pairs
+// (rectangular, SR1: 149.4 % at 3.7 h, 143.6 % at 5.8 h, 100.7 % at 20 h, 41.5 % at 46.1 h, 18.9 % at
+// the end; circular, SC1: 135 % at 3.4 h, 47 % at 20 h, 15.1 % final), checked by
+// tests/engine/scenes/drying_test.cpp. They prescribe the evaporation; whether the model can deliver it
+// is the shortfall's business.
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "mudcrack/contact_law.h"
+#include "sample/packing.h"
+#include "scenes/scenes.h"
+#include "step/hydraulics.h"
+#include "step/mechanics.h"
+#include "step/surfaces.h"
+
+namespace mudcrack {
+
+Status BuildDryingScene(const CaseSpec& c, Model* m, State* s) {
+  *m = Model();
+  *s = State();
+  if (Status st = ModelParamsFromCase(c, m); !st.ok()) return st;
+  m->scene = "drying";
+  m->bond_law = FindContactLaw(c.bond.law);
+  if (m->bond_law == nullptr) return Status::InvalidArgument("bond.law: unknown contact law \"" + c.bond.law + "\"");
+  m->friction_law = FindContactLaw(c.contact.law);
+  if (m->friction_law == nullptr)
+    return Status::InvalidArgument("contact.law: unknown contact law \"" + c.contact.law + "\"");
+
+  const GeometrySpec& g = c.geometry;
+  const bool circular = g.mould == "circular";
+  const bool flat = g.dimension == 2;
+  PackingSpec spec;
+  spec.shape = circular ? MouldShape::kCylinder : MouldShape::kBox;
+  spec.dimension = g.dimension;
+  spec.length = g.length_mm * 1e-3;
+  spec.width = g.width_mm * 1e-3;
+  spec.diameter = g.diameter_mm * 1e-3;
+  spec.height = g.height_mm * 1e-3;
+  spec.r_min = g.r_min_mm * 1e-3 * RadiusScale(c);
+  spec.r_max = g.r_max_mm * 1e-3 * RadiusScale(c);
+  spec.boundary_layers = g.boundary_layers;
+  spec.base = spec.walls = true;
+  spec.seed = c.seed;
+  spec.threads = c.threads;
+  Packing p;
+  if (Status st = GenerateOrLoadPacking(spec, &p); !st.ok()) return st;
+  if (p.n_soil == 0) return Status::InvalidArgument("geometry: the mould holds no soil particle at this resolution");
+
+  m->n_particles = p.size();
+  m->n_soil = p.n_soil;
+  m->position0 = p.position;
+  m->radius0 = p.radius;
+  m->prescribed_velocity.assign(m->n_particles, Vec3::Zero());
+  m->box_lo = p.box_lo;
+  m->box_hi = p.box_hi;
+
+  // plan area (A_ss0) and volume of the mould interior; 2D: a slice 1 m thick
+  const double span = circular ? spec.diameter : spec.length;
+  double plan = flat ? span * 1.0 : (circular ? 0.25 * std::numbers::pi * spec.diameter * spec.diameter : spec.length * spec.width);
+  m->evaporation.top_area0 = plan;
+  const double sample_volume = plan * spec.height;
+
+  // equivalent volumes: particle volumes scaled to the sample's; solids of a saturated slurry at w0
+  double sum = 0.0;
+  std::vector<double> own(m->n_soil);
+  for (int32_t i = 0; i < m->n_soil; ++i) {
+    const double r = p.radius[i];
+    own[i] = flat ? std::numbers::pi * r * r : 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    sum += own[i];
+  }
+  const double e0 = m->soil.w0 * m->soil.specific_gravity;
+  const double n0 = e0 / (1.0 + e0);
+  m->volume0.resize(m->n_soil);
+  m->solid_volume.resize(m->n_soil);
+  for (int32_t i = 0; i < m->n_soil; ++i) {
+    m->volume0[i] = own[i] * sample_volume / sum;
+    m->solid_volume[i] = (1.0 - n0) * m->volume0[i];
+  }
+
+  // bonds; a greased mould (zero soil–mould strength) has none to the mould
+  BondPairs pairs;
+  FindBondPairs(p, c.bond.bond_gap_tolerance, &pairs);
+  const bool greased = c.bond.mould_strength_factor == 0.0;
+  for (size_t k = 0; k < pairs.i.size(); ++k) {
+    if (greased && pairs.type[k] == BondType::kSoilBoundary) continue;
+    m->bond_i.push_back(pairs.i[k]);
+    m->bond_j.push_back(pairs.j[k]);
+    m->bond_type.push_back(pairs.type[k]);
+  }
+
+  s->particles.x = m->position0;
+  s->particles.radius = m->radius0;
+  InitHydraulics(*m, *s);
+  InitMechanics(*m, *s);
+  FindSurfaces(*m, *s);
+  return Status::Ok();
+}
+
+namespace {
+
+// Werribee clay bond tables, data §3.3 (w [%] → E* [kPa], σt0 = σs0 [kPa], u0 [µm]).
+void SetWerribeeBonds(CaseSpec* c) {
+  const std::vector<double> w = {13, 21.3, 26, 40, 60, 80, 100, 120, 127, 140, 150, 160};
+  c->bond.young_modulus_kpa = {w, {36200, 24800, 20000, 10600, 4250, 1710, 688, 277, 201, 111, 71, 45}};
+  c->bond.tensile_strength_kpa = {w, {217, 149, 120, 63.4, 25.5, 10.3, 4.13, 1.66, 1.21, 0.67, 0.42, 0.27}};
+  c->bond.softening_um = {w, {10, 10.7, 13, 20, 30, 40, 50, 60, 63.5, 70, 75, 80}};
+}
+
+CaseSpec Rectangular(const char* name, double w0_pct) {
+  CaseSpec c;
+  c.preset = name;
+  c.scene = "drying";
+  c.geometry.mould = "rectangular";
+  c.geometry.length_mm = 251.0;
+  c.geometry.width_mm = 25.0;
+  c.geometry.height_mm = 12.4;
+  c.soil.w0_pct = w0_pct;
+  SetWerribeeBonds(&c);
+  // fitted to the paper's rectangular (t, w) pairs (data §2), ending at the late-stage 18.9 %
+  c.evaporation.rate_mm_per_h = {{0, 5.8, 10, 20, 30, 46.1, 87.3}, {0.17314, 0.17379, 0.195, 0.18964, 0.17, 0.06906, 0.0}};
+  c.output.snapshot_w_pct = {149.4, 143.6, 124.2, 117.6, 100.7, 96.5, 41.5};
+  c.output.crack_map_w_pct = {124.2, 117.6, 100.7, 41.5};
+  c.stop.end_time_h = 90.0;
+  return c;
+}
+
+CaseSpec Circular(const char* name, double w0_pct) {
+  CaseSpec c;
+  c.preset = name;
+  c.scene = "drying";
+  c.geometry.mould = "circular";
+  c.geometry.diameter_mm = 140.0;
+  c.geometry.length_mm = 140.0;
+  c.geometry.width_mm = 140.0;
+  c.geometry.height_mm = 5.0;
+  c.soil.w0_pct = w0_pct;
+  SetWerribeeBonds(&c);
+  // fitted to the paper's circular (t, w) pairs (data §2): 135 % at 3.4 h, 47 % at 20 h, 15.1 % final
+  c.evaporation.rate_mm_per_h = {{0, 8, 20, 38.8}, {0.16424, 0.16424, 0.08727, 0.0}};
+  c.output.snapshot_w_pct = {135.0, 126.8, 124.0, 115.3, 71.6, 47.0};
+  c.output.crack_map_w_pct = {126.8, 115.3, 71.6, 47.0};
+  c.stop.end_time_h = 40.0;
+  return c;
+}
+
+CaseSpec Demo() {
+  // A strip 40 × 8 × 4 mm of ~1.1 mm particles (resolution 0.8: radii 0.56–0.88 mm; ~500 soil and
+  // ~500 mould particles), drying at 3 mm/h (17× the experiment) with the Werribee tables except:
+  // bonds 3× more brittle (u0 × 0.3), so that damage localises into a crack in a sample this short,
+  // and soil–mould bonds as strong as soil–soil ones (mould_strength_factor 1), so that the base still
+  // restrains the strip after the first soil–mould bonds let go (with the paper's 0.5 a 40 mm strip
+  // detaches whole and never splits). Speed knobs: mechanical update every 0.4 % of radius change,
+  // relaxation tolerance 1e-2, one thread (a thousand particles do not feed two). It stops at w = 120 %,
+  // past the first macro-crack (~135 %).
+  CaseSpec c = Rectangular("demo", 159.6);
+  c.geometry.length_mm = 40.0;
+  c.geometry.width_mm = 8.0;
+  c.geometry.height_mm = 4.0;
+  c.resolution = 0.8;
+  c.threads = 1;
+  for (double& u0 : c.bond.softening_um.y) u0 *= 0.3;
+  c.bond.mould_strength_factor = 1.0;
+  c.evaporation.rate_mm_per_h = {{0.0}, {3.0}};
+  c.coupling.radius_threshold = 4e-3;
+  c.motion.relax_tolerance = 1e-2;
+  c.output.snapshot_w_pct = {150.0, 140.0, 130.0, 120.0};
+  c.output.crack_map_w_pct = {140.0, 130.0, 120.0};
+  c.output.sample_every_h = 0.02;
+  c.stop.end_time_h = 1.0;
+  c.stop.end_w_pct = 120.0;
+  return c;
+}
+
+}  // namespace
+
+bool DryingPreset(const std::string& name, CaseSpec* c) {
+  if (name == "sr1") *c = Rectangular("sr1", 159.6);
+  else if (name == "sr2") *c = Rectangular("sr2", 160.7);
+  else if (name == "sc1") *c = Circular("sc1", 156.7);
+  else if (name == "sc2") *c = Circular("sc2", 158.3);
+  else if (name == "free-shrink") {
+    *c = Circular("free-shrink", 155.3);
+    c->bond.mould_strength_factor = 0.0;  // greased: no soil–mould bond …
+    c->contact.mould_friction = 0.0;      // … and no friction against the mould
+  } else if (name == "demo") *c = Demo();
+  else return false;
+  return true;
+}
+
+}  // namespace mudcrack
