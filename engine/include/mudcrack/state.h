@@ -95,7 +95,7 @@ struct ShrinkState {     // written by ApplyShrinkage (n_soil each)
 // and the contact list whenever `valid` is false or a size disagrees, so a checkpoint need not hold it.
 struct MechanicsWork {
   bool valid = false;
-  bool rebuild_contacts = true;          // force a neighbour-list rebuild at the next step (a bond broke)
+  bool rebuild_contacts = true;          // force a neighbour-list rebuild at the next step
   std::vector<int32_t> bond_offset;      // CSR over particles of bond ends (n_particles + 1)
   std::vector<int32_t> bond_entry;       // 2·bond + side (0: the particle is i, 1: j), ascending per particle
   std::vector<int32_t> contact_offset;   // CSR over particles of contact ends (n_particles + 1)
@@ -106,6 +106,8 @@ struct MechanicsWork {
   std::vector<double> contact_friction;  // Coulomb μ of the pair [-] (n_contacts)
   std::vector<double> inertial_mass;     // mass used for inertia, density scaling included [kg] (n_particles)
   std::vector<double> inertial_inertia;  // moment of inertia used for rotation [kg·m²] (n_particles)
+  std::vector<double> bond_stiffness;    // Σ (K_n + K_s) of the particle's intact bonds [N/m] (n_particles)
+  double travel_bound = 0.0;             // upper bound of any particle's travel since the last check [m]
   double unbalanced = 0.0;               // mean |net force| of free soil particles / force_scale, last step [-]
   double kinetic_energy = 0.0;           // Σ ½ m v² + ½ I ω² at the last step (inertial masses) [J]
   int64_t last_rebuild_step = -1;        // mechanical step of the last neighbour-list rebuild

@@ -153,25 +153,20 @@ ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHisto
   const double taub_tr = m.ks * es_norm;  // effective shear trial stress
 
   double sigma_n, xi = xi0, shear_scale = 1.0;  // end-of-step σ_s = ξ τ̄^tr·shear_scale along es
-  auto finish = [&](double dun_p, double dus_p_factor, double dkappa) {
+  auto finish = [&](double dun_p, double dus_p_factor) {
     // dus_p_factor: δu_s^p = dus_p_factor · es (the shear return is radial)
     const Vec3 dus_p = dus_p_factor * es;
     h.un_plastic += dun_p;
     h.us_plastic += dus_p;
     h.plastic_n += std::abs(dun_p);
     h.plastic_s += dus_p.norm();
-    (void)dkappa;
   };
 
-  bool elastic;
-  if (en > 0.0) {
-    const double mm = std::max(m.c - sbn_tr * m.tan_phi, 0.0);
-    elastic = taub_tr * taub_tr - mm * mm + m.c0 <= m.tol;
-  } else {
-    elastic = Yield(sbn_tr, xi0 * taub_tr, h.damage, m.c, m.t, m.tan_phi) <= m.tol;
-  }
+  double sigma_trial = 0.0;
+  const bool elastic =
+      ElasticTrial(m.kn, m.ks, m.c, m.tan_phi, bp.yield_tolerance, h.damage, en, es.squaredNorm(), &sigma_trial);
   if (elastic) {
-    sigma_n = en > 0.0 ? xi0 * sbn_tr : sbn_tr;
+    sigma_n = sigma_trial;
   } else {
     bool done = false;
     if (en > 0.0) {
@@ -190,7 +185,7 @@ ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHisto
         const double dus_p_mag = tr.dl * 2.0 * taub;
         const double dkappa = (std::abs(dun_p) + dus_p_mag) / m.u0;
         xi = xi0 * std::exp(-dkappa);
-        finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0, dkappa);
+        finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0);
         sigma_n = xi * tr.sbn;
         shear_scale = tr.shear_scale;
         done = true;
@@ -228,7 +223,7 @@ ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHisto
       xi = best_xi;
       const double dun_p = best.dl * 2.0 * m.psi * (m.c * xi - best.sn * m.psi);
       const double dus_p_mag = best.dl * 2.0 * best.tau;
-      finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0, best.dkappa);
+      finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0);
       sigma_n = best.sn;
       // τ = ξ τ̄^tr / (1 + 2 ξ k_s δλ): as a fraction of ξ τ̄^tr
       shear_scale = 1.0 / (1.0 + 2.0 * xi * m.ks * best.dl);

@@ -42,6 +42,31 @@ class CohesiveFrictionalLaw final : public ContactLaw {
   // The yield function F(σ_n, τ, D) for the given strengths and friction (tests, diagnostics).
   static double Yield(double sigma_n, double tau, double damage, double c, double t, double tan_phi);
 
+  // The elastic trial of a step, shared by Compute and the bond stage's inlined fast path. Inputs: k_n,
+  // k_s [Pa/m], strength c = t [Pa], tanφ, the relative tolerance, D, the elastic normal displacement
+  // e_n = u_n − u_n^p [m] and |u_s − u_s^p|² [m²]. True (and σ_n) when the trial is admissible:
+  // F ≤ tol·c² (in tension the test is on the effective surface F̄, see above).
+  static bool ElasticTrial(double kn, double ks, double strength, double tan_phi, double tol_rel, double damage,
+                           double en, double es2, double* sigma_n) {
+    const double c = strength;
+    const double cut = c - c * tan_phi;
+    const double tol = tol_rel * c * c;
+    const double sbn = kn * en;
+    const double taub2 = ks * ks * es2;
+    if (en > 0.0) {
+      const double mm = c - sbn * tan_phi > 0.0 ? c - sbn * tan_phi : 0.0;
+      if (taub2 - mm * mm + cut * cut > tol) return false;
+      *sigma_n = (1.0 - damage) * sbn;
+      return true;
+    }
+    const double xi = 1.0 - damage;
+    const double a = c * xi - sbn * tan_phi;
+    const double b = xi * cut;
+    if (xi * xi * taub2 - a * a + b * b > tol) return false;
+    *sigma_n = sbn;
+    return true;
+  }
+
   static const ContactLaw* Instance();
 };
 

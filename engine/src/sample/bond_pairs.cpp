@@ -1,7 +1,9 @@
-// FindBondPairs and PartitionBoundaryLast helpers: which pairs of a packing get bonded (gap below a
-// tolerance of the pair's mean radius), found in O(N) with a uniform cell grid.
+// FindBondPairs (which pairs of a packing get bonded: gap below a tolerance of the pair's mean radius,
+// found in O(N) with a uniform cell grid) and SortSpatially (Morton order for cache locality).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "sample/packing.h"
 
@@ -64,6 +66,56 @@ void FindBondPairs(const std::vector<Vec3>& position, const std::vector<double>&
       out->type.push_back(j < n_soil ? BondType::kSoilSoil : BondType::kSoilBoundary);
     }
   }
+}
+
+namespace {
+
+// Spreads the low 21 bits of v over every third bit.
+uint64_t Spread3(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffull;
+  v = (v | v << 16) & 0x1f0000ff0000ffull;
+  v = (v | v << 8) & 0x100f00f00f00f00full;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+
+}  // namespace
+
+void SortSpatially(Packing* p) {
+  const int32_t n = p->size();
+  if (n == 0) return;
+  double rmax = 0.0;
+  Vec3 lo = p->position[0];
+  for (int32_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p->radius[i]);
+    lo = lo.cwiseMin(p->position[i]);
+  }
+  const double cell = rmax > 0.0 ? 2.0 * rmax : 1.0;
+  std::vector<uint64_t> key(n);
+  for (int32_t i = 0; i < n; ++i) {
+    uint64_t c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = static_cast<uint64_t>(std::min(2097151.0, std::max(0.0, (p->position[i][d] - lo[d]) / cell)));
+    key[i] = Spread3(c[0]) | Spread3(c[1]) << 1 | Spread3(c[2]) << 2;
+  }
+  std::vector<int32_t> order(n);
+  for (int32_t i = 0; i < n; ++i) order[i] = i;
+  // soil group first, each group by Morton key, ties by the old index (a total order: deterministic)
+  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+    const bool ba = a >= p->n_soil, bb = b >= p->n_soil;
+    if (ba != bb) return !ba;
+    if (key[a] != key[b]) return key[a] < key[b];
+    return a < b;
+  });
+  Packing q = *p;
+  for (int32_t k = 0; k < n; ++k) {
+    q.position[k] = p->position[order[k]];
+    q.radius[k] = p->radius[order[k]];
+    q.boundary[k] = p->boundary[order[k]];
+  }
+  *p = std::move(q);
 }
 
 }  // namespace mudcrack

@@ -395,6 +395,7 @@ Status GeneratePacking(const PackingSpec& spec_in, Packing* out) {
                               : kPi * spec.diameter * spec.diameter / 4 * spec.height;
   pk.solid_fraction = solid / interior;
   pk.dem_steps = dem.steps();
+  SortSpatially(&pk);
   *out = std::move(pk);
   return Status::Ok();
 }

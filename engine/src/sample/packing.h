@@ -9,7 +9,8 @@
 // - Radii are drawn uniformly in [r_min, r_max] and never rescaled: every returned radius lies in that
 //   range.
 // - Numbering: soil particles (centre inside the interior) first, then boundary particles (centre in the
-//   base or wall layer). This is Model's numbering contract.
+//   base or wall layer). This is Model's numbering contract. Within each group the order follows a
+//   Morton curve through space (SortSpatially), for cache locality.
 // - Reproducible: the same spec (seed included) gives bit-identical output for any thread count.
 // - Method (see packing.cpp's design note): uniform random seeding at half size in a box taller than the
 //   target, frictionless DEM inflation to full size, frictionless settling under a pseudo-gravity into a
@@ -83,6 +84,11 @@ void FindBondPairs(const std::vector<Vec3>& position, const std::vector<double>&
 inline void FindBondPairs(const Packing& p, double tolerance, BondPairs* out) {
   FindBondPairs(p.position, p.radius, p.n_soil, tolerance, out);
 }
+
+// Reorders the particles along a Morton (Z-order) curve of cells of size 2 r_max, soil and boundary
+// groups separately (soil stays first), so that particles close in space are close in memory: the
+// neighbour and bond loops then stay in cache. GeneratePacking returns packings already sorted.
+void SortSpatially(Packing* p);
 
 // Moves the particles flagged in `is_boundary` behind the others, keeping relative order within both
 // groups, so soil particles come first; updates n_soil. `is_boundary` has one entry per particle.

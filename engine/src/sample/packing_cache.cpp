@@ -23,7 +23,7 @@ std::string Key(const PackingSpec& s) {
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "shape=%d dim=%d L=%.17g W=%.17g H=%.17g D=%.17g rmin=%.17g rmax=%.17g layers=%.17g base=%d "
-                "walls=%d seed=%" PRIu64 " gen=1",
+                "walls=%d seed=%" PRIu64 " gen=2",
                 static_cast<int>(s.shape), s.dimension, s.length, s.width, s.height, s.diameter, s.r_min, s.r_max,
                 s.boundary_layers, s.base ? 1 : 0, s.walls ? 1 : 0, s.seed);
   return buf;

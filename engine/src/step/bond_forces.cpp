@@ -4,22 +4,20 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <vector>
 
 #include "contact/cohesive_frictional.h"
 #include "mudcrack/contact_law.h"
+#include "step/integration.h"
 #include "step/mechanics_init.h"
+#include "step/neighbor_search.h"
 
 namespace mudcrack {
 namespace {
 
-// Projects v onto the plane normal to n, keeping its length (the rotation of a small step).
-inline Vec3 RotateIntoPlane(const Vec3& v, const Vec3& n) {
-  const double len2 = v.squaredNorm();
-  if (len2 == 0.0) return v;
-  const Vec3 p = v - v.dot(n) * n;
-  const double p2 = p.squaredNorm();
-  return p2 > 0.0 ? Vec3(p * std::sqrt(len2 / p2)) : Vec3::Zero();
-}
+// Projects v onto the plane normal to n: the rotation of the contact plane over one step (the length
+// lost, 1 − cos of the step's rotation angle, is ~1e-12 per step).
+inline Vec3 IntoPlane(const Vec3& v, const Vec3& n) { return v - v.dot(n) * n; }
 
 }  // namespace
 
@@ -35,9 +33,13 @@ BreakMode ClassifyBreak(double plastic_n, double plastic_s) {
 void ComputeBondForces(const Model& m, State& s) {
   const int32_t nb = m.n_bonds0();
   const ContactLaw* law = m.bond_law != nullptr ? m.bond_law : CohesiveFrictionalLaw::Instance();
+  // the paper's law gets an inlined elastic fast path; a step that may yield goes through Compute
+  const bool fast = law == CohesiveFrictionalLaw::Instance();
   const ParticleState& p = s.particles;
   BondState& b = s.bonds;
   const double dt = s.dt_mech;
+  const double inv_ratio = 1.0 / m.bond.stiffness_ratio;
+  const double tan_phi = m.bond.tan_friction, tol = m.bond.yield_tolerance;
   int64_t newly_broken = 0;
 #pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m)) reduction(+ : newly_broken)
   for (int32_t k = 0; k < nb; ++k) {
@@ -48,12 +50,30 @@ void ComputeBondForces(const Model& m, State& s) {
     const Vec3 n = dist > 0.0 ? Vec3(d / dist) : b.normal[k];
     const double ri = p.radius[i], rj = p.radius[j];
     // relative velocity of j's contact point with respect to i's, tangential part over the step
-    const Vec3 vi = p.v[i] + p.omega[i].cross(ri * n);
-    const Vec3 vj = p.v[j] - p.omega[j].cross(rj * n);
-    const Vec3 vr = vj - vi;
+    const Vec3 vr = (p.v[j] - p.omega[j].cross(rj * n)) - (p.v[i] + p.omega[i].cross(ri * n));
+    const Vec3 dus = (vr - vr.dot(n) * n) * dt;
+    const double un = dist - ri - rj - b.gap0[k];
+    const Vec3 us = IntoPlane(b.us[k], n) + dus;
+    const Vec3& usp_old = b.us_plastic[k];
+    const bool plastic_shear = usp_old.x() != 0.0 || usp_old.y() != 0.0 || usp_old.z() != 0.0;
+    if (fast) {
+      const Vec3 usp = plastic_shear ? IntoPlane(usp_old, n) : usp_old;
+      const Vec3 es = us - usp;
+      const double kn = b.kn[k], ks = kn * inv_ratio, damage = b.damage[k];
+      double sigma_n;
+      if (CohesiveFrictionalLaw::ElasticTrial(kn, ks, b.strength[k], tan_phi, tol, damage, un - b.un_plastic[k],
+                                              es.squaredNorm(), &sigma_n)) {
+        b.us[k] = us;
+        if (plastic_shear) b.us_plastic[k] = usp;
+        b.normal[k] = n;
+        b.normal_stress[k] = sigma_n;
+        b.force[k] = b.area[k] * (sigma_n * n + ((1.0 - damage) * ks) * es);
+        continue;
+      }
+    }
     ContactInput in;
-    in.un = dist - ri - rj - b.gap0[k];
-    in.dus = (vr - vr.dot(n) * n) * dt;
+    in.un = un;
+    in.dus = dus;
     in.normal = n;
     in.pair.kn = b.kn[k];
     in.pair.area = b.area[k];
@@ -63,8 +83,8 @@ void ComputeBondForces(const Model& m, State& s) {
     in.friction = &m.friction;
     ContactHistory h;
     h.un_plastic = b.un_plastic[k];
-    h.us = RotateIntoPlane(b.us[k], n);
-    h.us_plastic = RotateIntoPlane(b.us_plastic[k], n);
+    h.us = us - dus;  // the law adds this step's increment
+    h.us_plastic = plastic_shear ? IntoPlane(usp_old, n) : usp_old;
     h.plastic_n = b.plastic_n[k];
     h.plastic_s = b.plastic_s[k];
     h.damage = b.damage[k];
@@ -91,9 +111,11 @@ void ComputeBondForces(const Model& m, State& s) {
   double w_sum = 0.0;
   for (int32_t i = 0; i < m.n_soil; ++i) w_sum += ParticleWaterContent(m, s, i);
   const double w_mean = m.n_soil > 0 ? w_sum / m.n_soil : 0.0;
+  std::vector<int32_t> fresh;
   for (int32_t k = 0; k < nb; ++k) {
     if (b.broken[k] != 2) continue;
     b.broken[k] = 1;
+    fresh.push_back(k);
     BreakEvent e;
     e.bond = k;
     e.i = m.bond_i[k];
@@ -113,7 +135,8 @@ void ComputeBondForces(const Model& m, State& s) {
       ++s.counters.broken_soil_boundary;
     }
   }
-  s.mech.rebuild_contacts = true;
+  AddBrokenBondContacts(m, s, fresh);
+  RefreshBondStiffness(m, s, &fresh);
 }
 
 double BondElasticEnergy(const Model& m, const State& s) {

@@ -5,7 +5,7 @@
 // (rotations included) over the step, projected on the contact plane; the stored shear vectors are
 // rotated into the current plane (projected, length kept). Then the model's bond law. A bond whose
 // damage reaches D_break is marked broken, its force is zero from this step on, an event is appended
-// to s.breaks (in bond order, so deterministically) and the neighbour list is flagged for a rebuild.
+// to s.breaks (in bond order, so deterministically) and its pair joins the contact list.
 #ifndef MUDCRACK_STEP_BOND_FORCES_H_
 #define MUDCRACK_STEP_BOND_FORCES_H_
 

@@ -66,6 +66,35 @@ void WindowMax(const double* in, double* out, int n, int stride, int k, double* 
   for (int i = 0; i < n; ++i) out[static_cast<ptrdiff_t>(i) * stride] = std::max(h[i], g[i + w - 1]);
 }
 
+// Binary erosion (all of the (2k+1)² square set) or dilation (any set) of `in` into `out` (which may
+// be `in`), through tmp; cells beyond the grid count as unset. Separable: rows, then columns.
+void ErodeOrDilate(const uint8_t* in, uint8_t* tmp, uint8_t* out, int nx, int ny, int k, bool erode) {
+  for (int iy = 0; iy < ny; ++iy) {
+    const uint8_t* row = in + static_cast<size_t>(iy) * nx;
+    uint8_t* t = tmp + static_cast<size_t>(iy) * nx;
+    for (int ix = 0; ix < nx; ++ix) {
+      uint8_t acc = erode ? 1 : 0;
+      for (int d = -k; d <= k; ++d) {
+        const int jx = ix + d;
+        const uint8_t val = (jx >= 0 && jx < nx) ? row[jx] : 0;
+        acc = erode ? (acc & val) : (acc | val);
+      }
+      t[ix] = acc;
+    }
+  }
+  const int kz = ny > 1 ? k : 0;
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      uint8_t acc = erode ? 1 : 0;
+      for (int d = -kz; d <= kz; ++d) {
+        const int jy = iy + d;
+        const uint8_t val = (jy >= 0 && jy < ny) ? tmp[static_cast<size_t>(jy) * nx + ix] : 0;
+        acc = erode ? (acc & val) : (acc | val);
+      }
+      out[static_cast<size_t>(iy) * nx + ix] = acc;
+    }
+}
+
 }  // namespace
 
 double MeanWaterContent(const Model& m, const State& s) {
@@ -363,13 +392,24 @@ const TopView& CrackAnalyzer::RasterizeTopView(const Model& m, const State& s) {
     for (int ix = 0; ix < v.nx; ++ix) WindowMax(&v.surface[ix], &v.surface[ix], v.ny, v.nx, k, scratch_.data());
   const double depth = options_.crack_depth_radii * r_mean;
   v.crack_depth = depth;
+  // candidates: mould cells with no soil, or soil deeper than the depth below the local surface
+  for (size_t c = 0; c < cells; ++c)
+    v.cracked[c] = v.in_mould[c] && (v.owner[c] < 0 || v.height[c] < v.surface[c] - depth) ? 1 : 0;
+  // morphological opening (erode, then dilate within the candidates) with a (2k+1)² square: pores
+  // between grains narrower than that are not cracks
+  const int ko = std::max(0, options_.crack_opening_cells);
+  if (ko > 0) {
+    opened_.assign(cells, 0);
+    open_tmp_.resize(cells);
+    ErodeOrDilate(v.cracked.data(), open_tmp_.data(), opened_.data(), v.nx, v.ny, ko, true);
+    ErodeOrDilate(opened_.data(), open_tmp_.data(), opened_.data(), v.nx, v.ny, ko, false);
+    for (size_t c = 0; c < cells; ++c) v.cracked[c] = v.cracked[c] & opened_[c];
+  }
   v.mould_cells = 0;
   v.cracked_cells = 0;
   for (size_t c = 0; c < cells; ++c) {
-    const bool cracked = v.in_mould[c] && (v.owner[c] < 0 || v.height[c] < v.surface[c] - depth);
-    v.cracked[c] = cracked ? 1 : 0;
     v.mould_cells += v.in_mould[c];
-    v.cracked_cells += cracked;
+    v.cracked_cells += v.cracked[c];
   }
   return v;
 }

@@ -70,6 +70,7 @@ struct CrackAnalysisOptions {
   double coverage_radius_factor = 1.15; // stamped disc radius / sphere radius [-]
   double crack_depth_radii = 3.0;       // depth below the local surface that reads as a crack [mean radii]
   double surface_window_radii = 4.0;    // half-width of the local-surface window [r_max]
+  int crack_opening_cells = 1;          // cracks are ≥ 2k+1 cells wide: opening by a (2k+1)² square [-]
   double margin_fraction = 0.04;        // raster margin around the mould, of its larger side [-]
   double edge_band = 0.9;               // curling: edge band starts at this normalised distance [-]
   double centre_band = 0.2;             // curling: centre region ends at this normalised distance [-]
@@ -159,6 +160,7 @@ class CrackAnalyzer {
   // top view workspace
   TopView view_;
   std::vector<double> scratch_;
+  std::vector<uint8_t> opened_, open_tmp_;
   std::vector<int32_t> order_;      // soil particles by descending top height
   std::vector<int32_t> bin_start_;
 };

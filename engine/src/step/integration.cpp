@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "step/mechanics_init.h"
+#include "step/neighbor_search.h"
 
 namespace mudcrack {
 namespace {
@@ -25,8 +26,7 @@ struct BlockResult {
   double kinetic = 0.0;     // Σ ½ m v² + ½ I ω² (inertial masses) [J]
   int32_t n_free = 0;
   double min_dt2 = std::numeric_limits<double>::infinity();  // min m/k over particles [s²]
-  double max_move = 0.0;    // max |x − x_build| [m]
-  double max_grow = 0.0;    // max r − r_build [m]
+  double max_move = 0.0;    // max |v| Δt of this step [m]
   int32_t bad = std::numeric_limits<int32_t>::max();
   int fault = kNoFault;
   double fault_value = 0.0;
@@ -34,25 +34,27 @@ struct BlockResult {
 
 inline double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
-// Sums the forces, torques and stiffness of particle q's bonds and contacts, in entry order.
+// Sums the forces, torques and stiffness of particle q's bonds and contacts, in entry order. Broken
+// bonds carry zero force; the bonds' stiffness is the cached per-particle sum.
 inline void Gather(const Model& m, const State& s, int32_t q, Vec3* f, Vec3* t, double* k, double* ks) {
   const MechanicsWork& w = s.mech;
   const BondState& b = s.bonds;
   const double rq = s.particles.radius[q];
   const double inv_ratio_b = 1.0 / m.bond.stiffness_ratio;
   Vec3 fs = Vec3::Zero(), ts = Vec3::Zero();
-  double ksum = 0.0, kssum = 0.0;
   for (int32_t e = w.bond_offset[q]; e < w.bond_offset[q + 1]; ++e) {
     const int32_t entry = w.bond_entry[e];
     const int32_t bi = entry >> 1;
-    if (b.broken[bi]) continue;
     const Vec3& fb = b.force[bi];
-    fs += (entry & 1) ? Vec3(-fb) : fb;
-    ts += rq * b.normal[bi].cross(fb);
-    const double kn = b.kn[bi] * b.area[bi];
-    ksum += kn * (1.0 + inv_ratio_b);
-    kssum += kn * inv_ratio_b;
+    if (entry & 1) {
+      fs -= fb;
+    } else {
+      fs += fb;
+    }
+    ts += b.normal[bi].cross(fb);
   }
+  double ksum = w.bond_stiffness[q];
+  double kssum = ksum * inv_ratio_b / (1.0 + inv_ratio_b);
   if (static_cast<int32_t>(w.contact_offset.size()) == m.n_particles + 1) {
     const ContactState& c = s.contacts;
     const double inv_ratio_c = 1.0 / m.friction.stiffness_ratio;
@@ -61,15 +63,19 @@ inline void Gather(const Model& m, const State& s, int32_t q, Vec3* f, Vec3* t, 
       const int32_t ci = entry >> 1;
       const Vec3& fc = c.force[ci];
       if (fc.x() == 0.0 && fc.y() == 0.0 && fc.z() == 0.0) continue;  // not touching
-      fs += (entry & 1) ? Vec3(-fc) : fc;
-      ts += rq * w.contact_normal[ci].cross(fc);
+      if (entry & 1) {
+        fs -= fc;
+      } else {
+        fs += fc;
+      }
+      ts += w.contact_normal[ci].cross(fc);
       const double kn = w.contact_kn[ci] * w.contact_area[ci];
       ksum += kn * (1.0 + inv_ratio_c);
       kssum += kn * inv_ratio_c;
     }
   }
   *f = fs;
-  *t = ts;
+  *t = rq * ts;  // torque arm r_q n on both sides: τ_i = r_i n × F_i, τ_j = (−r_j n) × (−F_i)
   *k = ksum;
   *ks = kssum;
 }
@@ -93,10 +99,36 @@ const char* FaultName(int f) {
 
 }  // namespace
 
+void RefreshBondStiffness(const Model& m, State& s, const std::vector<int32_t>* only) {
+  MechanicsWork& w = s.mech;
+  const int32_t n = m.n_particles;
+  if (static_cast<int32_t>(w.bond_offset.size()) != n + 1) return;
+  const BondState& b = s.bonds;
+  const double factor = 1.0 + 1.0 / m.bond.stiffness_ratio;
+  auto one = [&](int32_t q) {
+    double k = 0.0;
+    for (int32_t e = w.bond_offset[q]; e < w.bond_offset[q + 1]; ++e) {
+      const int32_t bi = w.bond_entry[e] >> 1;
+      if (!b.broken[bi]) k += b.kn[bi] * b.area[bi] * factor;
+    }
+    w.bond_stiffness[q] = k;
+  };
+  if (only != nullptr && static_cast<int32_t>(w.bond_stiffness.size()) == n) {
+    for (int32_t bi : *only) {
+      one(m.bond_i[bi]);
+      one(m.bond_j[bi]);
+    }
+    return;
+  }
+  w.bond_stiffness.assign(n, 0.0);
+  for (int32_t q = 0; q < n; ++q) one(q);
+}
+
 void ComputeParticleStiffness(const Model& m, State& s) {
   const int32_t n = m.n_particles;
   s.particles.stiffness.assign(n, 0.0);
   if (static_cast<int32_t>(s.mech.bond_offset.size()) != n + 1) return;
+  if (static_cast<int32_t>(s.mech.bond_stiffness.size()) != n) RefreshBondStiffness(m, s, nullptr);
   for (int32_t q = 0; q < n; ++q) {
     Vec3 f, t;
     double k, ks;
@@ -139,10 +171,10 @@ Status IntegrateMotion(const Model& m, State& s) {
   const Vec3 g = m.motion.gravity;
   const bool two_d = m.dimension == 2;
   const bool has_presc = static_cast<int32_t>(m.prescribed_velocity.size()) == n;
-  const ContactState& c = s.contacts;
-  const bool have_build = static_cast<int32_t>(c.x_at_build.size()) == n;
+  if (static_cast<int32_t>(w.bond_stiffness.size()) != n) RefreshBondStiffness(m, s, nullptr);
   const int32_t nblocks = (n + kBlock - 1) / kBlock;
-  std::vector<BlockResult> res(nblocks);
+  thread_local std::vector<BlockResult> res;  // reused: no allocation per step
+  res.assign(nblocks, BlockResult());
   p.force.resize(n);
   p.torque.resize(n);
   p.stiffness.resize(n);
@@ -164,6 +196,7 @@ Status IntegrateMotion(const Model& m, State& s) {
         p.v[q] = v;
         p.omega[q].setZero();
         p.x[q] += v * dt;
+        r.max_move = std::max(r.max_move, v.norm() * dt);
       } else {
         const Vec3 fstar = f + p.mass[q] * g;
         if (!std::isfinite(fstar.squaredNorm())) {
@@ -199,12 +232,9 @@ Status IntegrateMotion(const Model& m, State& s) {
         p.v[q] = v;
         p.omega[q] = om;
         p.x[q] += v * dt;
+        r.max_move = std::max(r.max_move, move);
         r.kinetic += 0.5 * mi * v.squaredNorm() + 0.5 * ii * om.squaredNorm();
         r.min_dt2 = std::min(r.min_dt2, ParticleDt2(mi, ii, rq, k, ks));
-      }
-      if (have_build) {
-        r.max_move = std::max(r.max_move, (p.x[q] - c.x_at_build[q]).squaredNorm());
-        r.max_grow = std::max(r.max_grow, rq - c.r_at_build[q]);
       }
     }
     res[blk] = r;
@@ -217,7 +247,6 @@ Status IntegrateMotion(const Model& m, State& s) {
     total.n_free += r.n_free;
     total.min_dt2 = std::min(total.min_dt2, r.min_dt2);
     total.max_move = std::max(total.max_move, r.max_move);
-    total.max_grow = std::max(total.max_grow, r.max_grow);
     if (r.bad < total.bad) {
       total.bad = r.bad;
       total.fault = r.fault;
@@ -236,8 +265,7 @@ Status IntegrateMotion(const Model& m, State& s) {
     return Status::Unstable(buf);
   }
   if (std::isfinite(total.min_dt2)) s.dt_mech = m.motion.safety_factor * std::sqrt(total.min_dt2);
-  if (have_build && (std::sqrt(total.max_move) > 0.5 * c.skin || total.max_grow > 0.25 * c.skin))
-    w.rebuild_contacts = true;
+  UpdateRebuildFlag(m, s, total.max_move);
   return Status::Ok();
 }
 

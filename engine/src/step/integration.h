@@ -20,6 +20,9 @@
 #ifndef MUDCRACK_STEP_INTEGRATION_H_
 #define MUDCRACK_STEP_INTEGRATION_H_
 
+#include <cstdint>
+#include <vector>
+
 #include "mudcrack/model.h"
 #include "mudcrack/state.h"
 #include "mudcrack/status.h"
@@ -34,6 +37,10 @@ double CriticalTimeStep(const Model& m, const State& s);
 // Per-particle stiffness k_i (Σ K_n + K_s of intact bonds and touching contacts) into
 // s.particles.stiffness, without moving anything (used before the first step).
 void ComputeParticleStiffness(const Model& m, State& s);
+
+// Recomputes MechanicsWork::bond_stiffness (Σ (K_n + K_s) of intact bonds per particle): for every
+// particle, or only the two ends of the listed bonds (after they broke).
+void RefreshBondStiffness(const Model& m, State& s, const std::vector<int32_t>* only);
 
 // Kinetic energy Σ ½ m v² + ½ I ω² with the given velocities and physical masses [J].
 double KineticEnergy(const Model& m, const State& s, const std::vector<Vec3>& v, const std::vector<Vec3>& omega);

@@ -76,6 +76,7 @@ void EnsureMechanicsWork(const Model& m, State& s) {
   }
   w.valid = true;
   w.rebuild_contacts = true;
+  RefreshBondStiffness(m, s, nullptr);
   if (static_cast<int32_t>(s.particles.stiffness.size()) != n) ComputeParticleStiffness(m, s);
   RefreshInertialMasses(m, s);
 }
@@ -154,6 +155,7 @@ void UpdateBondParameters(const Model& m, State& s) {
   }
   UpdateContactParameters(m, s);
   if (s.mech.valid && static_cast<int32_t>(s.particles.stiffness.size()) == m.n_particles) {
+    RefreshBondStiffness(m, s, nullptr);
     ComputeParticleStiffness(m, s);
     RefreshInertialMasses(m, s);
   }

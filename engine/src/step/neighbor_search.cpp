@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "step/mechanics_init.h"
@@ -22,7 +23,97 @@ bool IntactBond(const Model& m, const State& s, int32_t i, int32_t j) {
   return false;
 }
 
+// Contact adjacency (CSR over particles), normals and pair parameters for the current contact list.
+void RebuildContactAdjacency(const Model& m, State& s) {
+  const ContactState& c = s.contacts;
+  MechanicsWork& w = s.mech;
+  const int32_t n = m.n_particles;
+  const int32_t ncon = static_cast<int32_t>(c.i.size());
+  w.contact_offset.assign(n + 1, 0);
+  for (int32_t k = 0; k < ncon; ++k) {
+    ++w.contact_offset[c.i[k] + 1];
+    ++w.contact_offset[c.j[k] + 1];
+  }
+  for (int32_t p = 0; p < n; ++p) w.contact_offset[p + 1] += w.contact_offset[p];
+  w.contact_entry.assign(2 * static_cast<size_t>(ncon), 0);
+  std::vector<int32_t> fill(w.contact_offset.begin(), w.contact_offset.end() - 1);
+  for (int32_t k = 0; k < ncon; ++k) {
+    w.contact_entry[fill[c.i[k]]++] = 2 * k;
+    w.contact_entry[fill[c.j[k]]++] = 2 * k + 1;
+  }
+  w.contact_normal.resize(ncon);
+  for (int32_t k = 0; k < ncon; ++k) {
+    const Vec3 d = s.particles.x[c.j[k]] - s.particles.x[c.i[k]];
+    const double len = d.norm();
+    w.contact_normal[k] = len > 0.0 ? Vec3(d / len) : Vec3::UnitZ();
+  }
+  UpdateContactParameters(m, s);
+}
+
 }  // namespace
+
+void UpdateRebuildFlag(const Model& m, State& s, double step_max_move) {
+  MechanicsWork& w = s.mech;
+  const ContactState& c = s.contacts;
+  const int32_t n = m.n_particles;
+  w.travel_bound += step_max_move;
+  const bool periodic = (s.counters.mechanical_steps & 63) == 63;
+  if (w.travel_bound <= 0.5 * c.skin && !periodic) return;
+  if (static_cast<int32_t>(c.x_at_build.size()) != n || static_cast<int32_t>(c.r_at_build.size()) != n) {
+    w.rebuild_contacts = true;
+    return;
+  }
+  double move2 = 0.0, grow = 0.0;
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m)) reduction(max : move2, grow)
+  for (int32_t i = 0; i < n; ++i) {
+    move2 = std::max(move2, (s.particles.x[i] - c.x_at_build[i]).squaredNorm());
+    grow = std::max(grow, s.particles.radius[i] - c.r_at_build[i]);
+  }
+  const double move = std::sqrt(move2);
+  if (move > 0.5 * c.skin || grow > 0.25 * c.skin) {
+    w.rebuild_contacts = true;
+  } else {
+    w.travel_bound = move;  // the exact distance so far: the bound restarts from it
+  }
+}
+
+void AddBrokenBondContacts(const Model& m, State& s, const std::vector<int32_t>& bonds) {
+  if (bonds.empty()) return;
+  ContactState& c = s.contacts;
+  std::vector<std::pair<int32_t, int32_t>> add;
+  add.reserve(bonds.size());
+  for (int32_t b : bonds) add.emplace_back(m.bond_i[b], m.bond_j[b]);
+  std::sort(add.begin(), add.end());
+  const size_t n0 = c.i.size();
+  std::vector<int32_t> ni, nj;
+  std::vector<Vec3> shear, force;
+  ni.reserve(n0 + add.size());
+  nj.reserve(n0 + add.size());
+  shear.reserve(n0 + add.size());
+  force.reserve(n0 + add.size());
+  size_t a = 0;
+  for (size_t k = 0; k <= n0; ++k) {
+    // new pairs that sort before contact k (or all the rest at the end)
+    while (a < add.size() && (k == n0 || add[a] < std::make_pair(c.i[k], c.j[k]))) {
+      ni.push_back(add[a].first);
+      nj.push_back(add[a].second);
+      shear.push_back(Vec3::Zero());
+      force.push_back(Vec3::Zero());
+      ++a;
+    }
+    if (k == n0) break;
+    if (a < add.size() && add[a] == std::make_pair(c.i[k], c.j[k])) ++a;  // already a candidate
+    ni.push_back(c.i[k]);
+    nj.push_back(c.j[k]);
+    shear.push_back(k < c.shear.size() ? c.shear[k] : Vec3::Zero());
+    force.push_back(k < c.force.size() ? c.force[k] : Vec3::Zero());
+  }
+  c.i = std::move(ni);
+  c.j = std::move(nj);
+  c.shear = std::move(shear);
+  c.force = std::move(force);
+  RebuildContactAdjacency(m, s);
+}
 
 double DefaultSkin(const Model& m, const State& s) {
   double sum = 0.0;
@@ -134,27 +225,10 @@ void BuildNeighborList(const Model& m, State& s) {
   c.r_at_build = r;
   ++c.rebuilds;
 
-  // contact adjacency
-  MechanicsWork& w = s.mech;
-  const int32_t ncon = static_cast<int32_t>(c.i.size());
-  w.contact_offset.assign(n + 1, 0);
-  for (int32_t k = 0; k < ncon; ++k) {
-    ++w.contact_offset[c.i[k] + 1];
-    ++w.contact_offset[c.j[k] + 1];
-  }
-  for (int32_t p = 0; p < n; ++p) w.contact_offset[p + 1] += w.contact_offset[p];
-  w.contact_entry.assign(2 * static_cast<size_t>(ncon), 0);
-  {
-    std::vector<int32_t> fill(w.contact_offset.begin(), w.contact_offset.end() - 1);
-    for (int32_t k = 0; k < ncon; ++k) {
-      w.contact_entry[fill[c.i[k]]++] = 2 * k;
-      w.contact_entry[fill[c.j[k]]++] = 2 * k + 1;
-    }
-  }
-  w.contact_normal.assign(ncon, Vec3::UnitZ());
-  UpdateContactParameters(m, s);
-  w.rebuild_contacts = false;
-  w.last_rebuild_step = s.counters.mechanical_steps;
+  RebuildContactAdjacency(m, s);
+  s.mech.rebuild_contacts = false;
+  s.mech.travel_bound = 0.0;
+  s.mech.last_rebuild_step = s.counters.mechanical_steps;
 }
 
 }  // namespace mudcrack

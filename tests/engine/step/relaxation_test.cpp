@@ -59,7 +59,9 @@ State RunBreakingLayer(int threads, int steps) {
   spec.walls = false;
   spec.seed = 3;
   static Packing pk;
-  if (pk.size() == 0) EXPECT_TRUE(GeneratePacking(spec, &pk).ok());
+  if (pk.size() == 0) {
+    EXPECT_TRUE(GeneratePacking(spec, &pk).ok());
+  }
   Model m;
   m.run_hydraulics = false;
   m.particle_density = 2000;

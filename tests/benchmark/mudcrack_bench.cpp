@@ -1,0 +1,210 @@
+// mudcrack_bench: throughput and memory of the bonded DEM step on a packing file ("x y z r" per line,
+// the peers' format; a first "##PERIODIC:: Lx Ly Lz" line is read as a comment: we bond a block, no
+// periodicity). Every pair with a gap below bond tolerance × mean radius (default 0.04, i.e. Yade's
+// 2 % of r1 + r2) is bonded with the full cohesive-frictional damage-plasticity law; the particles
+// within 2 r_max of either x end are grips pulled apart, and every particle starts on the affine
+// stretching velocity field, so that the block deforms homogeneously (like the peers' periodic cell)
+// to a total strain of `strain` (default 3e-4) over warm-up + timed steps; no gravity; local damping
+// 0.7. The particles are first put in Morton order (SortSpatially), as the scenes' packings are.
+//
+//   mudcrack_bench --pack ../shared/peers/pack60k.spheres [--threads 1,2] [--steps 500] [--warm 50]
+//                  [--repeat 3] [--strain 3e-4] [--tol 0.04] [--csv out.csv] [--machine NAME]
+//
+// Prints one line per (threads, repeat) and, with --csv, appends rows
+//   machine,pack,n,threads,repeat,steps,seconds,cpu_seconds,particle_steps_per_s,bond_steps_per_s,bonds_per_particle,
+//   coordination,rss_bytes_per_particle,peak_rss_mb,broken
+// Memory per particle: the growth of the resident set from before the model is built to after the run,
+// divided by the particle count (state, model, bonds, contacts, work arrays; not the code).
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mudcrack/contact_law.h"
+#include "mudcrack/model.h"
+#include "mudcrack/state.h"
+#include "sample/packing.h"
+#include "step/mechanics.h"
+
+namespace {
+
+using mudcrack::Vec3;
+
+long ReadStatusKb(const char* key) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  const size_t n = std::strlen(key);
+  while (std::getline(f, line))
+    if (line.compare(0, n, key) == 0) return std::atol(line.c_str() + n + 1);
+  return -1;
+}
+
+double CpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+bool LoadPack(const std::string& path, std::vector<Vec3>* x, std::vector<double>* r) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double a, b, c, d;
+    if (!(ss >> a >> b >> c >> d)) continue;
+    x->push_back(Vec3(a, b, c));
+    r->push_back(d);
+  }
+  return !x->empty();
+}
+
+struct Options {
+  std::string pack;
+  std::vector<int> threads = {1, 2};
+  int steps = 500, warm = 50, repeat = 1;
+  double strain = 3e-4, tol = 0.04;
+  std::string csv, machine = "unknown";
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mudcrack;
+  Options o;
+  for (int a = 1; a < argc; ++a) {
+    const std::string k = argv[a];
+    const char* v = a + 1 < argc ? argv[a + 1] : "";
+    if (k == "--pack") o.pack = v, ++a;
+    else if (k == "--steps") o.steps = std::atoi(v), ++a;
+    else if (k == "--warm") o.warm = std::atoi(v), ++a;
+    else if (k == "--repeat") o.repeat = std::atoi(v), ++a;
+    else if (k == "--strain") o.strain = std::atof(v), ++a;
+    else if (k == "--tol") o.tol = std::atof(v), ++a;
+    else if (k == "--csv") o.csv = v, ++a;
+    else if (k == "--machine") o.machine = v, ++a;
+    else if (k == "--threads") {
+      o.threads.clear();
+      std::stringstream ss(v);
+      std::string t;
+      while (std::getline(ss, t, ',')) o.threads.push_back(std::atoi(t.c_str()));
+      ++a;
+    } else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      return 2;
+    }
+  }
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  if (o.pack.empty() || !LoadPack(o.pack, &x, &r)) {
+    std::fprintf(stderr, "need --pack FILE with lines \"x y z r\"\n");
+    return 2;
+  }
+  for (int rep = 0; rep < o.repeat; ++rep) {
+    for (int threads : o.threads) {
+      const long rss0 = ReadStatusKb("VmRSS:");
+      int broken = 0;
+      double seconds = 0.0, cpu = 0.0, bonds = 0.0;
+      int32_t n = 0;
+      long rss1 = 0;
+      {
+        // grips: 2 r_max from either end in x
+        double xlo = 1e300, xhi = -1e300, rmax = 0.0;
+        for (size_t i = 0; i < x.size(); ++i) {
+          xlo = std::min(xlo, x[i].x());
+          xhi = std::max(xhi, x[i].x());
+          rmax = std::max(rmax, r[i]);
+        }
+        Packing p;
+        p.position = x;
+        p.radius = r;
+        p.boundary.assign(x.size(), 0);
+        std::vector<uint8_t> grip(x.size());
+        for (size_t i = 0; i < x.size(); ++i) grip[i] = x[i].x() < xlo + 2 * rmax || x[i].x() > xhi - 2 * rmax;
+        PartitionBoundaryLast(grip, &p);
+        SortSpatially(&p);
+        Model m;
+        m.run_hydraulics = false;
+        m.particle_density = 2600;
+        m.n_particles = p.size();
+        m.n_soil = p.n_soil;
+        m.position0 = p.position;
+        m.radius0 = p.radius;
+        const double total_steps = o.warm + o.steps;
+        const double len = xhi - xlo;
+        m.prescribed_velocity.assign(m.n_particles, Vec3::Zero());
+        BondPairs pairs;
+        FindBondPairs(p, o.tol, &pairs);
+        m.bond_i = pairs.i;
+        m.bond_j = pairs.j;
+        m.bond_type.assign(pairs.i.size(), BondType::kSoilSoil);
+        m.bond.young_modulus = Table{{0, 1}, {1e8, 1e8}};
+        m.bond.tensile_strength = Table{{0, 1}, {1e5, 1e5}};
+        m.bond.softening = Table{{0, 1}, {5e-6, 5e-6}};
+        m.bond_law = FindContactLaw("cohesive-frictional");
+        m.friction_law = FindContactLaw("linear-coulomb");
+        m.motion.gravity = Vec3::Zero();
+        m.motion.local_damping = 0.7;
+        m.source.threads = threads;
+        m.source.loading.water_content_pct = 20;
+        omp_set_num_threads(threads);
+        State s;
+        s.particles.x = m.position0;
+        s.particles.radius = m.radius0;
+        InitMechanics(m, s);
+        // homogeneous stretching along x, like the peers' deforming periodic cell: every particle starts on
+        // the affine velocity field v = ε̇ (x − x_c) and the grips keep theirs, so that the block reaches
+        // `strain` at the end of warm-up + timed steps without a stress wave from the ends
+        const double rate = o.strain / (total_steps * s.dt_mech);
+        const double xc = 0.5 * (xlo + xhi);
+        for (int32_t i = 0; i < m.n_particles; ++i) {
+          const Vec3 v(rate * (p.position[i].x() - xc), 0, 0);
+          s.particles.v[i] = v;
+          if (i >= m.n_soil) m.prescribed_velocity[i] = v;
+        }
+        (void)len;
+        for (int k = 0; k < o.warm; ++k)
+          if (!StepMechanics(m, s, nullptr).ok()) return 1;
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = CpuSeconds();
+        for (int k = 0; k < o.steps; ++k)
+          if (!StepMechanics(m, s, nullptr).ok()) return 1;
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        cpu = CpuSeconds() - c0;
+        n = m.n_particles;
+        bonds = m.n_bonds0();
+        for (uint8_t b : s.bonds.broken) broken += b != 0;
+        rss1 = ReadStatusKb("VmRSS:");
+      }
+      const double ps = n * double(o.steps) / seconds, bs = bonds * o.steps / seconds;
+      const double per = (rss1 - rss0) * 1024.0 / n;
+      const long peak = ReadStatusKb("VmHWM:");
+      std::printf("%s n=%d threads=%d steps=%d: %.3f s (cpu %.3f s), %.3g particle-steps/s, %.3g bond-steps/s, "
+                  "bonds/particle %.2f (coordination %.2f), %.0f B/particle, peak RSS %.0f MB, broken %d\n",
+                  o.pack.c_str(), n, threads, o.steps, seconds, cpu, ps, bs, bonds / n, 2 * bonds / n, per,
+                  peak / 1024.0, broken);
+      if (!o.csv.empty()) {
+        std::ifstream probe(o.csv);
+        const bool fresh = !probe.good();
+        probe.close();
+        std::ofstream f(o.csv, std::ios::app);
+        if (fresh)
+          f << "machine,pack,n,threads,repeat,steps,seconds,cpu_seconds,particle_steps_per_s,bond_steps_per_s,bonds_per_particle,"
+               "coordination,rss_bytes_per_particle,peak_rss_mb,broken\n";
+        f << o.machine << ',' << o.pack << ',' << n << ',' << threads << ',' << rep << ',' << o.steps << ','
+          << seconds << ',' << cpu << ',' << ps << ',' << bs << ',' << bonds / n << ',' << 2 * bonds / n << ',' << per << ','
+          << peak / 1024.0 << ',' << broken << '\n';
+      }
+    }
+  }
+  return 0;
+}
