@@ -1,0 +1,186 @@
+// Tests for engine/src/driver/drying_driver.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "driver/run_context.h"
+#include "mudcrack/scene.h"
+#include "scenes/scenes.h"
+#include "step/crack_analysis.h"
+#include "step/hydraulics.h"
+
+namespace mudcrack {
+namespace {
+
+class Recorder : public Observer {
+ public:
+  void OnStart(const Model&, const State&) override { ++starts; }
+  void OnSample(const Model&, const State&, const Sample& s) override { samples.push_back(s); }
+  void OnBreak(const Model&, const State&, const BreakEvent& e) override { breaks.push_back(e); }
+  void OnFinish(const Model&, const State&, const Status& st) override {
+    ++finishes;
+    status = st;
+  }
+  int starts = 0, finishes = 0;
+  Status status;
+  std::vector<Sample> samples;
+  std::vector<BreakEvent> breaks;
+};
+
+class DryingDriverTest : public ::testing::Test {
+ protected:
+  // The demo as a 2D slice (x–z discs, 40 × 4 mm): the same physics at a hundred particles.
+  static CaseSpec DemoSlice() {
+    CaseSpec c;
+    EXPECT_TRUE(GetPreset("demo", &c).ok());
+    c.geometry.dimension = 2;
+    c.evaporation.rate_mm_per_h = {{0.0}, {1.0}};
+    c.bond.mould_strength_factor = 0.5;
+    c.output.sample_every_h = 0.05;
+    c.stop.end_w_pct = 135.0;
+    return c;
+  }
+  Status Build(const CaseSpec& c) { return (c.scene == "column" ? BuildColumnScene : BuildDryingScene)(c, &m_, &s_); }
+  Status Run(double until = std::numeric_limits<double>::infinity()) {
+    ctx_.observers = {&rec_};
+    ctx_.profile = &profile_;
+    ctx_.until_time = until;
+    return RunDrying(m_, s_, ctx_);
+  }
+  Model m_;
+  State s_;
+  RunContext ctx_;
+  StageProfile profile_;
+  Recorder rec_;
+};
+
+TEST_F(DryingDriverTest, WaterIsConservedOnADryingRunWithCracks) {
+  ASSERT_TRUE(Build(DemoSlice()).ok());
+  ASSERT_TRUE(Run().ok()) << rec_.status.ToString();
+  ASSERT_GT(s_.counters.broken_soil_soil, 0);  // it did crack
+  const double lost = s_.hydraulics.water_initial - TotalWater(s_);
+  EXPECT_GT(s_.hydraulics.evaporated, 0.1 * s_.hydraulics.water_initial);
+  EXPECT_LT(std::abs(lost - s_.hydraulics.evaporated) / s_.hydraulics.water_initial, 1e-10);
+  for (int32_t i = 0; i < m_.n_soil; ++i) EXPECT_GE(s_.hydraulics.water[i], m_.hydraulics.theta_r * ContinuumVolume(m_, s_, i));
+}
+
+TEST_F(DryingDriverTest, DemoSliceDetachesFromTheMouldFirstThenSplitsIntoBlocks) {
+  ASSERT_TRUE(Build(DemoSlice()).ok());
+  ASSERT_TRUE(Run().ok());
+  ASSERT_FALSE(s_.breaks.empty());
+  EXPECT_EQ(s_.breaks.front().type, BondType::kSoilBoundary);
+  const auto first_ss = std::find_if(s_.breaks.begin(), s_.breaks.end(),
+                                     [](const BreakEvent& e) { return e.type == BondType::kSoilSoil; });
+  ASSERT_NE(first_ss, s_.breaks.end());
+  CrackAnalyzer analyzer;
+  EXPECT_GE(analyzer.CountBlocks(m_, s_), 2);
+  std::printf("demo slice: first soil–boundary break at w = %.1f %%, first soil–soil at %.1f %%, %lld blocks at %.1f %%\n",
+              100 * s_.breaks.front().w_mean, 100 * first_ss->w_mean, (long long)analyzer.CountBlocks(m_, s_),
+              100 * rec_.samples.back().w_mean);
+}
+
+TEST_F(DryingDriverTest, BreaksAreStampedWithPhysicalTimeAndWaterContent) {
+  ASSERT_TRUE(Build(DemoSlice()).ok());
+  ASSERT_TRUE(Run().ok());
+  ASSERT_EQ(rec_.breaks.size(), s_.breaks.size());
+  double previous_time = 0.0;
+  for (const BreakEvent& e : s_.breaks) {
+    EXPECT_GE(e.time, previous_time);
+    EXPECT_LE(e.time, s_.time);
+    previous_time = e.time;
+    EXPECT_GT(e.w, 0.5);
+    EXPECT_LT(e.w, m_.soil.w0 + 1e-12);
+    EXPECT_LT(e.w_mean, m_.soil.w0);
+  }
+}
+
+TEST_F(DryingDriverTest, SamplesLandOnTheOutputTimesAndObserversHearStartAndFinishOnce) {
+  CaseSpec c = ColumnPreset();
+  c.stop.end_time_h = 2.0;
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(rec_.starts, 1);
+  EXPECT_EQ(rec_.finishes, 1);
+  EXPECT_TRUE(rec_.status.ok());
+  ASSERT_EQ(rec_.samples.size(), 9u);  // 0, 0.25, …, 2 h
+  for (size_t k = 0; k < rec_.samples.size(); ++k) EXPECT_EQ(rec_.samples[k].time, k * 900.0);
+  EXPECT_EQ(s_.time, 7200.0);
+  EXPECT_DOUBLE_EQ(rec_.samples.back().progress, 1.0);
+  // hydraulics only: no mechanical work at all
+  EXPECT_EQ(s_.counters.mechanical_steps, 0);
+  EXPECT_EQ(s_.counters.relaxations, 0);
+  EXPECT_GT(profile_.calls[static_cast<int>(StageType::kUpdateHydraulics)], 0);
+  EXPECT_EQ(profile_.calls[static_cast<int>(StageType::kComputeBondForces)], 0);
+}
+
+TEST_F(DryingDriverTest, NoRelaxationWhileNoRadiusChanges) {
+  CaseSpec c = DemoSlice();
+  c.evaporation.enabled = false;
+  c.stop.end_time_h = 0.5;
+  c.stop.end_w_pct = 0.0;
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run().ok());
+  EXPECT_GT(s_.counters.hydraulic_steps, 10);
+  EXPECT_EQ(s_.counters.relaxations, 1);  // the initial settling only
+  EXPECT_EQ(profile_.calls[static_cast<int>(StageType::kFindSurfaces)], 1);
+}
+
+TEST_F(DryingDriverTest, RelaxesOnlyWhenTheRadiusThresholdIsPassed) {
+  CaseSpec c = DemoSlice();
+  c.stop.end_w_pct = 150.0;
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run().ok());
+  // each relaxation followed a radius change above the threshold: ≈ max Δr/r / threshold of them
+  const int64_t relax = s_.counters.relaxations - 1;
+  EXPECT_GT(relax, 2);
+  EXPECT_LT(relax, s_.counters.hydraulic_steps / 4);
+  EXPECT_EQ(profile_.calls[static_cast<int>(StageType::kFindSurfaces)], relax + 1);
+}
+
+TEST_F(DryingDriverTest, RunUntilStopsAtAStepBoundaryAndContinuesAsIfNeverStopped) {
+  CaseSpec c = DemoSlice();
+  c.stop.end_w_pct = 145.0;
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run().ok());
+  const State straight = s_;
+
+  rec_ = Recorder();
+  ctx_ = RunContext();
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run(0.137 * 3600.0).ok());
+  EXPECT_GE(s_.time, 0.137 * 3600.0);
+  EXPECT_EQ(rec_.finishes, 0);
+  ASSERT_TRUE(Run().ok());
+  EXPECT_EQ(rec_.starts, 1);
+  EXPECT_EQ(rec_.finishes, 1);
+  EXPECT_EQ(s_.time, straight.time);
+  EXPECT_EQ(s_.counters.mechanical_steps, straight.counters.mechanical_steps);
+  ASSERT_EQ(s_.breaks.size(), straight.breaks.size());
+  for (int32_t i = 0; i < m_.n_particles; ++i) ASSERT_EQ(s_.particles.x[i], straight.particles.x[i]) << i;
+  for (int32_t i = 0; i < m_.n_soil; ++i) ASSERT_EQ(s_.hydraulics.water[i], straight.hydraulics.water[i]) << i;
+}
+
+TEST_F(DryingDriverTest, StopsAtTheEndWaterContentAndWhenCancelled) {
+  CaseSpec c = ColumnPreset();
+  c.stop.end_time_h = 100.0;
+  c.stop.end_w_pct = 150.0;
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run().ok());
+  EXPECT_LE(MeanWaterContent(m_, s_), 1.5);
+  EXPECT_GT(MeanWaterContent(m_, s_), 1.49);
+
+  std::atomic<bool> cancel{true};
+  rec_ = Recorder();
+  ctx_ = RunContext();
+  ctx_.cancel = &cancel;
+  ASSERT_TRUE(Build(c).ok());
+  EXPECT_EQ(Run().code(), Status::Code::kCancelled);
+  EXPECT_EQ(rec_.finishes, 1);
+  EXPECT_EQ(rec_.status.code(), Status::Code::kCancelled);
+}
+
+}  // namespace
+}  // namespace mudcrack
