@@ -59,22 +59,23 @@ TOLERANCES = {
 # Per preset: the knob grid (one at a time around the base), the reference (finest setting), w* and combos.
 PRESETS = {
     "demo": {
+        # the preset: resolution 0.8, Δr/r 4e-3, relax tolerance 1e-2, local damping, Fn 0.5, 1 thread
         "grid": [
-            "resolution=0.5,0.6,0.85,1.0",
+            "resolution=0.6,1.0,1.2",
             "geometry.dimension=2",
-            "coupling.radius_threshold=3e-5,3e-4,1e-3,3e-3",
-            "motion.relax_tolerance=3e-4,3e-3,1e-2,3e-2",
+            "coupling.radius_threshold=1e-3,2e-3,8e-3,1.6e-2",
+            "motion.relax_tolerance=1e-3,3e-3,3e-2,1e-1",
             "motion.relaxation=density-scaling,fire",
             "hydraulics.fourier_number=0.25,1.0",
-            "threads=1",
+            "threads=2",
         ],
-        "reference": ["resolution=1.0", "coupling.radius_threshold=3e-5", "motion.relax_tolerance=3e-4",
+        "reference": ["resolution=1.2", "coupling.radius_threshold=1e-3", "motion.relax_tolerance=1e-3",
                       "hydraulics.fourier_number=0.25"],
-        "at_w": 100.0,
+        "at_w": 125.0,
         "seeds": [2, 3],
         "combos": [],
-        "quick_grid": ["resolution=0.5", "coupling.radius_threshold=1e-3", "motion.relax_tolerance=1e-2"],
-        "quick_reference": ["coupling.radius_threshold=3e-5"],
+        "quick_grid": ["resolution=0.6", "coupling.radius_threshold=8e-3"],
+        "quick_reference": ["coupling.radius_threshold=2e-3"],
     },
     "sr1": {
         "grid": ["coupling.radius_threshold=3e-4,1e-3", "motion.relax_tolerance=3e-3,1e-2"],
@@ -187,6 +188,8 @@ def metrics(run, ref, at_w):
     m["particles_total"] = (run["summary"] or {}).get("particles", {}).get("total", math.nan)
     m["sim_wall_s"] = sr.sim_wall(run)
     m["process_wall_s"] = (run["record"] or {}).get("process_wall_s", math.nan)
+    m["process_cpu_s"] = (run["record"] or {}).get("process_cpu_s", math.nan)
+    m["cost_s"] = m["process_cpu_s"] if COST[0] == "cpu" else m["sim_wall_s"]
     m["load_before"] = ((run["record"] or {}).get("loadavg_before") or [math.nan])[0]
     m["load_after"] = ((run["record"] or {}).get("loadavg_after") or [math.nan])[0]
     s = run["summary"] or {}
@@ -223,7 +226,7 @@ def metrics(run, ref, at_w):
         v = m[k]
         parts.append(math.inf if (isinstance(v, float) and math.isinf(v)) else (v / tol if not math.isnan(v) else math.nan))
     score = _nanmax(parts)
-    if m["status"] not in ("OK", "kOk", "ok") or not reached:
+    if not sr.ok(run) or not reached:
         score = math.inf
     m["score"] = score
     return m
@@ -251,7 +254,7 @@ def _nanmax(vals):
 
 
 def pareto(points):
-    """Names of runs not dominated in (sim wall, score): no other run is at least as fast and as accurate
+    """Names of runs not dominated in (cost, score): no other run is at least as fast and as accurate
     and strictly better in one."""
     ok = [p for p in points if not math.isinf(p.m.get("score", math.inf)) and not math.isnan(p.m.get("score", math.nan))]
     front = set()
@@ -260,8 +263,8 @@ def pareto(points):
         for q in ok:
             if q is p:
                 continue
-            if (q.m["sim_wall_s"] <= p.m["sim_wall_s"] and q.m["score"] <= p.m["score"]
-                    and (q.m["sim_wall_s"] < p.m["sim_wall_s"] or q.m["score"] < p.m["score"])):
+            if (q.m["cost_s"] <= p.m["cost_s"] and q.m["score"] <= p.m["score"]
+                    and (q.m["cost_s"] < p.m["cost_s"] or q.m["score"] < p.m["score"])):
                 dominated = True
                 break
         if not dominated:
@@ -270,7 +273,7 @@ def pareto(points):
 
 
 CSV_COLS = ["name", "kind", "knob", "value", "overrides", "threads", "status", "particles_soil", "particles_total",
-            "sim_wall_s", "process_wall_s", "load_before", "load_after", "final_time_h", "final_w_pct",
+            "sim_wall_s", "process_wall_s", "process_cpu_s", "load_before", "load_after", "final_time_h", "final_w_pct",
             "hyd_steps", "relaxations", "mech_steps", "w_fmc_pct", "blocks", "cif_at_w", "mc_ss_at_w", "mc_sb_at_w",
             "mc_ss_frac_at_w", "mc_sb_frac_at_w", "w_top_at_w", "w_bottom_at_w", "e_w_fmc_pp", "e_blocks", "e_cif",
             "e_mc_ss_rel", "e_mc_sb_rel", "e_mc_rel", "e_wt_pp", "e_topbot_pp", "score", "pareto", "command"]
@@ -334,17 +337,17 @@ def markdown(args, tag, points, front, ref, at_w, base_sets, stages):
     lines.append("")
     lines.append("Command: `/usr/bin/python3 tests/benchmark/study.py " + " ".join(args.argv) + "`")
     lines.append("")
-    hdr = ["run", "soil particles", "wall s", "× faster than ref", "w 1st macro %", "Δ pp", "blocks", "Δ",
+    hdr = ["run", "soil particles", "wall s", "CPU s", f"× cheaper than ref ({args.cost})", "w 1st macro %", "Δ pp", "blocks", "Δ",
            f"CIF@{at_w:g}", "Δ", "ss/sb broken @w* ‰", "rel Δ ss / sb", "w(t) max Δ pp", "top/bot Δ pp", "score",
            "Pareto"]
     rows = []
     for p in points:
         m = p.m
-        speed = refp.m["sim_wall_s"] / m["sim_wall_s"] if m["sim_wall_s"] and not math.isnan(m["sim_wall_s"]) else math.nan
+        speed = refp.m["cost_s"] / m["cost_s"] if m["cost_s"] and not math.isnan(m["cost_s"]) else math.nan
         name = f"**{p.name}**" if p.kind in ("base", "reference") else p.name
-        if m["status"] not in ("OK",):
+        if not sr.ok(p.run):
             name += f" ({m['status']})"
-        rows.append([name, f(m["particles_soil"], 0), f(m["sim_wall_s"], 1), f(speed, 2), f(m["w_fmc_pct"], 1),
+        rows.append([name, f(m["particles_soil"], 0), f(m["sim_wall_s"], 1), f(m["process_cpu_s"], 1), f(speed, 2), f(m["w_fmc_pct"], 1),
                      f(m.get("e_w_fmc_pp"), 1), f(m["blocks"], 0), f(m.get("e_blocks"), 0), f(m["cif_at_w"], 3),
                      f(m.get("e_cif"), 3),
                      f"{f(1e3 * m['mc_ss_frac_at_w'], 1)} / {f(1e3 * m['mc_sb_frac_at_w'], 1)}",
@@ -355,7 +358,8 @@ def markdown(args, tag, points, front, ref, at_w, base_sets, stages):
     lines.append("Score = max over metrics of error ÷ tolerance (" +
                  ", ".join(f"{k} {v:g}" for k, v in TOLERANCES.items()) +
                  "); ∞: failed, w* not reached, or a macro-crack in only one of the run and the reference. "
-                 "● Pareto-optimal in (wall time, score).")
+                 f"● Pareto-optimal in ({args.cost} time, score). Load average (1 min) before the runs: " +
+                 ", ".join(f"{f(p.m['load_before'], 1)}" for p in points) + f" ({os.cpu_count()} cores).")
     lines.append("")
     if stages:
         lines.append("Wall seconds per physical hour, per engine stage (summary.json `stage_seconds` ÷ final time):")
@@ -372,46 +376,56 @@ def markdown(args, tag, points, front, ref, at_w, base_sets, stages):
     return "\n".join(lines) + "\n"
 
 
+COST = ["wall"]
+COST_LABEL = {"wall": "simulation wall time (s)", "cpu": "process CPU time (s)"}
+
+
 def plot(path, tag, points, front):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     knobs = sorted({p.knob or p.kind for p in points})
     cmap = plt.get_cmap("tab10")
     color = {k: cmap(i % 10) for i, k in enumerate(knobs)}
     panels = [("score", "score (max error ÷ tolerance)"), ("e_w_fmc_pp", "|Δ w at 1st macro-crack| (pp)"),
-              ("e_wt_pp", "max |Δ w(t)| (pp)"), ("e_mc_rel", "micro-crack fraction, rel. error")]
-    fig, axes = plt.subplots(2, 2, figsize=(12, 9))
+              ("e_blocks", "|Δ final blocks|"), ("e_cif", "|Δ CIF| at w*"),
+              ("e_mc_rel", "micro-crack fraction at w*, max rel. error"), ("e_wt_pp", "max |Δ w(t)| (pp)"),
+              ("e_topbot_pp", "max |Δ w top|, |Δ w bottom| at w* (pp)")]
+    fig, axes = plt.subplots(2, 4, figsize=(18, 8.5))
     for ax, (key, label) in zip(axes.flat, panels):
-        xs, ys = [], []
         for p in points:
-            x, y = p.m.get("sim_wall_s", math.nan), p.m.get(key, math.nan)
+            x, y = p.m.get("cost_s", math.nan), p.m.get(key, math.nan)
             if math.isnan(x):
                 continue
-            fin = not (math.isnan(y) or math.isinf(y))
-            yy = y if fin else None
             k = p.knob or p.kind
-            marker = "*" if p.kind == "reference" else ("s" if p.kind == "base" else "o")
-            if yy is None:
-                ax.annotate(p.name + " (∞/–)", (x, 0), fontsize=6, color="red", rotation=60)
+            if math.isnan(y) or math.isinf(y):
+                ax.annotate(p.name + (" (∞)" if math.isinf(y) else " (–)"), (x, 0), fontsize=6, color="red",
+                            rotation=60, xycoords=("data", "axes fraction"))
                 continue
-            ax.scatter([x], [yy], color=color[k], marker=marker, s=70 if p.kind != "knob" else 35, zorder=3,
-                       edgecolors="black" if p.name in front and key == "score" else "none", linewidths=1.5)
-            ax.annotate(p.name, (x, yy), fontsize=6, xytext=(3, 3), textcoords="offset points")
-            xs.append(x)
-            ys.append(yy)
+            marker = "*" if p.kind == "reference" else ("s" if p.kind == "base" else "o")
+            ax.scatter([x], [y], color=color[k], marker=marker, s=90 if p.kind != "knob" else 35, zorder=3,
+                       edgecolors="black" if (p.name in front and key == "score") else "none", linewidths=1.5)
+            ax.annotate(p.name, (x, y), fontsize=6, xytext=(3, 3), textcoords="offset points")
         if key == "score":
-            fr = sorted([p for p in points if p.name in front], key=lambda p: p.m["sim_wall_s"])
+            fr = sorted([p for p in points if p.name in front], key=lambda p: p.m["cost_s"])
             if fr:
-                ax.step([p.m["sim_wall_s"] for p in fr], [p.m["score"] for p in fr], where="post", color="black",
+                ax.step([p.m["cost_s"] for p in fr], [p.m["score"] for p in fr], where="post", color="black",
                         lw=1, ls="--", label="Pareto front")
-                ax.axhline(1.0, color="grey", lw=0.8, ls=":", label="every metric at its tolerance")
-                ax.legend(fontsize=7)
+            ax.axhline(1.0, color="grey", lw=0.8, ls=":", label="every metric at its tolerance")
+            ax.legend(fontsize=7)
+        lin = {"score": 0.1, "e_cif": 1e-3, "e_mc_rel": 0.01}.get(key, 0.1)
+        ax.set_yscale("symlog", linthresh=lin)
+        finite = [p.m.get(key) for p in points if isinstance(p.m.get(key), float) and math.isfinite(p.m.get(key))]
+        ax.set_ylim(0, max([lin] + finite) * 2.0)
         ax.set_xscale("log")
-        ax.set_xlabel("simulation wall time (s)")
-        ax.set_ylabel(label)
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.set_xlabel(COST_LABEL[COST[0]])
+        ax.set_ylabel(label, fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
+    axes.flat[-1].axis("off")
     handles = [plt.Line2D([], [], marker="o", ls="", color=color[k], label=k) for k in knobs]
     fig.legend(handles=handles, loc="upper center", ncol=min(len(knobs), 6), fontsize=8)
     fig.suptitle(f"speed against error: {tag} (■ base, ★ reference, black edge: Pareto-optimal)", y=0.94)
@@ -434,7 +448,11 @@ def main():
     ap.add_argument("--combo", action="append", help="NAME:field=v;field=v a point changing several knobs")
     ap.add_argument("--seeds", type=lambda s: [int(x) for x in s.split(",") if x], help="extra base runs with these seeds")
     ap.add_argument("--at-w", type=float, help="the fixed mean w [%%] for CIF, micro-cracks and top/bottom w")
-    ap.add_argument("--threads", type=int, default=2, help="engine threads of every run (default 2)")
+    ap.add_argument("--threads", type=int, help="engine threads of every run (default: the preset's, 2 when it "
+                    "says 0)")
+    ap.add_argument("--cost", choices=["wall", "cpu"], default="wall", help="what the Pareto front and the plot "
+                    "use as the price of a run: summary.json wall_seconds (default) or the process CPU seconds "
+                    "(steadier on a shared machine; equal to wall time for one thread on an idle machine)")
     ap.add_argument("--quick", action="store_true", help="a small grid for a smoke run")
     ap.add_argument("--runs-dir", help="where the runs go (default /tmp/mudcrack-study/<tag>)")
     ap.add_argument("--docs-dir", default=os.path.join(sr.REPO, "docs"), help="where data/, figures/ and "
@@ -454,6 +472,9 @@ def main():
     at_w = args.at_w if args.at_w is not None else spec["at_w"]
     runs_dir = args.runs_dir or os.path.join("/tmp/mudcrack-study", tag)
     base_case = sr.preset_case(binary, args.preset, args.base)
+    COST[0] = args.cost
+    if args.threads is None:
+        args.threads = int(base_case.get("threads", 0)) or 2
     base_sets, points = build_points(args, spec, base_case)
 
     print(f"study {tag}: {len(points)} runs in {runs_dir}")

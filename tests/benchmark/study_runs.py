@@ -15,6 +15,7 @@ import csv
 import json
 import math
 import os
+import resource
 import shlex
 import subprocess
 import sys
@@ -88,6 +89,7 @@ def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun
             os.remove(p)
     log("  $ " + " ".join(shlex.quote(c) for c in cmd))
     load0 = os.getloadavg()
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
     with open(os.path.join(out_dir, "mudcrack.log"), "w") as logf:
         try:
@@ -95,11 +97,14 @@ def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun
         except subprocess.TimeoutExpired:
             rc = 124
     wall = time.monotonic() - t0
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     rec = {
         "ident": ident,
         "command": " ".join(shlex.quote(c) for c in cmd),
         "rc": rc,
         "process_wall_s": wall,
+        "process_cpu_s": cpu,
         "loadavg_before": load0,
         "loadavg_after": os.getloadavg(),
         "cpu_count": os.cpu_count(),
@@ -108,7 +113,7 @@ def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun
     }
     with open(rec_path, "w") as f:
         json.dump(rec, f, indent=1)
-    log(f"    rc={rc} wall={wall:.1f} s load={load0[0]:.1f}->{rec['loadavg_after'][0]:.1f}")
+    log(f"    rc={rc} wall={wall:.1f} s cpu={cpu:.1f} s load={load0[0]:.1f}->{rec['loadavg_after'][0]:.1f}")
     return rec
 
 
@@ -256,6 +261,11 @@ def stage_seconds_per_hour(run):
     if not st or hours <= 0:
         return {}
     return {k: v / hours for k, v in st.items()}
+
+
+def ok(run):
+    """Whether the run finished with status ok."""
+    return str(((run["summary"] or {}).get("status") or {}).get("code", "")).lower() == "ok"
 
 
 def sim_wall(run):
