@@ -7,6 +7,7 @@
 
 #include "mudcrack/scene.h"
 #include "mudcrack/simulation.h"
+#include "free_shrink_run.h"
 #include "step/crack_analysis.h"
 
 namespace mudcrack {
@@ -50,6 +51,19 @@ TEST_F(DryingSlowTest, DemoDetachesFromTheMouldThenCracksIntoBlocksWithinAMinute
               watch.first_split_wall, (long long)watch.last.blocks, 100 * watch.last.w_mean, wall,
               (long long)s.counters.mechanical_steps);
   EXPECT_LT(wall, 60.0);
+}
+
+TEST_F(DryingSlowTest, FreeShrinkStrainFollowsAlphaTimesWaterLostAndDegradesWithCoarserMechanicalUpdates) {
+  const FreeShrinkResult fine = RunFreeShrink(135.0, 1e-3);
+  PrintFreeShrink(fine);
+  EXPECT_NEAR(fine.bulk / fine.expected, 1.0, 0.02);
+  EXPECT_NEAR(fine.whole / fine.expected, 1.0, 0.05);
+  EXPECT_LE(fine.broken_ss, fine.ss_bonds / 100);
+  // 4× larger radius increments: a quarter of the relaxations, but the rough base holds back more
+  const FreeShrinkResult coarse = RunFreeShrink(135.0, 4e-3);
+  PrintFreeShrink(coarse);
+  EXPECT_LT(coarse.relaxations, fine.relaxations);
+  EXPECT_GT(std::abs(coarse.bulk / coarse.expected - 1.0), std::abs(fine.bulk / fine.expected - 1.0));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mudcrack/scene.h"
+#include "free_shrink_run.h"
 #include "scenes/scenes.h"
 #include "step/hydraulics.h"
 #include "step/shrinkage.h"
@@ -163,6 +164,17 @@ TEST_F(DryingSceneTest, OneDimensionalColumnOfTheRectangularSampleDeliversThePap
   EXPECT_LT(report[2], 106.0);  // physics.md's 1D estimate: ≈ 102 % (paper 100.7 %)
   EXPECT_GT(report[3], 41.5 + 5.0);  // falls short late: the crack faces must take over in 3D
   EXPECT_GT(s.hydraulics.shortfall, 0.0);
+}
+
+TEST_F(DryingSceneTest, FreeShrinkSampleShrinksByAlphaTimesWaterLostWithoutCracking) {
+  // Δw ≈ 10 % here; drying_slow_test.cpp goes to 20 % and compares mechanical-update thresholds
+  const FreeShrinkResult r = RunFreeShrink(145.0, 1e-3);
+  PrintFreeShrink(r);
+  EXPECT_NEAR(r.bulk / r.expected, 1.0, 0.02);
+  EXPECT_NEAR(r.whole / r.expected, 1.0, 0.05);
+  EXPECT_EQ(r.broken_sb, 0);                  // no soil–mould bond exists
+  EXPECT_LE(r.broken_ss, r.ss_bonds / 100);   // (almost) no soil–soil break
+  EXPECT_EQ(r.blocks, 1);
 }
 
 }  // namespace
