@@ -13,8 +13,8 @@
 // A snapshot or crack map "at w" is taken at the first sample whose mean w is at or below w.
 //
 // First macro-crack: the first bond break after which the intact soil–soil bond network holds more
-// soil blocks (components of ≥ 1 % of the soil particles, see step/crack_analysis.h) than the
-// initial network. It is detected at a sample and pinned to the exact break by bisection over the
+// soil blocks (components of ≥ 1 % of the soil particles and ≥ 20 grains, see
+// step/crack_analysis.h) than the initial network. It is detected at a sample and pinned to the exact break by bisection over the
 // break list; its w is that break's sample-mean w. Every later rise of the block count is listed too.
 //
 // Errors: Create fails with a Status naming the directory when it cannot be made or written. A

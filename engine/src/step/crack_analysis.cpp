@@ -163,7 +163,9 @@ void CrackAnalyzer::Reset() {
 
 int64_t CrackAnalyzer::MinBlockSize(const Model& m) const {
   const double f = std::max(0.0, options_.min_block_fraction);
-  return std::max<int64_t>(1, static_cast<int64_t>(std::ceil(f * m.n_soil - 1e-9)));
+  const int64_t by_fraction = static_cast<int64_t>(std::ceil(f * m.n_soil - 1e-9));
+  const int64_t grains = std::min<int64_t>(std::max<int64_t>(0, options_.min_block_grains), m.n_soil);
+  return std::max<int64_t>({1, by_fraction, grains});
 }
 
 int32_t CrackAnalyzer::Find(int32_t a) {

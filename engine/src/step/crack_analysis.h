@@ -7,18 +7,21 @@
 //    by mode. A break whose producer left the mode kNone is classified here from the bond's
 //    accumulated plastic displacements with ClassifyBreakMode.
 //  * soil blocks: connected components (union-find) of the soil particles joined by intact soil–soil
-//    bonds that hold at least `min_block_fraction` of the soil particles (and at least one). Loose
-//    grains and crumbs that lost all their bonds are debris, not blocks; with min_block_fraction = 0
-//    every component counts.
+//    bonds that hold at least `min_block_fraction` (1 %) of the soil particles and at least
+//    `min_block_grains` (20) of them, or all of them in a smaller sample. Loose grains and crumbs at a
+//    crack lip or the base are debris, not blocks; with both set to 0 every component counts.
 //  * crack intensity factor (CIF): the top view is rasterised on a grid of cells (cell ≈ r_min/2).
 //    Each soil sphere stamps, over the cells its slightly enlarged disc covers (radius ×
 //    coverage_radius_factor, which closes the pores between touching grains), the height of its cap.
-//    A mould cell is cracked when no soil covers it, or when the soil seen there lies deeper than
-//    crack_depth_radii mean radii below the local surface (the highest soil within ±4 r_max), i.e. one
-//    looks down into a gap at least 1.5 grains deep (a crack that stops above the base, up to 8 r_max
-//    wide; wider ones that do not reach the base show as cracks along their edges). CIF = cracked mould cells / mould cells, the mould being the initial
-//    interior (rectangle, or the inscribed circle of a circular mould). 2D scenes (x–z) use a line of
-//    cells along x: the cracked fraction of the top line.
+//    A mould cell is a crack candidate when no soil covers it, or when the soil seen there lies
+//    deeper than crack_depth_radii mean radii below the local surface (the highest soil within
+//    ±4 r_max), i.e. one looks down into a gap at least two grains deep (a crack that stops above the
+//    base, up to 8 r_max wide; wider ones that do not reach the base show as cracks along their
+//    edges). The candidates are then opened (eroded and dilated) by a 3 × 3-cell square, so pores
+//    between grains and gaps narrower than ~1.5 r_min are not cracks (a fresh packing shows none).
+//    CIF = cracked mould cells / mould cells, the mould being the initial interior (rectangle, or the
+//    inscribed circle of a circular mould). 2D scenes (x–z) use a line of cells along x: the cracked
+//    fraction of the top line.
 //  * tension: over intact bonds, the fraction with σn > 0, and the mean |F·n| of the tensile and of the
 //    compressive ones.
 //  * w_top / w_bottom: solids-weighted mean w of the soil particles whose initial centre is above /
@@ -65,10 +68,11 @@ const char* BondTypeName(BondType type);    // "soil-soil" | "soil-boundary"
 
 struct CrackAnalysisOptions {
   double min_block_fraction = 0.01;     // a block holds ≥ this fraction of the soil particles [-]
+  int64_t min_block_grains = 20;        // … and ≥ this many (at most all of them) [particles]
   double cell_radii = 0.5;              // top-view cell size in units of the smallest soil radius [-]
   int max_cells_per_side = 2048;        // the cell grows when the mould would need more [-]
   double coverage_radius_factor = 1.15; // stamped disc radius / sphere radius [-]
-  double crack_depth_radii = 3.0;       // depth below the local surface that reads as a crack [mean radii]
+  double crack_depth_radii = 4.0;       // depth below the local surface that reads as a crack [mean radii]
   double surface_window_radii = 4.0;    // half-width of the local-surface window [r_max]
   int crack_opening_cells = 1;          // cracks are ≥ 2k+1 cells wide: opening by a (2k+1)² square [-]
   double margin_fraction = 0.04;        // raster margin around the mould, of its larger side [-]
@@ -125,7 +129,7 @@ class CrackAnalyzer {
   // completed the split is breaks[k − 1]. Returns hi when only hi qualifies. O(n_bonds · log(hi − lo)).
   size_t FirstBreakRaisingBlocks(const Model& m, const std::vector<BreakEvent>& breaks, size_t lo,
                                  size_t hi, int64_t base);
-  // Smallest block size counted [particles].
+  // Smallest block size counted [particles]: max(⌈fraction · n_soil⌉, grains), at most n_soil, ≥ 1.
   int64_t MinBlockSize(const Model& m) const;
 
   // Micro-crack tally of s.breaks (incremental: only entries appended since the last call).

@@ -55,6 +55,7 @@ TEST_F(CrackAnalysisTest, ChainSplitsIntoOneBlockPerCutPlusOne) {
   MakeChain(10, &m, &s);
   CrackAnalysisOptions all;
   all.min_block_fraction = 0.0;
+  all.min_block_grains = 0;
   CrackAnalyzer a(all);
   EXPECT_EQ(a.CountBlocks(m, s), 1);
   s.bonds.broken[2] = 1;
@@ -76,6 +77,7 @@ TEST_F(CrackAnalysisTest, SoilBoundaryBondsDoNotJoinBlocks) {
   s.bonds.broken = {0, 0};
   CrackAnalysisOptions all;
   all.min_block_fraction = 0.0;
+  all.min_block_grains = 0;
   CrackAnalyzer a(all);
   EXPECT_EQ(a.CountBlocks(m, s), 2);
 }
@@ -94,17 +96,28 @@ TEST_F(CrackAnalysisTest, IntactLatticeIsOneBlockAndAPlanarCutMakesTwo) {
 }
 
 TEST_F(CrackAnalysisTest, DetachedGrainIsDebrisNotABlock) {
-  // cut out one corner particle: 960 soil particles, the minimum block is 1 % = 10 particles
+  // cut out one corner particle: 960 soil particles, the minimum block is max(1 % = 10, 20) particles
   const int32_t corner = lat_.Soil(0, 0, lat_.nz - 1);
   for (int32_t b = 0; b < m_.n_bonds0(); ++b)
     if (m_.bond_i[b] == corner || m_.bond_j[b] == corner) BreakBond(m_, &s_, b, 1.0, BreakMode::kShear);
   CrackAnalyzer a;
-  EXPECT_EQ(a.MinBlockSize(m_), 10);
+  EXPECT_EQ(a.MinBlockSize(m_), 20);
   EXPECT_EQ(a.CountBlocks(m_, s_), 1);
   CrackAnalysisOptions all;
   all.min_block_fraction = 0.0;
+  all.min_block_grains = 0;
   CrackAnalyzer raw(all);
   EXPECT_EQ(raw.CountBlocks(m_, s_), 2);
+}
+
+TEST_F(CrackAnalysisTest, MinimumBlockIsOnePercentButAtLeastTwentyGrains) {
+  Model chain, big;
+  State s1, s2;
+  CrackAnalyzer a;
+  MakeChain(10, &chain, &s1);
+  EXPECT_EQ(a.MinBlockSize(chain), 10) << "a sample smaller than 20 grains: all of it";
+  MakeLattice(50, 20, 10, kH, 0.75 * kH, &big, &s2);
+  EXPECT_EQ(a.MinBlockSize(big), 100) << "1 % of 10 000";
 }
 
 TEST_F(CrackAnalysisTest, FirstBreakRaisingBlocksIsTheBondThatCompletesTheCut) {
@@ -194,18 +207,36 @@ TEST_F(CrackAnalysisTest, OpenedCutGivesTheGapsShareOfTheTopArea) {
 }
 
 TEST_F(CrackAnalysisTest, CrackOpenAboveAnIntactBottomLayerIsSeenWhenDeep) {
-  // open the top three layers only; looking into the gap one sees the bottom layer 3 h below the top
-  for (int32_t i = 0; i < m_.n_soil; ++i)
-    if (m_.position0[i].x() > 20 * kH && m_.position0[i].z() > 2 * kH) s_.particles.x[i].x() += 2 * kH;
+  // five layers; open the top four: looking into the gap one sees the bottom layer 4 h = 5.3 r deep
+  Model m;
+  State s;
+  MakeLattice(40, 6, 5, kH, 0.75 * kH, &m, &s);
+  for (int32_t i = 0; i < m.n_soil; ++i)
+    if (m.position0[i].x() > 20 * kH && m.position0[i].z() > 2 * kH) s.particles.x[i].x() += 2 * kH;
   CrackAnalyzer a;
-  EXPECT_GT(a.RasterizeTopView(m_, s_).cracked_cells, 0);
-  // a shallow step (only the top layer opened, depth h < 3 mean radii) is not a crack
-  State shallow = s_;
-  shallow.particles.x = m_.position0;
-  for (int32_t i = 0; i < m_.n_soil; ++i)
-    if (m_.position0[i].x() > 20 * kH && m_.position0[i].z() > 4 * kH) shallow.particles.x[i].x() += 2 * kH;
+  EXPECT_GT(a.RasterizeTopView(m, s).cracked_cells, 0);
+  // a shallow step (the top two layers opened, depth 2 h = 2.7 r < 4 r) is not a crack
+  State shallow = s;
+  shallow.particles.x = m.position0;
+  for (int32_t i = 0; i < m.n_soil; ++i)
+    if (m.position0[i].x() > 20 * kH && m.position0[i].z() > 4 * kH) shallow.particles.x[i].x() += 2 * kH;
   CrackAnalyzer b;
-  EXPECT_EQ(b.RasterizeTopView(m_, shallow).cracked_cells, 0);
+  EXPECT_EQ(b.RasterizeTopView(m, shallow).cracked_cells, 0);
+}
+
+TEST_F(CrackAnalysisTest, GapsNarrowerThanThreeCellsAreNotCracks) {
+  // open the cut by just enough for a gap of ~2 cells: a candidate stripe, removed by the opening
+  for (int32_t b : BondsCrossingX(m_, 20 * kH)) BreakBond(m_, &s_, b, 1.0, BreakMode::kTensile);
+  CrackAnalyzer probe;
+  const double cell = probe.RasterizeTopView(m_, s_).cell;
+  const double r_stamp = 1.15 * 0.75 * kH;
+  ShiftBeyondX(m_, &s_, 20 * kH, 2 * r_stamp - kH + 2.0 * cell);
+  CrackAnalyzer a;
+  EXPECT_EQ(a.RasterizeTopView(m_, s_).cracked_cells, 0);
+  CrackAnalysisOptions raw;
+  raw.crack_opening_cells = 0;
+  CrackAnalyzer b(raw);
+  EXPECT_GT(b.RasterizeTopView(m_, s_).cracked_cells, 0);
 }
 
 TEST_F(CrackAnalysisTest, WaterContentOfTopAndBottomHalvesByInitialHeight) {
