@@ -12,9 +12,11 @@
 //
 // Prints one line per (threads, repeat) and, with --csv, appends rows
 //   machine,pack,n,threads,repeat,steps,seconds,cpu_seconds,particle_steps_per_s,bond_steps_per_s,bonds_per_particle,
-//   coordination,rss_bytes_per_particle,peak_rss_mb,broken
-// Memory per particle: the growth of the resident set from before the model is built to after the run,
-// divided by the particle count (state, model, bonds, contacts, work arrays; not the code).
+//   coordination,rss_bytes_per_particle,held_bytes_per_particle,peak_rss_mb,broken
+// Memory per particle: (rss) the growth of the resident set from before the model is built to after the
+// run, divided by the particle count (includes the benchmark's own copies of the packing and bond
+// pairs); (held) the bytes held by every vector of the model and state (capacity × element size), the
+// engine's real footprint. The hydraulic arrays are empty here (a mechanics-only block).
 #include <omp.h>
 
 #include <algorithm>
@@ -68,6 +70,45 @@ bool LoadPack(const std::string& path, std::vector<Vec3>* x, std::vector<double>
   return !x->empty();
 }
 
+// Bytes held by the vectors of the model and state (capacity × element size), by group.
+struct Account {
+  double model = 0, particles = 0, bonds = 0, contacts = 0, work = 0, hydraulics = 0;
+  template <typename V>
+  static double B(const V& v) {
+    return static_cast<double>(v.capacity() * sizeof(typename V::value_type));
+  }
+  double total() const { return model + particles + bonds + contacts + work + hydraulics; }
+};
+
+Account Measure(const mudcrack::Model& m, const mudcrack::State& s) {
+  Account a;
+  a.model = Account::B(m.radius0) + Account::B(m.position0) + Account::B(m.prescribed_velocity) +
+            Account::B(m.solid_volume) + Account::B(m.volume0) + Account::B(m.bond_i) + Account::B(m.bond_j) +
+            Account::B(m.bond_type);
+  const auto& p = s.particles;
+  a.particles = Account::B(p.x) + Account::B(p.v) + Account::B(p.omega) + Account::B(p.force) + Account::B(p.torque) +
+                Account::B(p.radius) + Account::B(p.mass) + Account::B(p.inertia) + Account::B(p.stiffness);
+  const auto& b = s.bonds;
+  a.bonds = Account::B(b.broken) + Account::B(b.gap0) + Account::B(b.un_plastic) + Account::B(b.us) +
+            Account::B(b.us_plastic) + Account::B(b.plastic_n) + Account::B(b.plastic_s) + Account::B(b.damage) +
+            Account::B(b.normal_stress) + Account::B(b.force) + Account::B(b.normal) + Account::B(b.kn) +
+            Account::B(b.strength) + Account::B(b.softening) + Account::B(b.area);
+  const auto& c = s.contacts;
+  a.contacts = Account::B(c.i) + Account::B(c.j) + Account::B(c.shear) + Account::B(c.force) + Account::B(c.x_at_build) +
+               Account::B(c.r_at_build);
+  const auto& w = s.mech;
+  a.work = Account::B(w.bond_offset) + Account::B(w.bond_entry) + Account::B(w.contact_offset) +
+           Account::B(w.contact_entry) + Account::B(w.contact_normal) + Account::B(w.contact_kn) +
+           Account::B(w.contact_area) + Account::B(w.contact_friction) + Account::B(w.inertial_mass) +
+           Account::B(w.inertial_inertia) + Account::B(w.bond_stiffness);
+  const auto& h = s.hydraulics;
+  a.hydraulics = Account::B(h.water) + Account::B(h.evap_rate) + Account::B(h.surface) + Account::B(h.theta) +
+                 Account::B(h.micro_diffusivity) + Account::B(h.conductance) + Account::B(h.demand) +
+                 Account::B(h.bond_offset) + Account::B(h.bond_list) + Account::B(s.shrink.strain) +
+                 Account::B(s.shrink.radius_at_update);
+  return a;
+}
+
 struct Options {
   std::string pack;
   std::vector<int> threads = {1, 2};
@@ -116,6 +157,7 @@ int main(int argc, char** argv) {
       double seconds = 0.0, cpu = 0.0, bonds = 0.0;
       int32_t n = 0;
       long rss1 = 0;
+      Account acc;
       {
         // grips: 2 r_max from either end in x
         double xlo = 1e300, xhi = -1e300, rmax = 0.0;
@@ -184,6 +226,7 @@ int main(int argc, char** argv) {
         bonds = m.n_bonds0();
         for (uint8_t b : s.bonds.broken) broken += b != 0;
         rss1 = ReadStatusKb("VmRSS:");
+        acc = Measure(m, s);
       }
       const double ps = n * double(o.steps) / seconds, bs = bonds * o.steps / seconds;
       const double per = (rss1 - rss0) * 1024.0 / n;
@@ -192,6 +235,10 @@ int main(int argc, char** argv) {
                   "bonds/particle %.2f (coordination %.2f), %.0f B/particle, peak RSS %.0f MB, broken %d\n",
                   o.pack.c_str(), n, threads, o.steps, seconds, cpu, ps, bs, bonds / n, 2 * bonds / n, per,
                   peak / 1024.0, broken);
+      std::printf("  held by model+state vectors: %.0f B/particle (model %.0f, particles %.0f, bonds %.0f, contacts %.0f, "
+                  "work %.0f, hydraulics %.0f)\n",
+                  acc.total() / n, acc.model / n, acc.particles / n, acc.bonds / n, acc.contacts / n, acc.work / n,
+                  acc.hydraulics / n);
       if (!o.csv.empty()) {
         std::ifstream probe(o.csv);
         const bool fresh = !probe.good();
@@ -199,10 +246,10 @@ int main(int argc, char** argv) {
         std::ofstream f(o.csv, std::ios::app);
         if (fresh)
           f << "machine,pack,n,threads,repeat,steps,seconds,cpu_seconds,particle_steps_per_s,bond_steps_per_s,bonds_per_particle,"
-               "coordination,rss_bytes_per_particle,peak_rss_mb,broken\n";
+               "coordination,rss_bytes_per_particle,held_bytes_per_particle,peak_rss_mb,broken\n";
         f << o.machine << ',' << o.pack << ',' << n << ',' << threads << ',' << rep << ',' << o.steps << ','
           << seconds << ',' << cpu << ',' << ps << ',' << bs << ',' << bonds / n << ',' << 2 * bonds / n << ',' << per << ','
-          << peak / 1024.0 << ',' << broken << '\n';
+          << acc.total() / n << ',' << peak / 1024.0 << ',' << broken << '\n';
       }
     }
   }

@@ -104,10 +104,13 @@ struct MechanicsWork {
   std::vector<double> contact_kn;        // per-area normal stiffness of the pair k_n [Pa/m] (n_contacts)
   std::vector<double> contact_area;      // contact area A_c [m²] (n_contacts)
   std::vector<double> contact_friction;  // Coulomb μ of the pair [-] (n_contacts)
-  std::vector<double> inertial_mass;     // mass used for inertia, density scaling included [kg] (n_particles)
-  std::vector<double> inertial_inertia;  // moment of inertia used for rotation [kg·m²] (n_particles)
+  std::vector<double> inertial_mass;     // density-scaled mass for inertia [kg] (n_particles; empty: physical)
+  std::vector<double> inertial_inertia;  // density-scaled moment of inertia [kg·m²] (n_particles; empty: physical)
   std::vector<double> bond_stiffness;    // Σ (K_n + K_s) of the particle's intact bonds [N/m] (n_particles)
   double travel_bound = 0.0;             // upper bound of any particle's travel since the last check [m]
+  double fire_alpha = 0.1;               // FIRE mixing parameter α [-] (motion.relaxation == "fire")
+  double fire_scale = 1.0;               // FIRE step as a multiple of the damped critical step [-]
+  int64_t fire_positive = 0;             // FIRE: consecutive steps with positive power
   double unbalanced = 0.0;               // mean |net force| of free soil particles / force_scale, last step [-]
   double kinetic_energy = 0.0;           // Σ ½ m v² + ½ I ω² at the last step (inertial masses) [J]
   int64_t last_rebuild_step = -1;        // mechanical step of the last neighbour-list rebuild

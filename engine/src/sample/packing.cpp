@@ -324,7 +324,7 @@ Status GeneratePacking(const PackingSpec& spec_in, Packing* out) {
   }
 
   // small packings run serially: two barriers per step cost more than they save (results are identical)
-  GenerationDem dem(reg, std::move(x), r, n < 20000 && spec.threads == 0 ? 1 : spec.threads);
+  GenerationDem dem(reg, std::move(x), r, n < 20000 ? 1 : spec.threads);
   // inflation, then relaxation with the lid on
   const int inflate_steps = 1500, relax_steps = 500;
   for (int k = 0; k < inflate_steps; ++k) {

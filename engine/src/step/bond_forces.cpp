@@ -41,7 +41,7 @@ void ComputeBondForces(const Model& m, State& s) {
   const double inv_ratio = 1.0 / m.bond.stiffness_ratio;
   const double tan_phi = m.bond.tan_friction, tol = m.bond.yield_tolerance;
   int64_t newly_broken = 0;
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m)) reduction(+ : newly_broken)
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nb)) reduction(+ : newly_broken)
   for (int32_t k = 0; k < nb; ++k) {
     if (b.broken[k]) continue;
     const int32_t i = m.bond_i[k], j = m.bond_j[k];

@@ -18,7 +18,7 @@ void ComputeContactForces(const Model& m, State& s) {
   const ParticleState& p = s.particles;
   const double dt = s.dt_mech;
   const int32_t nc = static_cast<int32_t>(c.i.size());
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m))
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nc))
   for (int32_t k = 0; k < nc; ++k) {
     const int32_t i = c.i[k], j = c.j[k];
     const Vec3 d = p.x[j] - p.x[i];

@@ -3,6 +3,7 @@
 #include "step/integration.h"
 
 #include <algorithm>
+#include <array>
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -172,6 +173,7 @@ Status IntegrateMotion(const Model& m, State& s) {
   const bool two_d = m.dimension == 2;
   const bool has_presc = static_cast<int32_t>(m.prescribed_velocity.size()) == n;
   if (static_cast<int32_t>(w.bond_stiffness.size()) != n) RefreshBondStiffness(m, s, nullptr);
+  const bool scaled = static_cast<int32_t>(w.inertial_mass.size()) == n;  // density scaling
   const int32_t nblocks = (n + kBlock - 1) / kBlock;
   thread_local std::vector<BlockResult> res;  // reused: no allocation per step
   res.assign(nblocks, BlockResult());
@@ -179,17 +181,75 @@ Status IntegrateMotion(const Model& m, State& s) {
   p.torque.resize(n);
   p.stiffness.resize(n);
 
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m))
+  // FIRE (Bitzek et al. 2006): gather first, then from the global power P = F·v + T·ω either mix the
+  // velocities towards the force (P > 0) or stop everything (P ≤ 0), adapting the step
+  const bool fire = m.motion.relaxation == "fire";
+  double mix_v = 0.0, mix_f = 0.0, mix_w = 0.0, mix_t = 0.0;  // v ← mix_v v + mix_f F*, ω likewise
+  bool fire_stop = false;
+  if (fire) {
+    thread_local std::vector<std::array<double, 5>> part;  // P, |F*|², |v|², |T|², |ω|² per block
+    part.assign(nblocks, {0, 0, 0, 0, 0});
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, n))
+    for (int32_t blk = 0; blk < nblocks; ++blk) {
+      std::array<double, 5> a{0, 0, 0, 0, 0};
+      const int32_t q_end = std::min(n, (blk + 1) * kBlock);
+      for (int32_t q = blk * kBlock; q < q_end; ++q) {
+        Vec3 f, t;
+        double k, ks;
+        Gather(m, s, q, &f, &t, &k, &ks);
+        p.force[q] = f;
+        p.torque[q] = t;
+        p.stiffness[q] = k;
+        if (q >= m.n_soil) continue;
+        const Vec3 fstar = f + p.mass[q] * g;
+        a[0] += fstar.dot(p.v[q]) + t.dot(p.omega[q]);
+        a[1] += fstar.squaredNorm();
+        a[2] += p.v[q].squaredNorm();
+        a[3] += t.squaredNorm();
+        a[4] += p.omega[q].squaredNorm();
+      }
+      part[blk] = a;
+    }
+    std::array<double, 5> sum{0, 0, 0, 0, 0};
+    for (const auto& a : part)
+      for (int c = 0; c < 5; ++c) sum[c] += a[c];
+    const double scale_max = std::min(2.0, 0.9 / std::max(m.motion.safety_factor, 1e-12));
+    if (sum[0] > 0.0) {
+      const double a = w.fire_alpha;
+      mix_v = 1.0 - a;
+      mix_f = sum[1] > 0.0 ? a * std::sqrt(sum[2] / sum[1]) : 0.0;
+      mix_w = 1.0 - a;
+      mix_t = sum[3] > 0.0 ? a * std::sqrt(sum[4] / sum[3]) : 0.0;
+      if (++w.fire_positive > 5) {
+        w.fire_scale = std::min(w.fire_scale * 1.1, scale_max);
+        w.fire_alpha *= 0.99;
+      }
+    } else {
+      fire_stop = true;
+      w.fire_scale *= 0.5;
+      w.fire_alpha = 0.1;
+      w.fire_positive = 0;
+    }
+  }
+
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, n))
   for (int32_t blk = 0; blk < nblocks; ++blk) {
     BlockResult r;
     const int32_t q_end = std::min(n, (blk + 1) * kBlock);
     for (int32_t q = blk * kBlock; q < q_end; ++q) {
       Vec3 f, t;
       double k, ks;
-      Gather(m, s, q, &f, &t, &k, &ks);
-      p.force[q] = f;
-      p.torque[q] = t;
-      p.stiffness[q] = k;
+      if (fire) {
+        f = p.force[q];
+        t = p.torque[q];
+        k = p.stiffness[q];
+        ks = k * (1.0 / m.bond.stiffness_ratio) / (1.0 + 1.0 / m.bond.stiffness_ratio);
+      } else {
+        Gather(m, s, q, &f, &t, &k, &ks);
+        p.force[q] = f;
+        p.torque[q] = t;
+        p.stiffness[q] = k;
+      }
       const double rq = p.radius[q];
       if (q >= m.n_soil) {  // boundary: fixed or prescribed velocity
         const Vec3 v = has_presc ? m.prescribed_velocity[q] : Vec3::Zero();
@@ -209,11 +269,24 @@ Status IntegrateMotion(const Model& m, State& s) {
         }
         r.unbalanced += fstar.norm();
         ++r.n_free;
-        const double mi = w.inertial_mass[q], ii = w.inertial_inertia[q];
+        const double mi = scaled ? w.inertial_mass[q] : p.mass[q];
+        const double ii = scaled ? w.inertial_inertia[q] : p.inertia[q];
         Vec3 v = p.v[q], om = p.omega[q];
-        for (int a = 0; a < 3; ++a) {
-          v[a] += (fstar[a] - alpha * std::abs(fstar[a]) * Sign(v[a])) / mi * dt;
-          om[a] += (t[a] - alpha * std::abs(t[a]) * Sign(om[a])) / ii * dt;
+        if (fire) {
+          if (fire_stop) {
+            v.setZero();
+            om.setZero();
+          } else {
+            v = mix_v * v + mix_f * fstar;
+            om = mix_w * om + mix_t * t;
+          }
+          v += fstar / mi * dt;
+          om += t / ii * dt;
+        } else {
+          for (int a = 0; a < 3; ++a) {
+            v[a] += (fstar[a] - alpha * std::abs(fstar[a]) * Sign(v[a])) / mi * dt;
+            om[a] += (t[a] - alpha * std::abs(t[a]) * Sign(om[a])) / ii * dt;
+          }
         }
         if (two_d) {
           v.y() = 0.0;
@@ -264,7 +337,8 @@ Status IntegrateMotion(const Model& m, State& s) {
                   FaultName(total.fault), total.fault_value, dt);
     return Status::Unstable(buf);
   }
-  if (std::isfinite(total.min_dt2)) s.dt_mech = m.motion.safety_factor * std::sqrt(total.min_dt2);
+  if (std::isfinite(total.min_dt2))
+    s.dt_mech = m.motion.safety_factor * std::sqrt(total.min_dt2) * (fire ? w.fire_scale : 1.0);
   UpdateRebuildFlag(m, s, total.max_move);
   return Status::Ok();
 }

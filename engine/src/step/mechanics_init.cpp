@@ -30,7 +30,10 @@ bool HasWater(const Model& m, const State& s) {
 
 }  // namespace
 
-int MechanicsThreads(const Model& m) { return m.source.threads > 0 ? m.source.threads : omp_get_max_threads(); }
+int MechanicsThreads(const Model& m, int64_t work) {
+  if (work < 1024) return 1;
+  return m.source.threads > 0 ? m.source.threads : omp_get_max_threads();
+}
 
 double ParticleWaterContent(const Model& m, const State& s, int32_t i) {
   if (HasWater(m, s) && i < m.n_soil) {
@@ -58,8 +61,7 @@ void EnsureMechanicsWork(const Model& m, State& s) {
   const int32_t n = m.n_particles;
   const int32_t nb = m.n_bonds0();
   const bool sized = static_cast<int32_t>(w.bond_offset.size()) == n + 1 &&
-                     static_cast<int32_t>(w.bond_entry.size()) == 2 * nb &&
-                     static_cast<int32_t>(w.inertial_mass.size()) == n;
+                     static_cast<int32_t>(w.bond_entry.size()) == 2 * nb;
   if (w.valid && sized) return;
   // bond adjacency: counts, prefix sums, then entries in ascending bond order
   w.bond_offset.assign(n + 1, 0);
@@ -84,9 +86,14 @@ void EnsureMechanicsWork(const Model& m, State& s) {
 void RefreshInertialMasses(const Model& m, State& s) {
   const int32_t n = m.n_particles;
   MechanicsWork& w = s.mech;
+  // without density scaling the inertial masses are the physical ones: no copy is kept
+  w.inertial_mass.clear();
+  w.inertial_inertia.clear();
+  w.inertial_mass.shrink_to_fit();
+  w.inertial_inertia.shrink_to_fit();
+  if (m.motion.relaxation != "density-scaling" || static_cast<int32_t>(s.particles.stiffness.size()) != n) return;
   w.inertial_mass = s.particles.mass;
   w.inertial_inertia = s.particles.inertia;
-  if (m.motion.relaxation != "density-scaling" || static_cast<int32_t>(s.particles.stiffness.size()) != n) return;
   std::vector<double> t;
   t.reserve(m.n_soil);
   for (int32_t i = 0; i < m.n_soil; ++i)
@@ -123,7 +130,7 @@ void UpdateMassProperties(const Model& m, State& s) {
     p.mass[i] = mass;
     p.inertia[i] = shape * mass * r * r;
   }
-  if (s.mech.valid && static_cast<int32_t>(s.mech.inertial_mass.size()) == n) RefreshInertialMasses(m, s);
+  if (s.mech.valid) RefreshInertialMasses(m, s);
 }
 
 void UpdateBondParameters(const Model& m, State& s) {
@@ -135,7 +142,7 @@ void UpdateBondParameters(const Model& m, State& s) {
   b.area.resize(nb);
   const BondParams& bp = m.bond;
   const bool tables = !bp.young_modulus.empty() && !bp.tensile_strength.empty() && !bp.softening.empty();
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m))
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nb))
   for (int32_t k = 0; k < nb; ++k) {
     const int32_t i = m.bond_i[k], j = m.bond_j[k];
     const double ri = s.particles.radius[i], rj = s.particles.radius[j];
@@ -171,7 +178,7 @@ void UpdateContactParameters(const Model& m, State& s) {
   const BondParams& bp = m.bond;
   const FrictionParams& fp = m.friction;
   const bool table = !bp.young_modulus.empty();
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m))
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nc))
   for (int32_t k = 0; k < nc; ++k) {
     const int32_t i = c.i[k], j = c.j[k];
     const double ri = s.particles.radius[i], rj = s.particles.radius[j];

@@ -4,14 +4,17 @@
 #define MUDCRACK_STEP_MECHANICS_INIT_H_
 
 #include <cstdint>
+#include <limits>
 
 #include "mudcrack/model.h"
 #include "mudcrack/state.h"
 
 namespace mudcrack {
 
-// OpenMP threads for the mechanical stages: the case's `threads`, or the runtime default when 0.
-int MechanicsThreads(const Model& m);
+// OpenMP threads for a mechanical loop over `work` items: the case's `threads` (0: the runtime
+// default), or 1 below 1024 items, where a team's barriers cost more than they save. Results do not
+// depend on it (every loop is written to be thread-count independent).
+int MechanicsThreads(const Model& m, int64_t work);
 
 // Gravimetric water content [-] of soil particle i: W ρw / (Vs ρs) = W / (Vs Gs) in hydraulic scenes,
 // else the loading water content of the case (loading.water_content_pct / 100).

@@ -64,7 +64,7 @@ void UpdateRebuildFlag(const Model& m, State& s, double step_max_move) {
     return;
   }
   double move2 = 0.0, grow = 0.0;
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m)) reduction(max : move2, grow)
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, n)) reduction(max : move2, grow)
   for (int32_t i = 0; i < n; ++i) {
     move2 = std::max(move2, (s.particles.x[i] - c.x_at_build[i]).squaredNorm());
     grow = std::max(grow, s.particles.radius[i] - c.r_at_build[i]);
@@ -188,7 +188,7 @@ void BuildNeighborList(const Model& m, State& s) {
           }
         }
   };
-  const int nt = MechanicsThreads(m);
+  const int nt = MechanicsThreads(m, n);
   std::vector<int32_t> count(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 256) num_threads(nt)
   for (int32_t i = 0; i < n; ++i) {

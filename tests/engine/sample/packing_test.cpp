@@ -57,12 +57,11 @@ TEST_F(PackingTest, BoxPackingIsDenseWithRadiiInRangeAndSoilFirst) {
   EXPECT_LT(MaxOverlapRatio(p), 0.03);
 }
 
-TEST_F(PackingTest, SameSeedGivesBitIdenticalPackingForAnyThreadCount) {
+TEST_F(PackingTest, SameSeedGivesBitIdenticalPackingAndAnotherSeedAnotherOne) {
+  // (thread-count independence needs > 20k particles to engage 2 threads: packing_slow_test.cpp)
   PackingSpec s = SmallBox(3);
-  s.threads = 1;
   Packing a, b, c;
   ASSERT_TRUE(GeneratePacking(s, &a).ok());
-  s.threads = 2;
   ASSERT_TRUE(GeneratePacking(s, &b).ok());
   s.seed = 8;
   ASSERT_TRUE(GeneratePacking(s, &c).ok());

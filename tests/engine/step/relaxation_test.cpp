@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "lattice.h"
 #include "sample/packing.h"
@@ -47,13 +48,80 @@ TEST_F(RelaxationTest, LatticeUnderGravityRelaxesToTheStaticSettlement) {
   EXPECT_NEAR(sink, expected, 0.02 * expected);
 }
 
+// A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
+// relaxation method; returns the steps used and the mean settlement of the soil.
+void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3) {
+  PackingSpec spec;
+  spec.length = 10e-3;
+  spec.width = 6e-3;
+  spec.height = 6e-3;
+  spec.r_min = 0.35e-3;
+  spec.r_max = 0.7e-3;
+  spec.walls = false;
+  spec.seed = 4;
+  static Packing pk;
+  if (pk.size() == 0) {
+    ASSERT_TRUE(GeneratePacking(spec, &pk).ok());
+  }
+  Model m;
+  m.run_hydraulics = false;
+  m.particle_density = 2000;
+  m.n_particles = pk.size();
+  m.n_soil = pk.n_soil;
+  m.position0 = pk.position;
+  m.radius0 = pk.radius;
+  BondPairs pairs;
+  FindBondPairs(pk, 0.05, &pairs);
+  m.bond_i = pairs.i;
+  m.bond_j = pairs.j;
+  m.bond_type = pairs.type;
+  SetConstantBondTables(&m, 1e6, 1e6, 1e-4);  // strong: nothing breaks
+  m.motion.gravity = Vec3(0, 0, -1000.0);
+  m.motion.relaxation = relaxation;
+  m.motion.relax_tolerance = tol;
+  m.motion.relax_max_steps = 200000;
+  m.source.threads = 1;
+  State s;
+  InitMechanics(m, s);
+  ASSERT_TRUE(RelaxToEquilibrium(m, s, nullptr, rep).ok());
+  double sum = 0.0;
+  for (int32_t i = 0; i < m.n_soil; ++i) sum += m.position0[i].z() - s.particles.x[i].z();
+  *settlement = sum / m.n_soil;
+}
+
+TEST_F(RelaxationTest, DensityScalingReachesTheSameEquilibriumInFewerSteps) {
+  RelaxReport plain, scaled;
+  double d_plain = 0.0, d_scaled = 0.0;
+  SettleLayer("local-damping", &plain, &d_plain);
+  SettleLayer("density-scaling", &scaled, &d_scaled);
+  ASSERT_TRUE(plain.converged);
+  ASSERT_TRUE(scaled.converged);
+  EXPECT_GT(d_plain, 0.0);
+  EXPECT_NEAR(d_scaled, d_plain, 0.02 * d_plain);
+  EXPECT_LT(scaled.steps, plain.steps);
+}
+
+TEST_F(RelaxationTest, FireReachesTheSameEquilibriumInFewerSteps) {
+  // at a tight tolerance: FIRE's path differs, and the tangential springs remember paths, so the two
+  // equilibria agree to ~0.3 % (at 1e-3 FIRE stops ~2 % short of the creeping settlement)
+  RelaxReport plain, fire;
+  double d_plain = 0.0, d_fire = 0.0;
+  SettleLayer("local-damping", &plain, &d_plain, 1e-4);
+  SettleLayer("fire", &fire, &d_fire, 1e-4);
+  ASSERT_TRUE(plain.converged);
+  ASSERT_TRUE(fire.converged) << "unbalanced " << fire.unbalanced << " after " << fire.steps;
+  EXPECT_NEAR(d_fire, d_plain, 0.01 * d_plain);
+  EXPECT_LT(fire.steps, plain.steps);
+}
+
 // A packed layer on a fixed base with weak bonds and a strong pseudo-gravity: bonds break, particles
 // fall and touch, so every stage (breaks, contacts, rebuilds) runs. Returns the state after `steps`.
 State RunBreakingLayer(int threads, int steps) {
+  // big enough (> 1024 particles and bonds) for the loops to run on 2 threads
   PackingSpec spec;
-  spec.length = 8e-3;
-  spec.width = 5e-3;
-  spec.height = 4e-3;
+  spec.length = 20e-3;
+  spec.width = 10e-3;
+  spec.height = 5e-3;
   spec.r_min = 0.45e-3;
   spec.r_max = 0.7e-3;
   spec.walls = false;
@@ -85,7 +153,7 @@ State RunBreakingLayer(int threads, int steps) {
 }
 
 TEST_F(RelaxationTest, StepsAreBitIdenticalForAFixedSeedAndAcrossThreadCounts) {
-  const State a = RunBreakingLayer(1, 600), b = RunBreakingLayer(2, 600), c = RunBreakingLayer(2, 600);
+  const State a = RunBreakingLayer(1, 200), b = RunBreakingLayer(2, 200), c = RunBreakingLayer(2, 200);
   ASSERT_GT(a.breaks.size(), 20u) << "the scenario must break bonds";
   ASSERT_GT(a.contacts.rebuilds, 1);
   ASSERT_EQ(a.breaks.size(), b.breaks.size());
