@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 
 #include "mudcrack/scene.h"
@@ -36,8 +37,10 @@ TEST_F(DryingSlowTest, DemoDetachesFromTheMouldThenCracksIntoBlocksWithinAMinute
   BlockWatcher watch;
   sim->AddObserver(&watch);
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
   ASSERT_TRUE(sim->Run().ok());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const State& s = sim->state();
   ASSERT_FALSE(s.breaks.empty());
   EXPECT_EQ(s.breaks.front().type, BondType::kSoilBoundary);
@@ -46,11 +49,13 @@ TEST_F(DryingSlowTest, DemoDetachesFromTheMouldThenCracksIntoBlocksWithinAMinute
   ASSERT_NE(first_ss, s.breaks.end());
   EXPECT_GE(watch.last.blocks, 2);
   std::printf("demo: %d soil particles; first soil–boundary break at w = %.1f %%, first soil–soil at %.1f %%, "
-              "2 blocks at %.1f %% (%.1f s), %lld blocks at the end (w = %.1f %%), wall %.1f s, %lld DEM steps\n",
+              "2 blocks at %.1f %% (%.1f s), %lld blocks at the end (w = %.1f %%), wall %.1f s, CPU %.1f s, %lld DEM steps\n",
               sim->model().n_soil, 100 * s.breaks.front().w_mean, 100 * first_ss->w_mean, 100 * watch.first_split_w,
-              watch.first_split_wall, (long long)watch.last.blocks, 100 * watch.last.w_mean, wall,
+              watch.first_split_wall, (long long)watch.last.blocks, 100 * watch.last.w_mean, wall, cpu,
               (long long)s.counters.mechanical_steps);
-  EXPECT_LT(wall, 60.0);
+  // the preset runs on one thread: its CPU time is its wall time on an idle machine (a shared one
+  // stretches the wall clock, not the work)
+  EXPECT_LT(cpu, 60.0);
 }
 
 TEST_F(DryingSlowTest, FreeShrinkStrainFollowsAlphaTimesWaterLostAndDegradesWithCoarserMechanicalUpdates) {

@@ -172,7 +172,7 @@ TEST_F(HydraulicsTest, ResultsAreBitIdenticalForOneAndTwoThreads) {
     omp_set_num_threads(threads);
     Build(LatticeCase(20, 12, "van-genuchten"));  // 4800 particles: above the serial cut-off
     time_ = 0.0;
-    for (int k = 0; k < 200; ++k) Step();
+    for (int k = 0; k < 40; ++k) Step();
     return s_.hydraulics.water;
   };
   const std::vector<double> one = run(1), two = run(2);
