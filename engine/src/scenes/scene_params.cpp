@@ -88,8 +88,14 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   mp.relax_max_steps = c.motion.relax_max_steps;
   m->particle_density = c.motion.density;
 
+  // fidelity bundles the two coupling knobs as multipliers on the case's values: "quick" updates the
+  // mechanics 10× less often and relaxes to a 10× looser tolerance, "reference" 10× more often and
+  // tighter, "default" takes the case's values as they are
+  const double knob = c.fidelity == "quick" ? 10.0 : c.fidelity == "reference" ? 0.1 : 1.0;
+  mp.relax_tolerance *= knob;
+
   CouplingParams& cp = m->coupling;
-  cp.radius_threshold = c.coupling.radius_threshold;
+  cp.radius_threshold = c.coupling.radius_threshold * knob;
   cp.end_time = c.stop.end_time_h * kSecondsPerHour;
   cp.end_w = c.stop.end_w_pct / 100.0;
   cp.max_wall = c.stop.max_wall_s;
