@@ -81,7 +81,8 @@ void RenderTopView(const Model& m, const State& s, const TopView& v, RgbImage* i
 }
 
 // 2D slices: the x–z section, every disc drawn (boundary discs in the mould colour), voids inside
-// the mould dark.
+// the mould more than a grain radius below the local surface dark (the cusps between the top grains
+// stay background).
 void RenderSideView(const Model& m, const State& s, const TopView& v, RgbImage* image) {
   const int32_t n = std::min<int32_t>(m.n_particles, static_cast<int32_t>(s.particles.x.size()));
   const bool have_r = s.particles.radius.size() >= static_cast<size_t>(n);
@@ -118,6 +119,8 @@ void RenderSideView(const Model& m, const State& s, const TopView& v, RgbImage* 
   const int scale = ScaleFor(v.nx, nz);
   image->Resize(v.nx * scale, nz * scale, kBackgroundColour);
   const double box_z_lo = m.box_hi.z() > m.box_lo.z() ? m.box_lo.z() : z_lo;
+  // the local surface of the top line (its highest soil within the window); −inf: none near
+  auto surface_of = [&](int ix) { return std::isfinite(v.surface[ix]) ? v.surface[ix] : z_hi; };
   for (int iz = 0; iz < nz; ++iz)
     for (int ix = 0; ix < v.nx; ++ix) {
       const int32_t o = owner[static_cast<size_t>(iz) * v.nx + ix];
@@ -127,8 +130,8 @@ void RenderSideView(const Model& m, const State& s, const TopView& v, RgbImage* 
         colour = kMouldColour;
       else if (o >= 0)
         colour = SoilColour(m, ParticleW(m, s, o), 1.0);
-      else if (x >= v.lo_x && x <= v.hi_x && z >= box_z_lo && z <= z_hi)
-        colour = kCrackColour;
+      else if (x >= v.lo_x && x <= v.hi_x && z >= box_z_lo && z <= surface_of(ix) - 0.25 * v.crack_depth)
+        colour = kCrackColour;  // a void more than a grain radius below the surface: crack or gap
       FillBlock(image, ix * scale, (nz - 1 - iz) * scale, scale, colour);
     }
 }

@@ -101,7 +101,6 @@ class RunWriter::Impl {
   Status first_error_;
   std::vector<std::string> errors_;
   bool started_ = false;
-  int finishes_ = 0;
   bool loading_ = false;
   std::chrono::steady_clock::time_point wall_start_;
 
@@ -119,7 +118,23 @@ class RunWriter::Impl {
   int64_t initial_blocks_ = 0, max_blocks_ = 0;
   size_t block_lo_ = 0;
   std::vector<BlockRise> rises_;
+  double writer_seconds_ = 0.0;  // wall time spent in the callbacks
 };
+
+namespace {
+
+// Adds the wall time of a scope to *total.
+class ScopeTimer {
+ public:
+  explicit ScopeTimer(double* total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
+  ~ScopeTimer() { *total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+
+ private:
+  double* total_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace
 
 void RunWriter::Impl::Report(const char* channel, const Status& st) {
   if (st.ok()) return;
@@ -200,6 +215,7 @@ void RunWriter::Impl::CrackMap(const Model& m, const State& s, const std::string
 void RunWriter::Impl::Start(const Model& m, const State& s) {
   if (started_) return;
   started_ = true;
+  ScopeTimer timer(&writer_seconds_);
   wall_start_ = std::chrono::steady_clock::now();
   if (options_.from_case) {
     const OutputSpec& o = m.source.output;
@@ -229,6 +245,7 @@ void RunWriter::Impl::Start(const Model& m, const State& s) {
 
 void RunWriter::Impl::Sample(const Model& m, const State& s, const mudcrack::Sample& sample) {
   Start(m, s);
+  ScopeTimer timer(&writer_seconds_);
   samples_.push_back(sample);
   WriteLine(&timeseries_, kTimeseriesFile, SampleRow(m, sample, loading_));
   FlushEvents(s);
@@ -253,12 +270,13 @@ void RunWriter::Impl::Sample(const Model& m, const State& s, const mudcrack::Sam
 
 void RunWriter::Impl::Break(const Model& m, const State& s) {
   Start(m, s);
+  ScopeTimer timer(&writer_seconds_);
   FlushEvents(s);
 }
 
 void RunWriter::Impl::Finish(const Model& m, const State& s, const Status& status) {
   Start(m, s);
-  ++finishes_;
+  ScopeTimer timer(&writer_seconds_);
   FlushEvents(s);
   TrackBlocks(m, s);
   // the final state, unless the last snapshot already shows it
@@ -386,6 +404,7 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
     }
   j["stage_seconds"] = stages;
   j["stage_calls"] = calls;
+  j["output_writer_seconds"] = writer_seconds_;  // this writer's callbacks, up to the summary
   j["hydraulics"] = {{"law", m.source.hydraulics.law},
                      {"alpha", m.source.hydraulics.alpha},
                      {"alpha_unit", m.source.hydraulics.alpha_unit},

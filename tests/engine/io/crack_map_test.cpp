@@ -88,6 +88,41 @@ TEST_F(CrackMapTest, MouldOutlineIsDrawnAroundTheSample) {
   EXPECT_EQ(img.At(0, 0), kBackgroundColour);
 }
 
+TEST_F(CrackMapTest, TwoDimensionalSliceIsDrawnFromTheSideWithItsCrack) {
+  Model m;
+  State s;
+  testing::MakeLattice(40, 1, 4, kH, 0.75 * kH, &m, &s);
+  m.dimension = 2;
+  for (Vec3& p : m.position0) p.y() = 0;
+  s.particles.x = m.position0;
+  m.box_lo = Vec3(0, 0, kH);
+  m.box_hi = Vec3(40 * kH, 0, 5 * kH);
+  CrackAnalyzer a;
+  RgbImage intact;
+  RenderCrackMap(m, s, &a, &intact);
+  int64_t dark = 0, mould = 0;
+  for (int y = 0; y < intact.height; ++y)
+    for (int x = 0; x < intact.width; ++x) {
+      dark += intact.At(x, y) == kCrackColour;
+      mould += intact.At(x, y) == kMouldColour;
+    }
+  EXPECT_EQ(dark, 0);
+  EXPECT_GT(mould, 0) << "the base particles";
+  for (int32_t b : testing::BondsCrossingX(m, 20 * kH)) testing::BreakBond(m, &s, b, 1.0, BreakMode::kTensile);
+  testing::ShiftBeyondX(m, &s, 20 * kH, 2 * kH);
+  RgbImage cracked;
+  RenderCrackMap(m, s, &a, &cracked);
+  dark = 0;
+  for (int y = 0; y < cracked.height; ++y)
+    for (int x = 0; x < cracked.width; ++x)
+      if (cracked.At(x, y) == kCrackColour) {
+        ++dark;
+        EXPECT_GT(x, cracked.width * 0.4);
+        EXPECT_LT(x, cracked.width * 0.6);
+      }
+  EXPECT_GT(dark, 0);
+}
+
 TEST_F(CrackMapTest, UnwritablePathIsAnIoError) {
   CrackAnalyzer a;
   const Status st = WriteCrackMap((dir_ / "missing" / "map.png").string(), m_, s_, &a);
