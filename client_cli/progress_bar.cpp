@@ -54,6 +54,23 @@ std::string ProgressBar::FormatSample(const Sample& x, bool loading) {
   return line;
 }
 
+std::string ProgressBar::FormatTerminalLine(const Sample& x, bool loading, size_t columns) {
+  // what matters most comes first, so a narrow terminal cuts the least useful end
+  std::string text = Printf(" %3.0f%% ETA ", 100.0 * std::clamp(x.progress, 0.0, 1.0)) + FormatDuration(x.eta_seconds);
+  text += loading ? Printf("  displacement %.4g mm  load %.4g N", x.displacement * 1e3, x.load)
+                  : Printf("  t %.2f h  w %.1f %%", x.time / 3600.0, x.w_mean * 100.0);
+  text += "  micro-cracks " + std::to_string(x.microcracks_soil_soil) + " soil " +
+          std::to_string(x.microcracks_soil_boundary) + " boundary  blocks " + std::to_string(x.blocks);
+  const size_t room = columns > text.size() + 2 ? columns - text.size() - 2 : 0;
+  const int bar = static_cast<int>(std::clamp<size_t>(room, 5, kBarWidth));
+  const int filled = static_cast<int>(std::lround(bar * std::clamp(x.progress, 0.0, 1.0)));
+  std::string line;
+  line.reserve(text.size() + bar + 2);
+  line.append("[").append(filled, '#').append(bar - filled, '.').append("]").append(text);
+  if (line.size() > columns) line.resize(columns);
+  return line;
+}
+
 void ProgressBar::OnStart(const Model& m, const State& s) {
   loading_ = !m.run_hydraulics;
   std::fprintf(out_, "mudcrack: %s scene, %d soil + %d boundary particles, %d bonds\n", m.scene.c_str(), m.n_soil,
@@ -83,18 +100,12 @@ void ProgressBar::OnFinish(const Model& m, const State& s, const Status& status)
 }
 
 void ProgressBar::Draw(const Sample& sample, bool final_line) {
-  const std::string text = FormatSample(sample, loading_);
   if (!terminal_) {
-    std::fprintf(out_, "%s%s\n", final_line ? "final: " : "", text.c_str());
+    std::fprintf(out_, "%s%s\n", final_line ? "final: " : "", FormatSample(sample, loading_).c_str());
     std::fflush(out_);
     return;
   }
-  const int filled = static_cast<int>(std::lround(kBarWidth * std::clamp(sample.progress, 0.0, 1.0)));
-  std::string line;
-  line.reserve(text.size() + kBarWidth + 3);
-  line.append("[").append(filled, '#').append(kBarWidth - filled, '.').append("] ").append(text);
-  const size_t columns = static_cast<size_t>(TerminalColumns(out_) - 1);
-  if (line.size() > columns) line.resize(columns);
+  const std::string line = FormatTerminalLine(sample, loading_, static_cast<size_t>(TerminalColumns(out_) - 1));
   std::fprintf(out_, "\r%s\033[K", line.c_str());
   std::fflush(out_);
   drawn_ = true;

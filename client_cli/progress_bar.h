@@ -23,9 +23,11 @@ class ProgressBar : public Observer {
   void OnSample(const Model& m, const State& s, const Sample& sample) override;
   void OnFinish(const Model& m, const State& s, const Status& status) override;
 
-  // The text of one progress line for `sample` (no bar, no newline); loading: a mechanics-only scene,
-  // which shows displacement and load instead of time and w.
+  // The plain progress line for `sample` (no newline); loading: a mechanics-only scene, which shows
+  // displacement and load instead of time and w.
   static std::string FormatSample(const Sample& sample, bool loading);
+  // The terminal line: bar, percent and ETA first, then the sample, cut to `columns` characters.
+  static std::string FormatTerminalLine(const Sample& sample, bool loading, size_t columns);
   // "42s", "3m12s", "2h05m"; "--" when unknown (negative).
   static std::string FormatDuration(double seconds);
 
