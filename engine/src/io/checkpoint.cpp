@@ -102,6 +102,11 @@ void VisitState(S& s, V&& v) {
   v("mech/contact_friction", w.contact_friction, Len::kAny);
   v("mech/inertial_mass", w.inertial_mass, Len::kParticles);
   v("mech/inertial_inertia", w.inertial_inertia, Len::kParticles);
+  v("mech/bond_stiffness", w.bond_stiffness, Len::kParticles);
+  v("mech/travel_bound", w.travel_bound, Len::kAny);
+  v("mech/fire_alpha", w.fire_alpha, Len::kAny);
+  v("mech/fire_scale", w.fire_scale, Len::kAny);
+  v("mech/fire_positive", w.fire_positive, Len::kAny);
   v("mech/unbalanced", w.unbalanced, Len::kAny);
   v("mech/kinetic_energy", w.kinetic_energy, Len::kAny);
   v("mech/last_rebuild_step", w.last_rebuild_step, Len::kAny);

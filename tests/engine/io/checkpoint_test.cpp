@@ -105,6 +105,11 @@ class CheckpointTest : public ::testing::Test {
     s->mech.contact_friction = {0.5, 0.5, 0.25, 0.0};
     s->mech.inertial_mass = s->particles.mass;
     s->mech.inertial_inertia = s->particles.inertia;
+    s->mech.bond_stiffness = s->particles.stiffness;
+    s->mech.travel_bound = 3.5e-7;
+    s->mech.fire_alpha = 0.075;
+    s->mech.fire_scale = 1.7;
+    s->mech.fire_positive = 12;
     s->mech.unbalanced = 1.25e-3;
     s->mech.kinetic_energy = 7.5e-12;
     s->mech.last_rebuild_step = 4321;
@@ -190,6 +195,11 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
   EXPECT_TRUE(SameBits(r.mech.contact_friction, s_.mech.contact_friction));
   EXPECT_TRUE(SameBits(r.mech.inertial_mass, s_.mech.inertial_mass));
   EXPECT_TRUE(SameBits(r.mech.inertial_inertia, s_.mech.inertial_inertia));
+  EXPECT_TRUE(SameBits(r.mech.bond_stiffness, s_.mech.bond_stiffness));
+  EXPECT_TRUE(SameBits(r.mech.travel_bound, s_.mech.travel_bound));
+  EXPECT_TRUE(SameBits(r.mech.fire_alpha, s_.mech.fire_alpha));
+  EXPECT_TRUE(SameBits(r.mech.fire_scale, s_.mech.fire_scale));
+  EXPECT_EQ(r.mech.fire_positive, s_.mech.fire_positive);
   EXPECT_TRUE(SameBits(r.mech.unbalanced, s_.mech.unbalanced));
   EXPECT_TRUE(SameBits(r.mech.kinetic_energy, s_.mech.kinetic_energy));
   EXPECT_EQ(r.mech.last_rebuild_step, s_.mech.last_rebuild_step);
@@ -217,7 +227,7 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double));
   EXPECT_EQ(sizeof(ShrinkState), 2 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(Counters), 5 * sizeof(int64_t));
-  EXPECT_EQ(sizeof(MechanicsWork), 8 + 10 * sizeof(std::vector<double>) + 3 * sizeof(double));
+  EXPECT_EQ(sizeof(MechanicsWork), 8 + 11 * sizeof(std::vector<double>) + 7 * sizeof(double));
   EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
                                sizeof(HydraulicState) + sizeof(ShrinkState) + sizeof(Counters) +
                                sizeof(std::vector<BreakEvent>) + sizeof(MechanicsWork));
