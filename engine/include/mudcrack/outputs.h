@@ -52,6 +52,10 @@ struct RunOutputOptions {
   std::vector<double> snapshot_w_pct;  // snapshot targets, mean w [%]
   std::vector<double> crack_map_w_pct; // crack-map targets, mean w [%]
   std::string case_json;               // the case as JSON text for summary.json ("": the writer's own)
+  // A run resumed from a checkpoint into the directory of its first part: keep the time-series rows
+  // and snapshots up to the resumed state's time (drop later ones, written after the checkpoint),
+  // rewrite events.csv from the state's break list, and count targets already reached as done.
+  bool resume = false;
 };
 
 // The crack-map file name for a target water content, e.g. 120 → "crack_map_w120.png".

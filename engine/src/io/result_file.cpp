@@ -168,6 +168,50 @@ Status ResultFile::Create(const std::string& h5_path, const std::string& xmf_pat
   return Status::Ok();
 }
 
+Status ResultFile::Reopen(const std::string& h5_path, const std::string& xmf_path, const Model& m, double time_s,
+                          std::unique_ptr<ResultFile>* out) {
+  if (!std::filesystem::exists(h5_path)) return Status::NotFound(h5_path + ": no result file to continue");
+  std::unique_ptr<H5File> f;
+  Status st = H5File::Open(h5_path, H5File::Mode::kReadWrite, &f);
+  if (!st.ok()) return st;
+  std::string format;
+  int64_t n = -1, nb = -1;
+  if (!f->ReadAttribute("/", "format", &format).ok() || format != kFormat ||
+      !f->ReadAttribute("/", "n_particles", &n).ok() || !f->ReadAttribute("/", "n_bonds", &nb).ok() ||
+      n != m.n_particles || nb != m.n_bonds0())
+    return Status::InvalidArgument(h5_path + ": not a result file of this model (" + std::to_string(n) +
+                                   " particles, " + std::to_string(nb) + " bonds)");
+  std::unique_ptr<ResultFile> r(new ResultFile(h5_path, xmf_path));
+  r->n_particles_ = n;
+  r->n_bonds_ = nb;
+  // snapshots are numbered densely from 0; keep the prefix up to time_s
+  for (size_t k = 0;; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "/snapshots/%04zu", k);
+    if (!f->Exists(name)) break;
+    SnapshotInfo info{"", name, 0.0, 0.0};
+    double w_pct = 0.0;
+    st = f->ReadAttribute(name, "label", &info.label);
+    if (st.ok()) st = f->ReadAttribute(name, "time_s", &info.time_s);
+    if (st.ok()) st = f->ReadAttribute(name, "w_mean_pct", &w_pct);
+    if (!st.ok()) return st;
+    info.w_mean = w_pct / 100.0;
+    if (info.time_s <= time_s && r->snapshots_.size() == k) {
+      r->snapshots_.push_back(info);
+    } else {
+      st = f->Remove(name);
+      if (!st.ok()) return st;
+    }
+  }
+  st = f->Close();
+  if (!st.ok()) return st;
+  st = WriteFileAtomically(xmf_path, XdmfText(std::filesystem::path(h5_path).filename().string(), n, nb,
+                                                r->snapshots_));
+  if (!st.ok()) return st;
+  *out = std::move(r);
+  return Status::Ok();
+}
+
 Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string& label, double w_mean) {
   const int32_t n = m.n_particles, n_soil = m.n_soil, nb = m.n_bonds0();
   if (static_cast<int32_t>(s.particles.x.size()) != n)

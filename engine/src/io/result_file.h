@@ -44,6 +44,11 @@ class ResultFile {
   // Creates (truncates) h5_path with the model's static datasets and writes an XDMF with no steps.
   static Status Create(const std::string& h5_path, const std::string& xmf_path, const Model& m,
                        std::unique_ptr<ResultFile>* out);
+  // Continues an existing result file of the same model (a resumed run): keeps the snapshots taken
+  // at or before time_s [s], drops later ones, rewrites the XDMF. NotFound when there is no file,
+  // InvalidArgument when it belongs to another model.
+  static Status Reopen(const std::string& h5_path, const std::string& xmf_path, const Model& m, double time_s,
+                       std::unique_ptr<ResultFile>* out);
   // Appends a snapshot of s and rewrites the XDMF.
   Status AddSnapshot(const Model& m, const State& s, const std::string& label, double w_mean);
   // Writes (or replaces) /timeseries and /events.

@@ -90,6 +90,7 @@ class RunWriter::Impl {
   std::FILE* OpenTable(const char* name, const std::string& header);
   void WriteLine(std::FILE** f, const char* name, const std::string& line);
   void FlushEvents(const State& s);
+  void ResumeTimeseries(const Model& m, const State& s);
   void TrackBlocks(const Model& m, const State& s);
   void Snapshot(const Model& m, const State& s, const std::string& label, double target_w_pct);
   void CrackMap(const Model& m, const State& s, const std::string& file, double target_w_pct);
@@ -212,6 +213,38 @@ void RunWriter::Impl::CrackMap(const Model& m, const State& s, const std::string
   maps_.push_back({file, target_w_pct, 100.0 * MeanWaterContent(m, s), s.time / 3600.0});
 }
 
+// A resumed run: keeps the rows of timeseries.csv up to the state's time and appends after them.
+void RunWriter::Impl::ResumeTimeseries(const Model& m, const State& s) {
+  std::FILE* in = std::fopen(Path(kTimeseriesFile).c_str(), "rb");
+  if (in == nullptr) return;  // nothing to continue
+  std::string text, line;
+  char buf[4096];
+  size_t got;
+  while ((got = std::fread(buf, 1, sizeof(buf), in)) > 0) text.append(buf, got);
+  std::fclose(in);
+  const std::string header = SampleHeader(loading_);
+  std::string kept = header + "\n";
+  size_t pos = text.find('\n');
+  if (pos == std::string::npos || text.substr(0, pos) != header) return;  // another layout: start over
+  while (pos != std::string::npos && pos + 1 < text.size()) {
+    const size_t end = text.find('\n', pos + 1);
+    line = text.substr(pos + 1, end == std::string::npos ? std::string::npos : end - pos - 1);
+    pos = end;
+    mudcrack::Sample k;
+    if (!ParseSampleRow(m, line, loading_, &k) || k.time > s.time * (1 + 1e-12) + 1e-9) break;
+    samples_.push_back(k);
+    kept += line + "\n";
+  }
+  Status st = WriteFileAtomically(Path(kTimeseriesFile), kept);
+  if (!st.ok()) {
+    Report(kTimeseriesFile, st);
+    return;
+  }
+  timeseries_ = std::fopen(Path(kTimeseriesFile).c_str(), "ab");
+  if (timeseries_ == nullptr)
+    Report(kTimeseriesFile, Status::IoError(Path(kTimeseriesFile) + ": cannot append (" + std::strerror(errno) + ")"));
+}
+
 void RunWriter::Impl::Start(const Model& m, const State& s) {
   if (started_) return;
   started_ = true;
@@ -229,13 +262,34 @@ void RunWriter::Impl::Start(const Model& m, const State& s) {
   loading_ = HasLoadColumns(m);
   png_ = options_.png;
 
-  timeseries_ = OpenTable(kTimeseriesFile, SampleHeader(loading_));
+  if (options_.resume) ResumeTimeseries(m, s);
+  if (timeseries_ == nullptr) {  // a fresh run (or nothing could be continued)
+    samples_.clear();
+    timeseries_ = OpenTable(kTimeseriesFile, SampleHeader(loading_));
+  }
   events_ = OpenTable(kEventsFile, EventHeader());
   FlushEvents(s);  // a resumed run's earlier breaks
   if (options_.hdf5) {
-    const Status st = ResultFile::Create(Path(kResultFile), Path(kResultXdmfFile), m, &result_);
-    Report(kResultFile, st);
-    Snapshot(m, s, "initial", std::nan(""));
+    Status st = Status::NotFound("");
+    if (options_.resume) st = ResultFile::Reopen(Path(kResultFile), Path(kResultXdmfFile), m, s.time, &result_);
+    if (st.ok()) {
+      for (const SnapshotInfo& k : result_->snapshots())
+        snapshots_.push_back({k.label, std::nan(""), 100.0 * k.w_mean, k.time_s / 3600.0});
+    } else {
+      if (st.code() != Status::Code::kNotFound) Report(kResultFile, st);
+      result_.reset();
+      Report(kResultFile, ResultFile::Create(Path(kResultFile), Path(kResultXdmfFile), m, &result_));
+      Snapshot(m, s, "initial", std::nan(""));
+    }
+  }
+  // targets the kept rows of a resumed run already passed
+  for (const mudcrack::Sample& k : samples_) {
+    for (Target& t : snapshot_targets_) t.done = t.done || 100.0 * k.w_mean <= t.w_pct;
+    for (Target& t : map_targets_)
+      if (!t.done && 100.0 * k.w_mean <= t.w_pct) {
+        t.done = true;
+        maps_.push_back({CrackMapFileName(t.w_pct), t.w_pct, 100.0 * k.w_mean, k.time / 3600.0});
+      }
   }
   initial_blocks_ = analyzer_.CountBlocksAfterBreaks(m, s.breaks, 0);
   max_blocks_ = initial_blocks_;

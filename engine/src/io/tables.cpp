@@ -4,6 +4,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "step/crack_analysis.h"
 
@@ -27,33 +28,51 @@ std::string Int(double v) {
   return buf;
 }
 
+using S = Sample;
+using M = Model;
 const std::vector<SampleColumn> kBase = {
-    {"time_h", false, [](const Model&, const Sample& s) { return s.time / 3600.0; }},
-    {"w_mean_pct", false, [](const Model&, const Sample& s) { return 100.0 * s.w_mean; }},
-    {"w_top_pct", false, [](const Model&, const Sample& s) { return 100.0 * s.w_top; }},
-    {"w_bottom_pct", false, [](const Model&, const Sample& s) { return 100.0 * s.w_bottom; }},
-    {"microcracks_soil_soil", true,
-     [](const Model&, const Sample& s) { return static_cast<double>(s.microcracks_soil_soil); }},
+    {"time_h", false, [](const M&, const S& s) { return s.time / 3600.0; },
+     [](const M&, S& s, double v) { s.time = 3600.0 * v; }},
+    {"w_mean_pct", false, [](const M&, const S& s) { return 100.0 * s.w_mean; },
+     [](const M&, S& s, double v) { s.w_mean = v / 100.0; }},
+    {"w_top_pct", false, [](const M&, const S& s) { return 100.0 * s.w_top; },
+     [](const M&, S& s, double v) { s.w_top = v / 100.0; }},
+    {"w_bottom_pct", false, [](const M&, const S& s) { return 100.0 * s.w_bottom; },
+     [](const M&, S& s, double v) { s.w_bottom = v / 100.0; }},
+    {"microcracks_soil_soil", true, [](const M&, const S& s) { return static_cast<double>(s.microcracks_soil_soil); },
+     [](const M&, S& s, double v) { s.microcracks_soil_soil = static_cast<int64_t>(v); }},
     {"microcracks_soil_boundary", true,
-     [](const Model&, const Sample& s) { return static_cast<double>(s.microcracks_soil_boundary); }},
-    {"blocks", true, [](const Model&, const Sample& s) { return static_cast<double>(s.blocks); }},
-    {"cif", false, [](const Model&, const Sample& s) { return s.crack_intensity; }},
-    {"tension_fraction", false, [](const Model&, const Sample& s) { return s.tension_fraction; }},
-    {"mean_tensile_force_n", false, [](const Model&, const Sample& s) { return s.mean_tensile_force; }},
-    {"mean_compressive_force_n", false, [](const Model&, const Sample& s) { return s.mean_compressive_force; }},
-    {"curling_mm", false, [](const Model&, const Sample& s) { return 1e3 * s.curling; }},
-    {"evaporated_g", false, [](const Model& m, const Sample& s) { return WaterGrams(m, s.evaporated); }},
-    {"shortfall_g", false, [](const Model& m, const Sample& s) { return WaterGrams(m, s.evaporation_shortfall); }},
-    {"mechanical_steps", true,
-     [](const Model&, const Sample& s) { return static_cast<double>(s.mechanical_steps); }},
-    {"hydraulic_steps", true, [](const Model&, const Sample& s) { return static_cast<double>(s.hydraulic_steps); }},
-    {"wall_s", false, [](const Model&, const Sample& s) { return s.wall_seconds; }},
+     [](const M&, const S& s) { return static_cast<double>(s.microcracks_soil_boundary); },
+     [](const M&, S& s, double v) { s.microcracks_soil_boundary = static_cast<int64_t>(v); }},
+    {"blocks", true, [](const M&, const S& s) { return static_cast<double>(s.blocks); },
+     [](const M&, S& s, double v) { s.blocks = static_cast<int64_t>(v); }},
+    {"cif", false, [](const M&, const S& s) { return s.crack_intensity; },
+     [](const M&, S& s, double v) { s.crack_intensity = v; }},
+    {"tension_fraction", false, [](const M&, const S& s) { return s.tension_fraction; },
+     [](const M&, S& s, double v) { s.tension_fraction = v; }},
+    {"mean_tensile_force_n", false, [](const M&, const S& s) { return s.mean_tensile_force; },
+     [](const M&, S& s, double v) { s.mean_tensile_force = v; }},
+    {"mean_compressive_force_n", false, [](const M&, const S& s) { return s.mean_compressive_force; },
+     [](const M&, S& s, double v) { s.mean_compressive_force = v; }},
+    {"curling_mm", false, [](const M&, const S& s) { return 1e3 * s.curling; },
+     [](const M&, S& s, double v) { s.curling = v / 1e3; }},
+    {"evaporated_g", false, [](const M& m, const S& s) { return WaterGrams(m, s.evaporated); },
+     [](const M& m, S& s, double v) { s.evaporated = v / WaterGrams(m, 1.0); }},
+    {"shortfall_g", false, [](const M& m, const S& s) { return WaterGrams(m, s.evaporation_shortfall); },
+     [](const M& m, S& s, double v) { s.evaporation_shortfall = v / WaterGrams(m, 1.0); }},
+    {"mechanical_steps", true, [](const M&, const S& s) { return static_cast<double>(s.mechanical_steps); },
+     [](const M&, S& s, double v) { s.mechanical_steps = static_cast<int64_t>(v); }},
+    {"hydraulic_steps", true, [](const M&, const S& s) { return static_cast<double>(s.hydraulic_steps); },
+     [](const M&, S& s, double v) { s.hydraulic_steps = static_cast<int64_t>(v); }},
+    {"wall_s", false, [](const M&, const S& s) { return s.wall_seconds; },
+     [](const M&, S& s, double v) { s.wall_seconds = v; }},
 };
 
 std::vector<SampleColumn> WithLoad() {
   std::vector<SampleColumn> c = kBase;
-  c.push_back({"load_n", false, [](const Model&, const Sample& s) { return s.load; }});
-  c.push_back({"displacement_mm", false, [](const Model&, const Sample& s) { return 1e3 * s.displacement; }});
+  c.push_back({"load_n", false, [](const M&, const S& s) { return s.load; }, [](const M&, S& s, double v) { s.load = v; }});
+  c.push_back({"displacement_mm", false, [](const M&, const S& s) { return 1e3 * s.displacement; },
+               [](const M&, S& s, double v) { s.displacement = v / 1e3; }});
   return c;
 }
 
@@ -85,6 +104,22 @@ std::string SampleRow(const Model& m, const Sample& s, bool loading) {
     row += c.integer ? Int(v) : Num(v);
   }
   return row;
+}
+
+bool ParseSampleRow(const Model& m, const std::string& row, bool loading, Sample* s) {
+  const std::vector<SampleColumn>& cols = SampleColumns(loading);
+  size_t start = 0;
+  for (size_t k = 0; k < cols.size(); ++k) {
+    const size_t end = row.find(',', start);
+    if ((end == std::string::npos) != (k + 1 == cols.size())) return false;
+    const std::string cell = row.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    char* stop = nullptr;
+    const double v = std::strtod(cell.c_str(), &stop);
+    if (cell.empty() || stop == nullptr || *stop != '\0') return false;
+    cols[k].set(m, *s, v);
+    start = end + 1;
+  }
+  return true;
 }
 
 std::string EventHeader() { return "time_h,w_pct,w_mean_pct,x_mm,y_mm,z_mm,type,mode,bond,i,j"; }

@@ -17,6 +17,7 @@ struct SampleColumn {
   const char* name;
   bool integer;                                       // printed without a fraction
   double (*get)(const Model& m, const Sample& s);     // in the column's unit
+  void (*set)(const Model& m, Sample& s, double v);   // the inverse (reading a table back)
 };
 
 // time_h, w_mean_pct, w_top_pct, w_bottom_pct, microcracks_soil_soil, microcracks_soil_boundary,
@@ -30,6 +31,9 @@ bool HasLoadColumns(const Model& m);
 
 std::string SampleHeader(bool loading);
 std::string SampleRow(const Model& m, const Sample& s, bool loading);  // no newline
+// Reads a row written by SampleRow back (to round-off); false when it has the wrong cell count or a
+// cell is not a number.
+bool ParseSampleRow(const Model& m, const std::string& row, bool loading, Sample* s);
 
 // events.csv: time_h, w_pct, w_mean_pct, x_mm, y_mm, z_mm, type, mode, bond, i, j. `mode` is the
 // event's mode, or the one classified from the bond's plastic displacements when it was left kNone.

@@ -68,12 +68,7 @@ class RunWriterTest : public ::testing::Test {
   void SetUp() override {
     root_ = fs::temp_directory_path() / ("mudcrack_run_writer_test_" + std::to_string(::getpid()));
     dir_ = root_ / "run";
-    testing::MakeLattice(40, 6, 4, kH, 0.75 * kH, &m_, &s_);
-    m_.soil.shrinkage_limit = 0.13;
-    m_.soil.water_density = 1000.0;
-    m_.source.scene = "drying";
-    m_.source.hydraulics.alpha_unit = "1/m";
-    m_.hydraulics.saturation_guard = 2e-3;
+    SetUpSample();
     for (int k = 0; k < static_cast<int>(StageType::kCount); ++k) profile_.Add(static_cast<StageType>(k), 0.5 + k);
   }
   void TearDown() override { fs::remove_all(root_); }
@@ -100,40 +95,55 @@ class RunWriterTest : public ::testing::Test {
     testing::Dry(m_, &s_, 0.02);
   }
 
-  // A scripted run: 12 samples; soil–boundary breaks, then a cut at x = 20 h completed at sample 6
-  // and opened, then a second cut at x = 30 h (shear labels and unlabelled ones), then more drying.
+  // One step of the scripted run: soil–boundary breaks at step 2, a cut at x = 20 h completed at
+  // step 6 and opened, a second cut at x = 30 h at step 8 (tensile labels and unlabelled ones).
+  void ScriptStep(RunWriter* w, int step) {
+    Advance();
+    if (step == 2)
+      for (int32_t b = 0; b < m_.n_bonds0(); ++b)
+        if (m_.bond_type[b] == BondType::kSoilBoundary && m_.position0[m_.bond_i[b]].x() < 2 * kH)
+          BreakAndReport(w, b, BreakMode::kShear);
+    const std::vector<int32_t> cut = testing::BondsCrossingX(m_, 20 * kH);
+    if (step == 5)
+      for (size_t k = 0; k < cut.size() / 2; ++k) BreakAndReport(w, cut[k], BreakMode::kTensile);
+    if (step == 6) {
+      for (size_t k = cut.size() / 2; k < cut.size(); ++k) BreakAndReport(w, cut[k], BreakMode::kMixed);
+      testing::ShiftBeyondX(m_, &s_, 20 * kH, 2 * kH);
+    }
+    if (step == 8) {
+      const std::vector<int32_t> cut2 = testing::BondsCrossingX(m_, 30 * kH);
+      for (size_t k = 0; k < cut2.size(); ++k) {
+        const int32_t b = cut2[k];
+        if (k % 2) {
+          s_.bonds.plastic_s[b] = 1e-5;  // unlabelled: the writer classifies it as shear
+          BreakAndReport(w, b, BreakMode::kNone);
+        } else {
+          BreakAndReport(w, b, BreakMode::kTensile);
+        }
+      }
+      testing::ShiftBeyondX(m_, &s_, 30 * kH, 2 * kH);
+    }
+    SendSample(w);
+  }
+  // The scripted run: a sample at the start and after each of 11 steps of 15 minutes.
   void ScriptedRun(RunWriter* w) {
     w->OnStart(m_, s_);
     SendSample(w);
-    for (int step = 1; step <= 11; ++step) {
-      Advance();
-      if (step == 2)
-        for (int32_t b = 0; b < m_.n_bonds0(); ++b)
-          if (m_.bond_type[b] == BondType::kSoilBoundary && m_.position0[m_.bond_i[b]].x() < 2 * kH)
-            BreakAndReport(w, b, BreakMode::kShear);
-      const std::vector<int32_t> cut = testing::BondsCrossingX(m_, 20 * kH);
-      if (step == 5)
-        for (size_t k = 0; k < cut.size() / 2; ++k) BreakAndReport(w, cut[k], BreakMode::kTensile);
-      if (step == 6) {
-        for (size_t k = cut.size() / 2; k < cut.size(); ++k) BreakAndReport(w, cut[k], BreakMode::kMixed);
-        testing::ShiftBeyondX(m_, &s_, 20 * kH, 2 * kH);
-      }
-      if (step == 8) {
-        const std::vector<int32_t> cut2 = testing::BondsCrossingX(m_, 30 * kH);
-        for (size_t k = 0; k < cut2.size(); ++k) {
-          const int32_t b = cut2[k];
-          if (k % 2) {
-            s_.bonds.plastic_s[b] = 1e-5;  // unlabelled: the writer classifies it as shear
-            BreakAndReport(w, b, BreakMode::kNone);
-          } else {
-            BreakAndReport(w, b, BreakMode::kTensile);
-          }
-        }
-        testing::ShiftBeyondX(m_, &s_, 30 * kH, 2 * kH);
-      }
-      SendSample(w);
-    }
+    for (int step = 1; step <= 11; ++step) ScriptStep(w, step);
     w->OnFinish(m_, s_, Status::Ok());
+  }
+  void FreshSample() {
+    m_ = Model();
+    s_ = State();
+    SetUpSample();
+  }
+  void SetUpSample() {
+    testing::MakeLattice(40, 6, 4, kH, 0.75 * kH, &m_, &s_);
+    m_.soil.shrinkage_limit = 0.13;
+    m_.soil.water_density = 1000.0;
+    m_.source.scene = "drying";
+    m_.source.hydraulics.alpha_unit = "1/m";
+    m_.hydraulics.saturation_guard = 2e-3;
   }
 
   std::unique_ptr<RunWriter> MakeWriter(const RunOutputOptions& o) {
@@ -297,6 +307,55 @@ TEST_F(RunWriterTest, TargetReachedAtTheEndGivesOneSnapshotNotTwo) {
   ASSERT_EQ(sum["outputs"]["snapshots"].size(), 2u);
   EXPECT_EQ(sum["outputs"]["snapshots"][1]["name"], "w=129%");
   EXPECT_NEAR(sum["outputs"]["snapshots"][1]["time_h"].get<double>(), s_.time / 3600.0, 1e-12);
+}
+
+TEST_F(RunWriterTest, ResumedRunContinuesTheOutputsOfItsFirstPart) {
+  // the reference: one uninterrupted run
+  {
+    auto w = MakeWriter(Options());
+    ScriptedRun(w.get());
+    ASSERT_TRUE(w->status().ok());
+  }
+  const Csv whole = ReadCsv(dir_ / kTimeseriesFile);
+  const Json whole_sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  // the same run into a fresh directory, dying after step 9 (no OnFinish); its files hold rows and a
+  // snapshot written after the checkpoint taken at step 6
+  fs::remove_all(dir_);
+  FreshSample();
+  State checkpoint;
+  {
+    auto w = MakeWriter(Options());
+    w->OnStart(m_, s_);
+    SendSample(w.get());
+    for (int step = 1; step <= 9; ++step) {
+      ScriptStep(w.get(), step);
+      if (step == 6) checkpoint = s_;
+    }
+  }
+  // resumed from the checkpoint with a new writer, on to the end
+  s_ = checkpoint;
+  RunOutputOptions o = Options();
+  o.resume = true;
+  auto w = MakeWriter(o);
+  w->OnStart(m_, s_);
+  for (int step = 7; step <= 11; ++step) ScriptStep(w.get(), step);
+  w->OnFinish(m_, s_, Status::Ok());
+  ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  const Csv resumed = ReadCsv(dir_ / kTimeseriesFile);
+  ASSERT_EQ(resumed.rows.size(), whole.rows.size());
+  for (size_t r = 0; r < whole.rows.size(); ++r)
+    for (const char* c : {"time_h", "w_mean_pct", "microcracks_soil_soil", "blocks", "cif"})
+      EXPECT_NEAR(resumed.Num(r, c), whole.Num(r, c), 1e-9) << "row " << r << " " << c;
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  EXPECT_EQ(sum["microcracks"], whole_sum["microcracks"]);
+  EXPECT_EQ(sum["first_macro_crack"], whole_sum["first_macro_crack"]);
+  EXPECT_EQ(sum["outputs"]["event_rows"], whole_sum["outputs"]["event_rows"]);
+  EXPECT_EQ(sum["outputs"]["snapshots"].size(), whole_sum["outputs"]["snapshots"].size());
+  std::unique_ptr<H5File> f;
+  ASSERT_TRUE(H5File::Open((dir_ / kResultFile).string(), H5File::Mode::kRead, &f).ok());
+  std::vector<double> col;
+  ASSERT_TRUE(f->Read("/timeseries/time_h", &col).ok());
+  EXPECT_EQ(col.size(), whole.rows.size());
 }
 
 TEST_F(RunWriterTest, DirectoryThatCannotBeMadeIsAClearError) {
