@@ -273,6 +273,7 @@ RunOutcome SimulationRunner::Run(const JobRecord& job, RunControl& control) {
     // the run writer: summary.json, timeseries.csv, events.csv, result.h5/.xmf, crack maps
     RunOutputOptions ro;
     ro.case_json = job.case_json;
+    ro.resume = resumed;  // keep the files' rows up to the checkpoint, drop later ones
     std::unique_ptr<RunWriter> writer;
     Status st = RunWriter::Create(dir, &sim->profile(), &writer, ro);
     if (!st.ok()) return Failed(ErrorCode::kInternal, "output writer: " + st.message());

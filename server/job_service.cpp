@@ -100,14 +100,15 @@ ServiceStatus JobService::Submit(const User& user, SubmitArgs args, JobRecord* o
   if (args.request_id.size() > 128)
     bad.push_back({"request_id", "at most 128 bytes (got " + std::to_string(args.request_id.size()) + ")"});
   // the case itself
+  // (field paths are the case file's JSON paths, e.g. "hydraulics.n")
   for (FieldViolation& v : ValidateCase(spec)) {
-    v.field = v.field.empty() ? "case" : "case." + v.field;
+    if (v.field.empty()) v.field = "case";
     bad.push_back(std::move(v));
   }
   // this server's per-job limits
   if (limits_.max_wall_s > 0) {
     if (spec.stop.max_wall_s > limits_.max_wall_s)
-      bad.push_back({"case.stop.max_wall_s", "must be ≤ " + Num(limits_.max_wall_s) + " s on this server (got " +
+      bad.push_back({"stop.max_wall_s", "must be ≤ " + Num(limits_.max_wall_s) + " s on this server (got " +
                                                  Num(spec.stop.max_wall_s) + ")"});
     else if (spec.stop.max_wall_s <= 0)
       spec.stop.max_wall_s = limits_.max_wall_s;  // unbounded runs get the server's limit
@@ -115,7 +116,7 @@ ServiceStatus JobService::Submit(const User& user, SubmitArgs args, JobRecord* o
   if (limits_.max_particles > 0 && bad.empty()) {
     double n = EstimateParticles(spec);
     if (n > 2.0 * static_cast<double>(limits_.max_particles))
-      bad.push_back({"case.resolution", "the case would build about " + Num(std::round(n)) +
+      bad.push_back({"resolution", "the case would build about " + Num(std::round(n)) +
                                             " particles; this server allows at most " +
                                             std::to_string(limits_.max_particles) + " (lower resolution or shrink the geometry)"});
   }

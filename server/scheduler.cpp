@@ -45,33 +45,33 @@ void Scheduler::Enqueue(const JobRecord& job) {
 }
 
 ServiceStatus Scheduler::Cancel(int64_t id, JobRecord* after) {
-  bool published = false;
+  bool cancelled_queued = false;
+  bool was_running = false;
   {
     std::lock_guard<std::mutex> lock(mu_);
     auto run = running_.find(id);
     if (run != running_.end()) {
+      was_running = true;
       store_->SetCancelRequested(id);
       store_->AppendLog(id, "cancel", "cancel requested while running");
       run->second->Cancel(RunControl::Reason::kUserCancel);
       spdlog::info("job {}: cancel requested while running", id);
     } else {
-      bool applied = false;
-      ServiceStatus st = store_->CancelIfQueued(id, "cancelled while queued", &applied);
+      ServiceStatus st = store_->CancelIfQueued(id, "cancelled while queued", &cancelled_queued);
       if (!st.ok()) return st;
       queue_.Remove(id);
-      if (applied) {
+      if (cancelled_queued) {
         spdlog::info("job {}: cancelled while queued", id);
-        published = true;
+        ++counts_.cancelled;
       }
     }
   }
   ServiceStatus st = store_->GetJob(id, after);
   if (!st.ok()) return st;
-  if (published) {
+  if (cancelled_queued) {
     hub_->Publish(JobUpdate::Kind::kState, *after);
-    std::lock_guard<std::mutex> lock(mu_);
-    ++counts_.cancelled;
-  } else if (IsFinal(after->state)) {
+  } else if (!was_running && IsFinal(after->state)) {
+    // (a running job may have reached its outcome by now: that is a success of the cancel)
     return ServiceStatus::Error(ErrorCode::kFailedPrecondition,
                                 "job " + std::to_string(id) + " already " + JobStateName(after->state));
   }

@@ -1,0 +1,371 @@
+// Tests for server/main.cpp: the real mudcrackd binary (from MUDCRACK_BIN_DIR) with the real engine,
+// driven over loopback by the real mudcrack CLI and a gRPC stub — help, health check, clean SIGTERM
+// stop, submit → watch → results on the column preset, cancelling a running job, kill -9 and restart
+// with jobs queued and running (all complete, none lost or duplicated), and 20 jobs from 4 users on
+// 2 workers starting in fair order.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "test_support.h"
+
+namespace mudcrack::server {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+using testing::CommandResult;
+using testing::Ctx;
+using testing::RunCommand;
+using testing::Subprocess;
+using testing::WaitFor;
+
+namespace fs = std::filesystem;
+const std::string kBin = MUDCRACK_BIN_DIR;
+
+class MudcrackdTest : public ::testing::Test {
+ protected:
+  std::string Data() const { return dir_ / "data"; }
+
+  // Starts the daemon on a free loopback port and waits until it listens.
+  void StartDaemon(std::vector<std::string> extra = {}) {
+    daemon_ = std::make_unique<Subprocess>();
+    std::vector<std::string> argv = {kBin + "/mudcrackd", "--listen", "127.0.0.1:0", "--data", Data(),
+                                     "--workers", "2", "--cores", "2", "--checkpoint-min-interval-s", "0.2"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    ++starts_;
+    ASSERT_TRUE(daemon_->Start(argv, dir_ / ("daemon" + std::to_string(starts_) + ".out"),
+                               dir_ / ("daemon" + std::to_string(starts_) + ".err")));
+    std::smatch m;
+    const std::regex listening(R"(\(port (\d+)\))");
+    ASSERT_TRUE(WaitFor(
+        [&] {
+          std::string out = daemon_->out();
+          return std::regex_search(out, m, listening);
+        },
+        30s))
+        << daemon_->err();
+    std::string out = daemon_->out();
+    std::regex_search(out, m, listening);
+    port_ = std::stoi(m[1]);
+    stub_ = testing::Stub(port_);
+  }
+  // Stops it with SIGTERM; returns its exit code (−1 if it did not stop within 30 s).
+  int StopDaemon() {
+    daemon_->Signal(SIGTERM);
+    if (!daemon_->Wait(30s)) return -1;
+    return daemon_->exit_code();
+  }
+  std::string AddUser(const std::string& name, bool admin = false) {
+    std::vector<std::string> argv = {kBin + "/mudcrackd", "user", "add", name, "--data", Data()};
+    if (admin) argv.push_back("--admin");
+    CommandResult r = RunCommand(argv, dir_.path());
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::string t = r.out.substr(0, r.out.find('\n'));
+    EXPECT_EQ(t.rfind("mct_", 0), 0u) << r.out;
+    return t;
+  }
+  // Runs the mudcrack CLI against the daemon as `token`'s user.
+  CommandResult Cli(const std::string& token, std::vector<std::string> args, std::chrono::milliseconds timeout = 120s) {
+    args.insert(args.begin(), kBin + "/mudcrack");
+    return RunCommand(args, dir_.path(),
+                      {"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + token,
+                       "HOME=" + dir_.path(), "XDG_CONFIG_HOME=" + (dir_ / "config")},
+                      timeout);
+  }
+  v1::Job Submit(const std::string& token, const std::vector<std::string>& overrides, const std::string& preset = "column") {
+    v1::SubmitJobRequest req;
+    req.set_preset(preset);
+    for (const std::string& o : overrides) req.add_overrides(o);
+    v1::Job job;
+    auto ctx = Ctx(token);
+    grpc::Status st = stub_->SubmitJob(ctx.get(), req, &job);
+    EXPECT_TRUE(st.ok()) << st.error_message();
+    return job;
+  }
+  v1::Job Get(const std::string& token, const std::string& id) {
+    v1::GetJobRequest req;
+    req.set_job_id(id);
+    v1::Job job;
+    auto ctx = Ctx(token);
+    stub_->GetJob(ctx.get(), req, &job);
+    return job;
+  }
+  static bool Final(const v1::Job& j) {
+    return j.state() == v1::JOB_STATE_SUCCEEDED || j.state() == v1::JOB_STATE_FAILED || j.state() == v1::JOB_STATE_CANCELLED;
+  }
+  v1::GetResultsResponse Results(const std::string& token, const std::string& id) {
+    v1::GetResultsRequest req;
+    req.set_job_id(id);
+    v1::GetResultsResponse r;
+    auto ctx = Ctx(token);
+    EXPECT_TRUE(stub_->GetResults(ctx.get(), req, &r).ok());
+    return r;
+  }
+
+  testing::TempDir dir_;
+  std::unique_ptr<Subprocess> daemon_;
+  int starts_ = 0;
+  int port_ = 0;
+  std::unique_ptr<v1::SimulationService::Stub> stub_;
+};
+
+TEST_F(MudcrackdTest, HelpDescribesTheDaemonAndExitsZero) {
+  CommandResult r = RunCommand({kBin + "/mudcrackd", "--help"}, dir_.path());
+  EXPECT_EQ(r.code, 0);
+  for (const char* flag : {"--listen", "--data", "--workers", "--engine-threads", "--config", "--http-listen", "--tls-cert",
+                           "--max-queued-per-user", "user"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  CommandResult bad = RunCommand({kBin + "/mudcrackd", "--workers", "0", "--data", Data()}, dir_.path());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--workers"), std::string::npos) << bad.err;
+}
+
+TEST_F(MudcrackdTest, StartsAnswersAHealthCheckAndStopsCleanlyOnSigterm) {
+  StartDaemon();
+  auto health = grpc::health::v1::Health::NewStub(
+      grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials()));
+  grpc::health::v1::HealthCheckRequest req;
+  grpc::health::v1::HealthCheckResponse resp;
+  auto ctx = Ctx("", 10);
+  ASSERT_TRUE(health->Check(ctx.get(), req, &resp).ok());
+  EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(StopDaemon(), 0) << daemon_->err();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  EXPECT_NE(daemon_->err().find("stopped cleanly"), std::string::npos) << daemon_->err();
+}
+
+TEST_F(MudcrackdTest, ConfigFileSetsOptionsAndUserCommandsManageTokens) {
+  std::ofstream(dir_ / "mudcrackd.conf") << "workers = 3\nmax-queued-per-user = 7\n";
+  std::string root = AddUser("root", true);
+  StartDaemon({"--config", dir_ / "mudcrackd.conf"});
+  v1::ServerInfo info;
+  auto ctx = Ctx(root);
+  ASSERT_TRUE(stub_->GetServerInfo(ctx.get(), v1::GetServerInfoRequest(), &info).ok());
+  EXPECT_EQ(info.workers(), 3);
+  EXPECT_EQ(info.max_queued_per_user(), 7);
+  EXPECT_TRUE(info.admin());
+  // a user added while the daemon runs can call at once; a rotated token replaces the old one
+  std::string alice = AddUser("alice");
+  CommandResult jobs = Cli(alice, {"jobs"});
+  EXPECT_EQ(jobs.code, 0) << jobs.err;
+  CommandResult dup = RunCommand({kBin + "/mudcrackd", "user", "add", "alice", "--data", Data()}, dir_.path());
+  EXPECT_EQ(dup.code, 4);
+  CommandResult rot = RunCommand({kBin + "/mudcrackd", "user", "token", "alice", "--data", Data()}, dir_.path());
+  ASSERT_EQ(rot.code, 0);
+  EXPECT_EQ(Cli(alice, {"jobs"}).code, 6);
+  EXPECT_EQ(Cli(rot.out.substr(0, rot.out.find('\n')), {"jobs"}).code, 0);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, TheExampleConfigStartsTheDaemon) {
+  std::string root = AddUser("root", true);
+  StartDaemon({"--config", std::string(MUDCRACK_SOURCE_DIR) + "/deploy/mudcrackd.conf.example"});
+  v1::ServerInfo info;
+  auto ctx = Ctx(root);
+  ASSERT_TRUE(stub_->GetServerInfo(ctx.get(), v1::GetServerInfoRequest(), &info).ok());
+  EXPECT_EQ(info.max_queued_per_user(), 100);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, WithTlsTheCliConnectsThroughTheServersCertificate) {
+  if (std::system("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "no openssl binary to make a certificate";
+  std::string key = dir_ / "server.key", cert = dir_ / "server.crt";
+  CommandResult gen = RunCommand({"/bin/sh", "-c",
+                                  "openssl req -x509 -newkey rsa:2048 -nodes -keyout '" + key + "' -out '" + cert +
+                                      "' -days 1 -subj /CN=localhost -addext subjectAltName=IP:127.0.0.1,DNS:localhost"},
+                                 dir_.path());
+  ASSERT_EQ(gen.code, 0) << gen.err;
+  std::string alice = AddUser("alice");
+  StartDaemon({"--tls-cert", cert, "--tls-key", key});
+  CommandResult ok = Cli(alice, {"jobs", "--ca-cert", cert});
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  // a plain-text client cannot talk to it
+  EXPECT_EQ(Cli(alice, {"jobs"}, 30s).code, 7);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, SubmitWatchAndResultsOfTheColumnPresetThroughTheCli) {
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  CommandResult sub = Cli(alice, {"submit", "column", "--set", "stop.end_time_h=3", "--watch"});
+  ASSERT_EQ(sub.code, 0) << sub.out << sub.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(sub.out, m, std::regex(R"(submitted job (\d+))"))) << sub.out;
+  std::string id = m[1];
+  EXPECT_NE(sub.out.find("SUCCEEDED"), std::string::npos) << sub.out;
+  EXPECT_NE(sub.err.find("RUNNING"), std::string::npos) << sub.err;  // progress lines (not a terminal)
+
+  CommandResult res = Cli(alice, {"results", id, "--json"});
+  ASSERT_EQ(res.code, 0) << res.err;
+  json r = json::parse(res.out);
+  EXPECT_EQ(r["job"]["state"], "JOB_STATE_SUCCEEDED");
+  ASSERT_GE(r["series"].size(), 2u);
+  EXPECT_NEAR(r["series"].back()["time_h"].get<double>(), 3.0, 1e-9);
+  // the column dries: mean water content falls
+  EXPECT_LT(r["series"].back()["w_mean_pct"].get<double>(), r["series"][0]["w_mean_pct"].get<double>());
+  EXPECT_EQ(r["summary"]["status"], "OK");
+
+  CommandResult table = Cli(alice, {"results", id});
+  EXPECT_EQ(table.code, 0);
+  EXPECT_NE(table.out.find("TIME_H"), std::string::npos);
+  CommandResult jobs = Cli(alice, {"jobs", "--json"});
+  ASSERT_EQ(jobs.code, 0);
+  EXPECT_EQ(json::parse(jobs.out)["jobs"].size(), 1u);
+  CommandResult show = Cli(alice, {"show", id});
+  EXPECT_EQ(show.code, 0);
+  EXPECT_NE(show.out.find("SUCCEEDED"), std::string::npos);
+
+  // the run writer's files come down intact
+  CommandResult dl = Cli(alice, {"download", id, "--out", dir_ / "dl"});
+  ASSERT_EQ(dl.code, 0) << dl.err;
+  EXPECT_TRUE(fs::exists(dir_ / "dl/case.json"));
+  EXPECT_TRUE(fs::exists(dir_ / ("dl/" + std::string("summary.json"))));
+  EXPECT_EQ(testing::ReadFile(dir_ / "dl/case.json"), testing::ReadFile(Data() + "/jobs/" + id + "/case.json"));
+
+  // errors: one line with the field path, and a documented exit code
+  CommandResult bad = Cli(alice, {"submit", "column", "--set", "soil.w0_pct=-5"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("soil.w0_pct"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_EQ(Cli(alice, {"show", "999"}).code, 5);
+  EXPECT_EQ(Cli("mct_bogus", {"jobs"}).code, 6);
+  EXPECT_EQ(Cli(alice, {"cancel", id}).code, 9);
+  EXPECT_EQ(StopDaemon(), 0);
+  EXPECT_EQ(Cli(alice, {"jobs"}, 30s).code, 7);
+}
+
+TEST_F(MudcrackdTest, CancellingARunningJobStopsItWithinSeconds) {
+  std::string alice = AddUser("alice");
+  std::string bob = AddUser("bob");
+  StartDaemon();
+  v1::Job job = Submit(alice, {"stop.end_time_h=100000"});
+  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().fraction() > 0; }, 30s));
+  // bob cannot cancel it
+  EXPECT_EQ(Cli(bob, {"cancel", job.id()}).code, 5);
+  auto t0 = std::chrono::steady_clock::now();
+  CommandResult c = Cli(alice, {"cancel", job.id()});
+  EXPECT_EQ(c.code, 0) << c.err;
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 10s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  v1::Job after = Get(alice, job.id());
+  EXPECT_EQ(after.state(), v1::JOB_STATE_CANCELLED);
+  EXPECT_LT(after.progress().fraction(), 1.0);
+  // watching a cancelled job ends at once with the cancelled exit code
+  EXPECT_EQ(Cli(alice, {"watch", job.id()}).code, 3);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsCheckpoint) {
+  std::string alice = AddUser("alice");
+  std::string bob = AddUser("bob");
+  StartDaemon();
+  const std::vector<std::string> long_case = {"stop.end_time_h=400", "output.checkpoint_every_s=0.3"};
+  v1::Job run1 = Submit(alice, long_case);
+  v1::Job run2 = Submit(bob, long_case);
+  std::vector<v1::Job> queued = {Submit(alice, {"stop.end_time_h=2"}), Submit(bob, {"stop.end_time_h=2"}),
+                                 Submit(alice, {"stop.end_time_h=3"})};
+  // both long jobs running with a checkpoint on disk, the short ones still queued
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        return fs::exists(Data() + "/jobs/" + run1.id() + "/checkpoint.h5") &&
+               fs::exists(Data() + "/jobs/" + run2.id() + "/checkpoint.h5");
+      },
+      60s));
+  std::this_thread::sleep_for(400ms);  // let the store record the checkpoints
+  EXPECT_EQ(Get(alice, queued[0].id()).state(), v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(Get(alice, run1.id()).state(), v1::JOB_STATE_RUNNING);
+  double before = Get(alice, run1.id()).progress().time_h();
+  daemon_->Signal(SIGKILL);
+  ASSERT_TRUE(daemon_->Wait(10s));
+
+  StartDaemon();
+  std::vector<std::pair<std::string, std::string>> all = {{alice, run1.id()}, {bob, run2.id()}, {alice, queued[0].id()},
+                                                          {bob, queued[1].id()}, {alice, queued[2].id()}};
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        for (auto& [tok, id] : all)
+          if (!Final(Get(tok, id))) return false;
+        return true;
+      },
+      120s));
+  for (auto& [tok, id] : all) EXPECT_EQ(Get(tok, id).state(), v1::JOB_STATE_SUCCEEDED) << "job " << id;
+  // nothing lost, nothing duplicated: exactly the five accepted jobs exist
+  std::string root = AddUser("root", true);
+  v1::ListJobsRequest lr;
+  lr.set_all_users(true);
+  v1::ListJobsResponse list;
+  auto ctx = Ctx(root);
+  ASSERT_TRUE(stub_->ListJobs(ctx.get(), lr, &list).ok());
+  EXPECT_EQ(list.total_size(), 5);
+  std::set<std::string> ids;
+  for (const v1::Job& j : list.jobs()) ids.insert(j.id());
+  EXPECT_EQ(ids.size(), 5u);
+  // the interrupted run resumed (did not restart) and its series has each time once, in order
+  v1::GetResultsResponse r = Results(alice, run1.id());
+  bool resumed = false;
+  for (const auto& e : r.log()) resumed = resumed || e.kind() == "resumed";
+  EXPECT_TRUE(resumed) << "job " << run1.id() << " did not resume from its checkpoint";
+  EXPECT_GT(before, 0.0);
+  ASSERT_GE(r.series_size(), 2);
+  for (int k = 1; k < r.series_size(); ++k) EXPECT_GT(r.series(k).time_h(), r.series(k - 1).time_h());
+  EXPECT_NEAR(r.series(r.series_size() - 1).time_h(), 400.0, 1e-6);
+  EXPECT_EQ(Get(alice, run1.id()).attempts(), 2);
+  // and it ends where an uninterrupted run of the same case ends
+  v1::Job ref = Submit(alice, long_case);
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, ref.id())); }, 120s));
+  EXPECT_NEAR(Get(alice, ref.id()).progress().w_mean_pct(), Get(alice, run1.id()).progress().w_mean_pct(), 1e-9);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, TwentyJobsFromFourUsersOnTwoWorkersAllCompleteInFairStartOrder) {
+  std::map<std::string, std::string> token;
+  for (const char* u : {"a", "b", "c", "d", "z"}) token[u] = AddUser(u);
+  StartDaemon();
+  // z's two long jobs hold both workers while a, b, c, d queue five jobs each, one user after another
+  v1::Job z1 = Submit(token["z"], {"stop.end_time_h=100000"});
+  v1::Job z2 = Submit(token["z"], {"stop.end_time_h=100000"});
+  ASSERT_TRUE(WaitFor([&] { return Get(token["z"], z2.id()).state() == v1::JOB_STATE_RUNNING; }, 30s));
+  std::map<std::string, std::string> owner;
+  for (const char* u : {"a", "b", "c", "d"})
+    for (int k = 0; k < 5; ++k) owner[Submit(token[u], {"stop.end_time_h=1"}).id()] = u;
+  EXPECT_EQ(Cli(token["z"], {"cancel", z1.id()}).code, 0);
+  EXPECT_EQ(Cli(token["z"], {"cancel", z2.id()}).code, 0);
+  std::string root = AddUser("root", true);
+  v1::ListJobsResponse list;
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        v1::ListJobsRequest lr;
+        lr.set_all_users(true);
+        lr.add_states(v1::JOB_STATE_SUCCEEDED);
+        auto ctx = Ctx(root);
+        return stub_->ListJobs(ctx.get(), lr, &list).ok() && list.total_size() == 20;
+      },
+      120s));
+  std::vector<v1::Job> jobs(list.jobs().begin(), list.jobs().end());
+  std::sort(jobs.begin(), jobs.end(), [](const v1::Job& x, const v1::Job& y) {
+    return std::make_pair(x.start_time_ms(), std::stoll(x.id())) < std::make_pair(y.start_time_ms(), std::stoll(y.id()));
+  });
+  std::map<std::string, int> count;
+  std::set<std::string> first4;
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const std::string& u = owner[jobs[k].id()];
+    ++count[u];
+    if (k < 4) first4.insert(u);
+    int lo = 100, hi = 0;
+    for (const char* v : {"a", "b", "c", "d"}) {
+      lo = std::min(lo, count[v]);
+      hi = std::max(hi, count[v]);
+    }
+    EXPECT_LE(hi - lo, 2) << "after " << k + 1 << " starts";
+  }
+  EXPECT_EQ(first4.size(), 4u);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+}  // namespace
+}  // namespace mudcrack::server
