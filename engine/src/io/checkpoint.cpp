@@ -191,6 +191,7 @@ struct Reader {
   const H5File* f;
   const Model* m;
   Status st;
+  bool mech_missing = false;  // a checkpoint from before a MechanicsWork field existed
   std::string Name(const char* n) const { return std::string("/state/") + n; }
   Status CheckLength(const char* name, uint64_t n, Len len) const {
     if (len == Len::kAny || n == 0 || n == Expected(len, *m)) return Status::Ok();
@@ -201,6 +202,11 @@ struct Reader {
   template <typename T>
   void operator()(const char* name, T& value, Len len) {
     if (!st.ok()) return;
+    // the mechanics work arrays are derived: an older checkpoint without one is rebuilt on use
+    if (std::strncmp(name, "mech/", 5) == 0 && !f->Exists(Name(name))) {
+      mech_missing = true;
+      return;
+    }
     std::vector<uint64_t> dims;
     if constexpr (std::is_arithmetic_v<T>) {
       using Stored = std::conditional_t<std::is_same_v<T, bool>, uint8_t, T>;
@@ -367,6 +373,7 @@ Status ReadCheckpoint(const std::string& path, const Model& m, State* s) {
   Reader rd{f.get(), &m, Status::Ok()};
   VisitState(r, rd);
   if (!rd.st.ok()) return rd.st;
+  if (rd.mech_missing) r.mech = MechanicsWork();  // valid = false: the stages rebuild it
   if (r.contacts.j.size() != r.contacts.i.size() || r.contacts.shear.size() != r.contacts.i.size() ||
       r.contacts.force.size() != r.contacts.i.size())
     return Status::IoError(path + ": checkpoint contact arrays have different lengths");

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <random>
 
+#include "io/hdf5_file.h"
 #include "lattice_sample.h"
 
 namespace mudcrack {
@@ -278,6 +279,33 @@ TEST_F(CheckpointTest, SameCountsButAnotherPackingIsRejected) {
   const Status st = ReadCheckpoint(path, moved, &r);
   EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(st.message().find("different packing"), std::string::npos) << st.message();
+}
+
+TEST_F(CheckpointTest, OlderCheckpointWithoutMechanicsWorkLoadsWithWorkToRebuild) {
+  const std::string path = Path("old.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  {
+    std::unique_ptr<H5File> f;
+    ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
+    ASSERT_TRUE(f->Remove("/state/mech/travel_bound").ok());
+    ASSERT_TRUE(f->Close().ok());
+  }
+  State r;
+  const Status st = ReadCheckpoint(path, m_, &r);
+  ASSERT_TRUE(st.ok()) << st.ToString();
+  EXPECT_FALSE(r.mech.valid);
+  EXPECT_TRUE(r.mech.bond_offset.empty());
+  EXPECT_TRUE(SameBits(r.particles.x, s_.particles.x));
+  // a missing field of the state proper is an error naming it
+  {
+    std::unique_ptr<H5File> f;
+    ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
+    ASSERT_TRUE(f->Remove("/state/bonds/damage").ok());
+    ASSERT_TRUE(f->Close().ok());
+  }
+  const Status bad = ReadCheckpoint(path, m_, &r);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("bonds/damage"), std::string::npos) << bad.message();
 }
 
 TEST_F(CheckpointTest, GarbageAndMissingFilesAreErrorsNotCrashes) {
