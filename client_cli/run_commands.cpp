@@ -29,6 +29,8 @@
 namespace mudcrack::cli {
 namespace {
 
+constexpr size_t kMaxCaseBytes = 16u << 20;  // the largest case text ResolveCase accepts
+
 [[noreturn]] void Fail(int code, const std::string& line) {
   std::fprintf(stderr, "mudcrack: %s\n", line.c_str());
   throw CLI::RuntimeError(code);
@@ -50,14 +52,21 @@ bool IsDirectory(const std::string& path) {
   return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-// Reads a case file whole; fails (exit 2) when it cannot be read.
+// Reads a case file, at most one byte more than ResolveCase accepts (so /dev/zero cannot fill memory);
+// fails (exit 2) when it cannot be read.
 std::string ReadCaseFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(kExitUsage, "cannot read the case file " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
+  const size_t limit = kMaxCaseBytes + 1;
+  std::string text;
+  char buf[65536];
+  while (text.size() < limit) {
+    in.read(buf, static_cast<std::streamsize>(std::min(sizeof buf, limit - text.size())));
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (!in) break;
+  }
   if (in.bad()) Fail(kExitUsage, "cannot read the case file " + path);
-  return text.str();
+  return text;
 }
 
 // The case named on the command line: a case file when one exists at `arg`, otherwise a preset name.

@@ -183,6 +183,12 @@ TEST_F(RunCommandsTest, ValidateOfAMissingFileOrADirectoryExitsTwo) {
   EXPECT_EQ(Run("validate " + dir_).code, 2);
 }
 
+TEST_F(RunCommandsTest, ValidateRefusesAnEndlessFileWithoutReadingItAll) {
+  const Result r = Run("validate /dev/zero");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("bytes"), std::string::npos) << r.output;
+}
+
 TEST_F(RunCommandsTest, ValidateAppliesSetOverridesAndReportsBadOnes) {
   const std::string name = Presets().front().name;
   Result r = Run("validate " + name + " --set hydraulics.n=0.5");
