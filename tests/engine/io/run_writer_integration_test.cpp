@@ -103,7 +103,7 @@ TEST_F(DemoOutputsTest, CutOpenedThroughTheDemoPackingShowsAsACrack) {
 }
 
 TEST_F(DemoOutputsTest, ShortRealRunWritesOutputsThatAgree) {
-  case_.stop.end_time_h = 0.06;
+  case_.stop.end_time_h = 0.04;
   case_.output.snapshot_w_pct = {155.0};
   case_.output.crack_map_w_pct = {155.0};
   std::unique_ptr<Simulation> sim;
@@ -130,7 +130,7 @@ TEST_F(DemoOutputsTest, ShortRealRunWritesOutputsThatAgree) {
   EXPECT_EQ(sum["microcracks"]["soil_boundary"], sb);
   EXPECT_EQ(std::stoll(ts.back()[4]), ss);
   EXPECT_EQ(std::stoll(ts.back()[5]), sb);
-  EXPECT_GT(ss + sb, 0) << "the demo breaks bonds within 0.06 h";
+  EXPECT_GT(ss + sb, 0) << "the demo breaks bonds within 0.04 h";
   EXPECT_NEAR(sum["final"]["w_mean_pct"].get<double>(), std::stod(ts.back()[1]), 1e-9);
   EXPECT_LT(std::abs(sum["water"]["relative_balance_error"].get<double>()), 1e-12);
   EXPECT_EQ(sum["steps"]["mechanical"], s.counters.mechanical_steps);
