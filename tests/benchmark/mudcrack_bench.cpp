@@ -32,6 +32,7 @@
 
 #include "mudcrack/contact_law.h"
 #include "mudcrack/model.h"
+#include "mudcrack/stages.h"
 #include "mudcrack/state.h"
 #include "sample/packing.h"
 #include "step/mechanics.h"
@@ -158,6 +159,7 @@ int main(int argc, char** argv) {
       int32_t n = 0;
       long rss1 = 0;
       Account acc;
+      StageProfile profile;
       {
         // grips: 2 r_max from either end in x
         double xlo = 1e300, xhi = -1e300, rmax = 0.0;
@@ -219,7 +221,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const double c0 = CpuSeconds();
         for (int k = 0; k < o.steps; ++k)
-          if (!StepMechanics(m, s, nullptr).ok()) return 1;
+          if (!StepMechanics(m, s, &profile).ok()) return 1;
         seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         cpu = CpuSeconds() - c0;
         n = m.n_particles;
@@ -239,6 +241,10 @@ int main(int argc, char** argv) {
                   "work %.0f, hydraulics %.0f)\n",
                   acc.total() / n, acc.model / n, acc.particles / n, acc.bonds / n, acc.contacts / n, acc.work / n,
                   acc.hydraulics / n);
+      std::printf("  stages (wall s):");
+      for (int st = 0; st < static_cast<int>(StageType::kCount); ++st)
+        if (profile.calls[st] > 0) std::printf(" %s %.3f", StageName(static_cast<StageType>(st)), profile.seconds[st]);
+      std::printf("\n");
       if (!o.csv.empty()) {
         std::ifstream probe(o.csv);
         const bool fresh = !probe.good();
