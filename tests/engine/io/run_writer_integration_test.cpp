@@ -104,8 +104,8 @@ TEST_F(DemoOutputsTest, CutOpenedThroughTheDemoPackingShowsAsACrack) {
 
 TEST_F(DemoOutputsTest, ShortRealRunWritesOutputsThatAgree) {
   case_.stop.end_time_h = 0.04;
-  case_.output.snapshot_w_pct = {155.0};
-  case_.output.crack_map_w_pct = {155.0};
+  case_.output.snapshot_w_pct = {157.0};
+  case_.output.crack_map_w_pct = {157.0};
   std::unique_ptr<Simulation> sim;
   ASSERT_TRUE(Simulation::Create(case_, &sim).ok());
   std::unique_ptr<RunWriter> w;
@@ -136,13 +136,13 @@ TEST_F(DemoOutputsTest, ShortRealRunWritesOutputsThatAgree) {
   EXPECT_EQ(sum["steps"]["mechanical"], s.counters.mechanical_steps);
   EXPECT_GT(sum["stage_seconds"]["bond_forces"].get<double>(), 0.0);
   EXPECT_EQ(sum["saturation_guard"], case_.hydraulics.saturation_guard);
-  // result.h5 holds what the XDMF points at: the initial, the w=155 % and the final snapshot
+  // result.h5 holds what the XDMF points at: the initial, the w=157 % and the final snapshot
   std::unique_ptr<H5File> f;
   ASSERT_TRUE(H5File::Open((dir_ / kResultFile).string(), H5File::Mode::kRead, &f).ok());
   std::vector<uint64_t> shape;
   ASSERT_TRUE(f->Shape("/snapshots/0002/particles/position", &shape).ok());
   EXPECT_EQ(shape, (std::vector<uint64_t>{static_cast<uint64_t>(sim->model().n_particles), 3}));
-  EXPECT_TRUE(fs::exists(dir_ / CrackMapFileName(155.0)));
+  EXPECT_TRUE(fs::exists(dir_ / CrackMapFileName(157.0)));
   EXPECT_TRUE(fs::exists(dir_ / "crack_map_final.png"));
 }
 
