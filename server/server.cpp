@@ -215,7 +215,9 @@ void Server::Shutdown() {
   if (scheduler_) scheduler_->Shutdown();
   if (hub_) hub_->CloseAll();
   if (http_) http_->Stop();
-  if (grpc_) grpc_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  // watches are ended and unary calls take milliseconds; an idle client connection would otherwise
+  // hold the shutdown for the whole deadline
+  if (grpc_) grpc_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(1));
   spdlog::info("stopped cleanly");
 }
 

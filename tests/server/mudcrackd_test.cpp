@@ -135,19 +135,20 @@ TEST_F(MudcrackdTest, StartsAnswersAHealthCheckAndStopsCleanlyOnSigterm) {
   EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(StopDaemon(), 0) << daemon_->err();
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s) << daemon_->err();
   EXPECT_NE(daemon_->err().find("stopped cleanly"), std::string::npos) << daemon_->err();
 }
 
 TEST_F(MudcrackdTest, ConfigFileSetsOptionsAndUserCommandsManageTokens) {
-  std::ofstream(dir_ / "mudcrackd.conf") << "workers = 3\nmax-queued-per-user = 7\n";
+  std::ofstream(dir_ / "mudcrackd.conf") << "max-running-per-user = 3\nmax-queued-per-user = 7\nmax-wall-s = 1234.5\n";
   std::string root = AddUser("root", true);
   StartDaemon({"--config", dir_ / "mudcrackd.conf"});
   v1::ServerInfo info;
   auto ctx = Ctx(root);
   ASSERT_TRUE(stub_->GetServerInfo(ctx.get(), v1::GetServerInfoRequest(), &info).ok());
-  EXPECT_EQ(info.workers(), 3);
+  EXPECT_EQ(info.max_running_per_user(), 3);
   EXPECT_EQ(info.max_queued_per_user(), 7);
+  EXPECT_DOUBLE_EQ(info.max_wall_s(), 1234.5);
   EXPECT_TRUE(info.admin());
   // a user added while the daemon runs can call at once; a rotated token replaces the old one
   std::string alice = AddUser("alice");
