@@ -31,7 +31,7 @@ class OutputsScaleTest : public ::testing::Test {
     testing::MakeLattice(220, 22, 11, kH, 0.75 * kH, &m_, &s_);
     m_.soil.shrinkage_limit = 0.13;
     for (int32_t b : testing::BondsCrossingX(m_, 110 * kH)) testing::BreakBond(m_, &s_, b, 1.0, BreakMode::kTensile);
-    testing::ShiftBeyondX(m_, &s_, 110 * kH, 1.5 * kH);
+    testing::ShiftBeyondX(m_, &s_, 110 * kH, 3.0 * kH);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::filesystem::path dir_;
