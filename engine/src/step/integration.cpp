@@ -175,7 +175,10 @@ Status IntegrateMotion(const Model& m, State& s) {
   if (static_cast<int32_t>(w.bond_stiffness.size()) != n) RefreshBondStiffness(m, s, nullptr);
   const bool scaled = static_cast<int32_t>(w.inertial_mass.size()) == n;  // density scaling
   const int32_t nblocks = (n + kBlock - 1) / kBlock;
-  thread_local std::vector<BlockResult> res;  // reused: no allocation per step
+  // reused storage (no allocation per step), bound here on the calling thread: a thread_local named
+  // inside the parallel region would be each worker's own
+  thread_local std::vector<BlockResult> res_storage;
+  std::vector<BlockResult>& res = res_storage;
   res.assign(nblocks, BlockResult());
   p.force.resize(n);
   p.torque.resize(n);
@@ -187,7 +190,8 @@ Status IntegrateMotion(const Model& m, State& s) {
   double mix_v = 0.0, mix_f = 0.0, mix_w = 0.0, mix_t = 0.0;  // v ← mix_v v + mix_f F*, ω likewise
   bool fire_stop = false;
   if (fire) {
-    thread_local std::vector<std::array<double, 5>> part;  // P, |F*|², |v|², |T|², |ω|² per block
+    thread_local std::vector<std::array<double, 5>> part_storage;  // P, |F*|², |v|², |T|², |ω|² per block
+    std::vector<std::array<double, 5>>& part = part_storage;
     part.assign(nblocks, {0, 0, 0, 0, 0});
 #pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, n))
     for (int32_t blk = 0; blk < nblocks; ++blk) {

@@ -119,8 +119,8 @@ TEST_F(RelaxationTest, FireReachesTheSameEquilibriumInFewerSteps) {
 State RunBreakingLayer(int threads, int steps) {
   // big enough (> 1024 particles and bonds) for the loops to run on 2 threads
   PackingSpec spec;
-  spec.length = 20e-3;
-  spec.width = 10e-3;
+  spec.length = 26e-3;
+  spec.width = 12e-3;
   spec.height = 5e-3;
   spec.r_min = 0.45e-3;
   spec.r_max = 0.7e-3;
@@ -155,6 +155,7 @@ State RunBreakingLayer(int threads, int steps) {
 TEST_F(RelaxationTest, StepsAreBitIdenticalForAFixedSeedAndAcrossThreadCounts) {
   const State a = RunBreakingLayer(1, 200), b = RunBreakingLayer(2, 200), c = RunBreakingLayer(2, 200);
   ASSERT_GT(a.breaks.size(), 20u) << "the scenario must break bonds";
+  ASSERT_GT(a.particles.x.size(), 1024u) << "every loop must run on 2 threads";
   ASSERT_GT(a.contacts.rebuilds, 1);
   ASSERT_EQ(a.breaks.size(), b.breaks.size());
   for (size_t k = 0; k < a.breaks.size(); ++k) EXPECT_EQ(a.breaks[k].bond, b.breaks[k].bond);

@@ -1,0 +1,60 @@
+// Tests for engine/src/scenes/three_point_bending.cpp (slow: the 3D beam).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "driver/run_context.h"
+#include "mudcrack/observer.h"
+#include "scenes/scenes.h"
+
+namespace mudcrack {
+namespace {
+
+class Collector : public Observer {
+ public:
+  void OnSample(const Model&, const State&, const Sample& s) override { samples.push_back(s); }
+  void OnBreak(const Model&, const State&, const BreakEvent& e) override { breaks.push_back(e); }
+  std::vector<Sample> samples;
+  std::vector<BreakEvent> breaks;
+};
+
+class ThreePointBendingSlowTest : public ::testing::Test {};
+
+TEST_F(ThreePointBendingSlowTest, SphereBeamCracksFromTheNotchTipUpward) {
+  // the 3D beam at resolution 0.3 (radii 1.5–2.3 mm, ~3k spheres)
+  CaseSpec c = ThreePointBendingPreset();
+  c.resolution = 0.3;
+  c.loading.max_displacement_mm = 1.2;
+  c.loading.rate_mm_per_s = 25.0;
+  Model m;
+  State s;
+  ASSERT_TRUE(BuildThreePointBendingScene(c, &m, &s).ok());
+  Collector col;
+  RunContext ctx;
+  ctx.observers.push_back(&col);
+  ASSERT_TRUE(RunLoading(m, s, ctx).ok());
+  const double xc = 70e-3, notch = 10e-3, rmax = 0.7e-3 / 0.3;
+  ASSERT_GE(col.breaks.size(), 10u);
+  double peak = 0.0;
+  for (const Sample& smp : col.samples) peak = std::max(peak, smp.load);
+  // the first tenth of the breaks sit at the notch tip, and the crack then climbs
+  const size_t early = std::max<size_t>(1, col.breaks.size() / 10);
+  for (size_t k = 0; k < early; ++k) {
+    EXPECT_LT(std::abs(col.breaks[k].position.x() - xc), 3.0 * rmax) << k;
+    EXPECT_LT(col.breaks[k].position.z(), notch + 3.0 * rmax) << k;
+  }
+  double zmax = 0.0;
+  int central = 0;
+  for (const BreakEvent& e : col.breaks) {
+    zmax = std::max(zmax, e.position.z());
+    central += std::abs(e.position.x() - xc) < 4.0 * rmax;
+  }
+  EXPECT_GT(zmax, notch + 5e-3);
+  EXPECT_GE(central, 0.8 * col.breaks.size());
+  EXPECT_LT(col.samples.back().load, 0.6 * peak);
+}
+
+}  // namespace
+}  // namespace mudcrack
