@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
 
 namespace mudcrack::server {
@@ -130,7 +131,10 @@ void Scheduler::WorkerLoop(int worker) {
     bool claimed = false;
     ServiceStatus st = store_->MarkRunning(next->id, boot_id_, &claimed);
     if (!st.ok()) {
+      // the store is busy or failing: keep the job queued and retry shortly
       spdlog::error("job {}: cannot claim: {}", next->id, st.ToString());
+      queue_.Push(*next);
+      cv_.wait_for(lock, std::chrono::seconds(1));
       continue;
     }
     if (!claimed) continue;  // cancelled or removed meanwhile

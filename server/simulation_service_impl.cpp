@@ -32,9 +32,14 @@ ServiceStatus ResolveSubmit(const v1::SubmitJobRequest& req, SubmitArgs* args) {
   std::vector<FieldViolation> bad;
   if (req.overrides_size() > kMaxOverrides)
     bad.push_back({"overrides", "at most " + std::to_string(kMaxOverrides) + " (got " + std::to_string(req.overrides_size()) + ")"});
-  for (int k = 0; k < req.overrides_size() && k < kMaxOverrides; ++k)
-    if (req.overrides(k).size() > kMaxOverrideBytes)
-      bad.push_back({"overrides[" + std::to_string(k) + "]", "at most " + std::to_string(kMaxOverrideBytes) + " bytes"});
+  for (int k = 0; k < req.overrides_size() && k < kMaxOverrides; ++k) {
+    const std::string& o = req.overrides(k);
+    std::string field = "overrides[" + std::to_string(k) + "]";
+    if (o.size() > kMaxOverrideBytes)
+      bad.push_back({field, "at most " + std::to_string(kMaxOverrideBytes) + " bytes"});
+    else if (size_t eq = o.find('='); eq == std::string::npos || eq == 0)
+      bad.push_back({field, "an override has the form dotted.path=value, e.g. stop.end_time_h=2 (got \"" + o.substr(0, 80) + "\")"});
+  }
   if (!bad.empty()) return ServiceStatus{ErrorCode::kInvalidArgument, FormatViolations(bad), bad};
 
   std::vector<std::string> overrides(req.overrides().begin(), req.overrides().end());

@@ -262,7 +262,7 @@ TEST_F(SimulationServiceImplTest, EveryKindOfBadInputGetsItsCodeAndTheDaemonStay
   add("malformed json", grpc::StatusCode::INVALID_ARGUMENT, "case_json", [](auto& r) { r.set_case_json("{\"scene\": "); });
   add("json of the wrong type", grpc::StatusCode::INVALID_ARGUMENT, "", [](auto& r) { r.set_case_json("[1, 2, 3]"); });
   add("unknown field", grpc::StatusCode::INVALID_ARGUMENT, "", [](auto& r) { r.set_case_json("{\"preset\":\"column\",\"bogus\":1}"); });
-  add("bad override", grpc::StatusCode::INVALID_ARGUMENT, "", [](auto& r) {
+  add("bad override", grpc::StatusCode::INVALID_ARGUMENT, "overrides[0]", [](auto& r) {
     r.set_preset("column");
     r.add_overrides("no-equals-sign");
   });
