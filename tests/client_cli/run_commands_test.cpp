@@ -1,7 +1,9 @@
 // Tests for client_cli/run_commands.cpp and client_cli/main.cpp: the built mudcrack binary, run as a
 // user would, checked by its exit codes, its output and the files it writes.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/ioctl.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -246,6 +248,51 @@ TEST_F(RunCommandsTest, RunOfACaseFileWithOverridesSucceeds) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("final:"), std::string::npos) << r.output;  // -q: no progress
   EXPECT_NE(Read(out + "/timeseries.csv").find("\n2,"), std::string::npos) << Read(out + "/timeseries.csv");
+}
+
+TEST_F(RunCommandsTest, OnATerminalTheProgressIsOneLineRedrawnInPlace) {
+  // a pseudo-terminal 100 columns wide as the run's stdout and stderr
+  const int master = posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(grantpt(master), 0);
+  ASSERT_EQ(unlockpt(master), 0);
+  winsize size{};
+  size.ws_row = 24;
+  size.ws_col = 100;
+  ASSERT_EQ(ioctl(master, TIOCSWINSZ, &size), 0);
+  const int slave = open(ptsname(master), O_RDWR | O_NOCTTY);
+  ASSERT_GE(slave, 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, slave, 1);
+  posix_spawn_file_actions_adddup2(&actions, slave, 2);
+  posix_spawn_file_actions_addclose(&actions, master);
+  const std::string binary = Binary(), out = dir_ + "/tty";
+  const char* argv[] = {binary.c_str(), "run", "column", "--out", out.c_str(), nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, binary.c_str(), &actions, nullptr, const_cast<char**>(argv), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  close(slave);
+  std::string output;
+  char buf[4096];
+  ssize_t n = 0;
+  while ((n = read(master, buf, sizeof buf)) > 0) output.append(buf, static_cast<size_t>(n));  // EIO at the end
+  close(master);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_NE(output.find("\r["), std::string::npos) << output;       // redrawn from the line start
+  EXPECT_NE(output.find("\033[K"), std::string::npos) << output;    // the rest of the old line cleared
+  EXPECT_NE(output.find("] 100% ETA"), std::string::npos) << output;
+  EXPECT_EQ(output.find("final:"), std::string::npos) << output;    // no plain lines
+  for (size_t start = 0, end = 0; (end = output.find('\r', start)) != std::string::npos; start = end + 1) {
+    const size_t next = output.find_first_of("\r\n", end + 1);
+    const std::string line = output.substr(end + 1, next == std::string::npos ? std::string::npos : next - end - 1);
+    if (line.rfind("[", 0) == 0) {
+      EXPECT_LE(line.size(), 99u + 3u) << line;  // fits, plus the clear sequence
+    }
+  }
 }
 
 // A small drying strip (about 50 soil particles), quick to build.
