@@ -68,13 +68,17 @@ class MudcrackdTest : public ::testing::Test {
     EXPECT_EQ(t.rfind("mct_", 0), 0u) << r.out;
     return t;
   }
-  // Runs the mudcrack CLI against the daemon as `token`'s user.
+  // Runs the mudcrack CLI against the daemon as `token`'s user (server and token from the environment).
   CommandResult Cli(const std::string& token, std::vector<std::string> args, std::chrono::milliseconds timeout = 120s) {
+    return CliWithEnv({"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + token}, args, timeout);
+  }
+  // The same with only `env` (plus a private HOME and XDG_CONFIG_HOME) in the environment.
+  CommandResult CliWithEnv(std::vector<std::string> env, std::vector<std::string> args,
+                           std::chrono::milliseconds timeout = 120s) {
     args.insert(args.begin(), kBin + "/mudcrack");
-    return RunCommand(args, dir_.path(),
-                      {"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + token,
-                       "HOME=" + dir_.path(), "XDG_CONFIG_HOME=" + (dir_ / "config")},
-                      timeout);
+    env.push_back("HOME=" + dir_.path());
+    env.push_back("XDG_CONFIG_HOME=" + (dir_ / "config"));
+    return RunCommand(args, dir_.path(), env, timeout);
   }
   v1::Job Submit(const std::string& token, const std::vector<std::string>& overrides, const std::string& preset = "column") {
     v1::SubmitJobRequest req;
@@ -238,6 +242,64 @@ TEST_F(MudcrackdTest, SubmitWatchAndResultsOfTheColumnPresetThroughTheCli) {
   EXPECT_EQ(Cli(alice, {"cancel", id}).code, 9);
   EXPECT_EQ(StopDaemon(), 0);
   EXPECT_EQ(Cli(alice, {"jobs"}, 30s).code, 7);
+}
+
+TEST_F(MudcrackdTest, TheCliSubmitsACaseFileUsingTheServerAndTokenOfItsConfigFile) {
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  fs::create_directories(dir_ / "config/mudcrack");
+  std::ofstream(dir_ / "config/mudcrack/config")
+      << "# the CLI's settings\nserver = \"127.0.0.1:" << port_ << "\"\ntoken = " << alice << "\n";
+  // a complete case file from the preset, edited
+  CommandResult preset = CliWithEnv({}, {"preset", "column", "--set", "stop.end_time_h=1.5"});
+  ASSERT_EQ(preset.code, 0) << preset.err;
+  std::ofstream(dir_ / "my_column.json") << preset.out;
+  CommandResult sub = CliWithEnv({}, {"submit", dir_ / "my_column.json", "--set", "seed=7", "--watch", "--json"});
+  ASSERT_EQ(sub.code, 0) << sub.err;
+  // --watch --json: the job, then one JSON event per line, the last one final
+  std::istringstream lines(sub.out);
+  std::string line, last;
+  int n = 0;
+  while (std::getline(lines, line))
+    if (!line.empty()) {
+      EXPECT_TRUE(json::accept(line)) << line;
+      last = line;
+      ++n;
+    }
+  EXPECT_GE(n, 3);
+  EXPECT_EQ(json::parse(last)["job"]["state"], "JOB_STATE_SUCCEEDED");
+  EXPECT_EQ(json::parse(last)["job"]["name"], "my_column");
+  v1::GetResultsResponse r = Results(alice, json::parse(last)["job"]["id"]);
+  EXPECT_NEAR(r.series(r.series_size() - 1).time_h(), 1.5, 1e-9);
+  // a missing file is a usage error, not a preset lookup
+  CommandResult missing = CliWithEnv({}, {"submit", dir_ / "nope.json"});
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("nope.json"), std::string::npos);
+  // flags win over the config file
+  EXPECT_EQ(CliWithEnv({}, {"jobs", "--token", "mct_wrong"}).code, 6);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, AJobOverTheParticleLimitFailsNamingTheCount) {
+  std::string alice = AddUser("alice");
+  StartDaemon({"--max-particles", "100"});
+  // the column preset builds 136 particles: within the rough estimate at submit, over the exact check
+  v1::Job job = Submit(alice, {"stop.end_time_h=1"});
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 30s));
+  v1::Job after = Get(alice, job.id());
+  EXPECT_EQ(after.state(), v1::JOB_STATE_FAILED);
+  EXPECT_EQ(after.error().code(), static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
+  EXPECT_NE(after.error().message().find("136 particles"), std::string::npos) << after.error().message();
+  // a case far over the limit is refused at submit
+  v1::SubmitJobRequest req;
+  req.set_preset("column");
+  req.add_overrides("resolution=4");
+  v1::Job refused;
+  auto ctx = Ctx(alice);
+  grpc::Status st = stub_->SubmitJob(ctx.get(), req, &refused);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("resolution"), std::string::npos) << st.error_message();
+  EXPECT_EQ(StopDaemon(), 0);
 }
 
 TEST_F(MudcrackdTest, CancellingARunningJobStopsItWithinSeconds) {
