@@ -266,7 +266,7 @@ TEST_F(MudcrackdTest, TheCliSubmitsACaseFileUsingTheServerAndTokenOfItsConfigFil
       last = line;
       ++n;
     }
-  EXPECT_GE(n, 3);
+  EXPECT_GE(n, 2);  // the job, then at least the final event (a short run may be over before the watch)
   EXPECT_EQ(json::parse(last)["job"]["state"], "JOB_STATE_SUCCEEDED");
   EXPECT_EQ(json::parse(last)["job"]["name"], "my_column");
   v1::GetResultsResponse r = Results(alice, json::parse(last)["job"]["id"]);
