@@ -9,6 +9,8 @@
 //
 //   mudcrack_bench --pack ../shared/peers/pack60k.spheres [--threads 1,2] [--steps 500] [--warm 50]
 //                  [--repeat 3] [--strain 3e-4] [--tol 0.04] [--csv out.csv] [--machine NAME]
+//   mudcrack_bench --preset sr1 [--resolution 0.5] [--threads 1] [--steps 200]
+//                  (a registered scene: memory per particle of the full model, hydraulics included)
 //
 // Prints one line per (threads, repeat) and, with --csv, appends rows
 //   machine,pack,n,threads,repeat,steps,seconds,cpu_seconds,particle_steps_per_s,bond_steps_per_s,bonds_per_particle,
@@ -32,6 +34,7 @@
 
 #include "mudcrack/contact_law.h"
 #include "mudcrack/model.h"
+#include "mudcrack/scene.h"
 #include "mudcrack/stages.h"
 #include "mudcrack/state.h"
 #include "sample/packing.h"
@@ -112,6 +115,8 @@ Account Measure(const mudcrack::Model& m, const mudcrack::State& s) {
 
 struct Options {
   std::string pack;
+  std::string preset;       // instead of --pack: build this preset's scene (memory of a full model)
+  double resolution = 0.0;  // with --preset: override the case's resolution (0: keep)
   std::vector<int> threads = {1, 2};
   int steps = 500, warm = 50, repeat = 1;
   double strain = 3e-4, tol = 0.04;
@@ -127,6 +132,8 @@ int main(int argc, char** argv) {
     const std::string k = argv[a];
     const char* v = a + 1 < argc ? argv[a + 1] : "";
     if (k == "--pack") o.pack = v, ++a;
+    else if (k == "--preset") o.preset = v, ++a;
+    else if (k == "--resolution") o.resolution = std::atof(v), ++a;
     else if (k == "--steps") o.steps = std::atoi(v), ++a;
     else if (k == "--warm") o.warm = std::atoi(v), ++a;
     else if (k == "--repeat") o.repeat = std::atoi(v), ++a;
@@ -144,6 +151,43 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
     }
+  }
+  if (!o.preset.empty()) {
+    // a full scene from the registry (drying scenes include the hydraulic state): memory per particle
+    // and the DEM step's throughput on it
+    CaseSpec c;
+    if (Status st = GetPreset(o.preset, &c); !st.ok()) {
+      std::fprintf(stderr, "%s\n", st.ToString().c_str());
+      return 2;
+    }
+    if (o.resolution > 0.0) c.resolution = o.resolution;
+    c.threads = o.threads.empty() ? 1 : o.threads[0];
+    const SceneInfo* scene = FindScene(c.scene);
+    if (scene == nullptr) return 2;
+    Model m;
+    State s;
+    const auto tb = std::chrono::steady_clock::now();
+    if (Status st = scene->build(c, &m, &s); !st.ok()) {
+      std::fprintf(stderr, "%s\n", st.ToString().c_str());
+      return 1;
+    }
+    const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
+    const Account acc = Measure(m, s);
+    const double n = m.n_particles;
+    const double c0 = CpuSeconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < o.steps; ++k)
+      if (!StepMechanics(m, s, nullptr).ok()) return 1;
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("preset %s resolution %g: %d particles (%d soil), %d bonds, scene built in %.1f s; %d steps %.3f s "
+                "(cpu %.3f s): %.3g particle-steps/s\n",
+                o.preset.c_str(), c.resolution, m.n_particles, m.n_soil, m.n_bonds0(), build, o.steps, sec,
+                CpuSeconds() - c0, n * o.steps / sec);
+    std::printf("  held by model+state vectors: %.0f B/particle (model %.0f, particles %.0f, bonds %.0f, contacts %.0f, "
+                "work %.0f, hydraulics %.0f)\n",
+                acc.total() / n, acc.model / n, acc.particles / n, acc.bonds / n, acc.contacts / n, acc.work / n,
+                acc.hydraulics / n);
+    return 0;
   }
   std::vector<Vec3> x;
   std::vector<double> r;
