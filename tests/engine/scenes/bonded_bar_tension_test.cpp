@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "driver/run_context.h"
@@ -87,6 +88,27 @@ TEST_F(BondedBarTensionTest, StrengthScalesWithTheBondStrengthWhenSofteningScale
   // the assembly's strength is of the order of the bond strength σt = 149 kPa
   EXPECT_GT(a.strength, 0.1 * 149e3);
   EXPECT_LT(a.strength, 2.0 * 149e3);
+}
+
+TEST_F(BondedBarTensionTest, UnknownOrMismatchedLawsAreRejectedNamingTheField) {
+  CaseSpec c = BondedBarTensionPreset();
+  c.resolution = 0.3;
+  Model m;
+  State s;
+  c.bond.law = "linear-coulomb";  // not a bond law
+  Status st = BuildBondedBarTensionScene(c, &m, &s);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("bond.law"), std::string::npos);
+  c = BondedBarTensionPreset();
+  c.resolution = 0.3;
+  c.contact.law = "nope";
+  st = BuildBondedBarTensionScene(c, &m, &s);
+  EXPECT_NE(st.message().find("contact.law"), std::string::npos);
+  c = BondedBarTensionPreset();
+  c.resolution = 0.3;
+  c.geometry.length_mm = 5.0;  // no room for the grips
+  st = BuildBondedBarTensionScene(c, &m, &s);
+  EXPECT_NE(st.message().find("geometry.length_mm"), std::string::npos);
 }
 
 }  // namespace
