@@ -443,6 +443,13 @@ ServiceStatus MetadataStore::InsertJob(JobRecord* job, bool* existed) {
   std::lock_guard<std::mutex> lock(write_mu_);
   *existed = false;
   try {
+    // an accepted job survives even a power cut: this commit is synced to disk (FULL), the others
+    // (progress, state changes that a restart can redo) stay NORMAL
+    Exec(writer_, "PRAGMA synchronous=FULL");
+    struct Restore {
+      sqlite3* db;
+      ~Restore() { sqlite3_exec(db, "PRAGMA synchronous=NORMAL", nullptr, nullptr, nullptr); }
+    } restore{writer_};
     WriteTxn txn(writer_);
     if (!job->request_id.empty()) {
       Stmt q(writer_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE owner = ? AND request_id = ?").c_str());

@@ -3,7 +3,8 @@
 // so that no accepted job is lost and dashboards can poll without touching HDF5.
 //
 // Contract:
-//  - WAL journal, synchronous=NORMAL, busy_timeout 5 s, foreign keys on. Every transaction that may
+//  - WAL journal, synchronous=NORMAL (FULL for the commit that accepts a job, so an accepted job
+//    survives a power cut, not just a crash), busy_timeout 5 s, foreign keys on. Every transaction that may
 //    write starts with BEGIN IMMEDIATE (a deferred read-then-write transaction fails at once with
 //    "database is locked" when another connection committed in between). Other processes (e.g.
 //    `mudcrackd user add`) may write the same file concurrently.
