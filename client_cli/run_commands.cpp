@@ -100,7 +100,7 @@ CaseSpec ResolvedValidCase(const std::string& arg, const std::vector<std::string
   if (!s.ok()) {
     if (problems.empty()) problems.push_back({"", s.message()});
     PrintProblems(out, arg, problems);
-    Fail(kExitUsage, arg + ": the case could not be read (" + CountProblems(problems.size()) + ")");
+    Fail(kExitUsage, arg + ": the case has " + CountProblems(problems.size()));
   }
   problems = ValidateCase(c);
   if (!problems.empty()) {

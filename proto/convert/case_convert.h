@@ -31,7 +31,9 @@ Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overr
 
 // The same three, also handing back each problem as a FieldViolation (JSON path "" for the case text as
 // a whole: malformed JSON, a malformed override). The Status message has one "path: description" line
-// per problem. None of them runs ValidateCase: the caller does (Simulation::Create does too).
+// per problem. A case that resolves is not validated: the caller runs ValidateCase (Simulation::Create
+// does too). A case that does not resolve is validated as far as it could be read (a bad field keeps
+// the base's value), and those problems are listed as well, so one pass reports every problem.
 Status ResolveCase(const std::string& json, const std::vector<std::string>& overrides, CaseSpec* out,
                    std::vector<FieldViolation>* problems);
 Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out,

@@ -362,10 +362,11 @@ bool CheckMessage(const Descriptor* d, json* value, const std::string& path, std
       ok = false;
       continue;
     }
-    if (CheckField(f, &v, field_path, problems))
+    const bool field_ok = CheckField(f, &v, field_path, problems);
+    // a message keeps its good fields; a bad scalar or list is left out (the base's value stays)
+    if (field_ok || (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !f->is_repeated() && v.is_object()))
       accepted[f->name()] = std::move(v);
-    else
-      ok = false;
+    ok = ok && field_ok;
   }
   *value = std::move(accepted);
   return ok;

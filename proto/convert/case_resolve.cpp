@@ -33,14 +33,23 @@ bool LoadPreset(const std::string& name, CaseSpec* base, std::vector<FieldViolat
   return true;
 }
 
-// base (a complete case) ← user fields ← overrides, then into *out when nothing went wrong.
-Status Finish(const CaseSpec& base, const json& user, const std::vector<std::string>& overrides, CaseSpec* out,
-              std::vector<FieldViolation>* problems) {
+// True when `a` and `b` name the same field or one lies inside the other ("x" and "x.y", "x[2]").
+bool Overlaps(const std::string& a, const std::string& b) {
+  const std::string& shorter = a.size() <= b.size() ? a : b;
+  const std::string& longer = a.size() <= b.size() ? b : a;
+  if (shorter.empty() || longer.compare(0, shorter.size(), shorter) != 0) return false;
+  return longer.size() == shorter.size() || longer[shorter.size()] == '.' || longer[shorter.size()] == '[';
+}
+
+// base (a complete case) ← user fields ← overrides, then into *out when nothing went wrong. When
+// something did, and the base itself was found, the case as far as it could be read (bad fields
+// keep the base's value) is validated too, so one pass reports every problem.
+Status Finish(const CaseSpec& base, bool base_ok, const json& user, const std::vector<std::string>& overrides,
+              CaseSpec* out, std::vector<FieldViolation>* problems) {
   const google::protobuf::Descriptor* d = v1::Case::descriptor();
   json merged = json::parse(CaseToJson(base));
   merged.merge_patch(user);
   for (const std::string& o : overrides) case_json::ApplyOverride(d, o, &merged, problems);
-  if (!problems->empty()) return Status::InvalidArgument(FormatViolations(*problems));
 
   v1::Case message;
   google::protobuf::util::JsonParseOptions options;
@@ -54,6 +63,17 @@ Status Finish(const CaseSpec& base, const json& user, const std::vector<std::str
   }
   CaseSpec c;
   CaseFromProto(message, &c);
+  if (!problems->empty()) {
+    if (base_ok) {
+      const std::vector<FieldViolation> read_problems = *problems;
+      for (FieldViolation& v : ValidateCase(c)) {
+        bool reported = false;
+        for (const FieldViolation& r : read_problems) reported = reported || Overlaps(r.field, v.field);
+        if (!reported) problems->push_back(std::move(v));
+      }
+    }
+    return Status::InvalidArgument(FormatViolations(*problems));
+  }
   *out = std::move(c);
   return Status::Ok();
 }
@@ -62,11 +82,12 @@ Status Finish(const CaseSpec& base, const json& user, const std::vector<std::str
 Status ResolveChecked(json user, const std::vector<std::string>& overrides, CaseSpec* out,
                       std::vector<FieldViolation>* problems) {
   CaseSpec base;
+  bool base_ok = true;
   if (user.contains("preset") && user["preset"].is_string()) {
     const std::string& name = user["preset"].get_ref<const std::string&>();
-    if (!name.empty()) LoadPreset(name, &base, problems);  // keeps collecting problems on the defaults
+    if (!name.empty()) base_ok = LoadPreset(name, &base, problems);  // keeps collecting problems on the defaults
   }
-  return Finish(base, user, overrides, out, problems);
+  return Finish(base, base_ok, user, overrides, out, problems);
 }
 
 }  // namespace
@@ -103,7 +124,7 @@ Status ResolvePreset(const std::string& preset, const std::vector<std::string>& 
   problems->clear();
   CaseSpec base;
   if (!LoadPreset(preset, &base, problems)) return Status::NotFound(FormatViolations(*problems));
-  return Finish(base, json::object(), overrides, out, problems);
+  return Finish(base, true, json::object(), overrides, out, problems);
 }
 
 Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out) {

@@ -136,9 +136,9 @@ TEST_F(CaseResolveTest, UnknownFieldsAreReportedWithTheirPathAndWhatIsAllowed) {
 }
 
 TEST_F(CaseResolveTest, WrongTypesAreReportedWithTheirPaths) {
-  const auto problems = Problems(
-      R"({"soil": {"w0_pct": "high"}, "coupling": {"hydraulics": 1}, "scene": 3, "geometry": [],
-          "output": {"snapshot_w_pct": [100, "x"]}, "threads": 1.5, "seed": -1, "bond": {"softening_um": 7}})");
+  const auto problems = Problems(WithPreset(
+      R"("soil": {"w0_pct": "high"}, "coupling": {"hydraulics": 1}, "scene": 3, "geometry": [],
+         "output": {"snapshot_w_pct": [100, "x"]}, "threads": 1.5, "seed": -1, "bond": {"softening_um": 7})"));
   for (const char* field : {"soil.w0_pct", "coupling.hydraulics", "scene", "geometry", "output.snapshot_w_pct[1]",
                             "threads", "seed", "bond.softening_um"})
     EXPECT_NE(Find(problems, field), nullptr) << field << " not in:\n" << All(problems);
@@ -190,10 +190,23 @@ TEST_F(CaseResolveTest, EveryProblemIsReportedNotJustTheFirst) {
   EXPECT_EQ(problems.size(), 6u) << All(problems);
 }
 
+TEST_F(CaseResolveTest, ProblemsOfTheReadablePartAreReportedToo) {
+  const auto problems = Problems(WithPreset(R"("hydraulics": {"nn": 1, "n": 0.9}, "geometry": {"dimension": 4})"));
+  EXPECT_NE(Find(problems, "hydraulics.nn"), nullptr) << All(problems);
+  EXPECT_NE(Find(problems, "hydraulics.n"), nullptr) << All(problems);
+  EXPECT_NE(Find(problems, "geometry.dimension"), nullptr) << All(problems);
+  EXPECT_EQ(problems.size(), 3u) << All(problems);
+}
+
+TEST_F(CaseResolveTest, AFieldThatCouldNotBeReadIsNotAlsoReportedAsInvalid) {
+  const auto problems = Problems(WithPreset(R"("bond": {"softening_um": {"x": "many"}}, "threads": -1.5)"));
+  EXPECT_EQ(problems.size(), 2u) << All(problems);
+}
+
 TEST_F(CaseResolveTest, TheStatusMessageHasOneLinePerProblem) {
   CaseSpec c;
   std::vector<FieldViolation> problems;
-  const Status s = ResolveCase(R"({"soil": {"a": 1, "b": 2}})", {"x=1"}, &c, &problems);
+  const Status s = ResolveCase(WithPreset(R"("soil": {"a": 1, "b": 2})"), {"x=1"}, &c, &problems);
   ASSERT_EQ(problems.size(), 3u);
   EXPECT_EQ(std::count(s.message().begin(), s.message().end(), '\n'), 2);
   EXPECT_NE(s.message().find("soil.a: unknown field"), std::string::npos) << s.message();
@@ -247,10 +260,10 @@ TEST_F(CaseResolveTest, AMessageOverrideMergesIntoTheCurrentValue) {
 }
 
 TEST_F(CaseResolveTest, BadOverridesAreReportedWithTheirPath) {
-  const auto problems = Problems("{}", {"hydraulics.nn=1", "hydraulics.n=abc", "threads=1.5", "soil.w0_pct.x=1",
-                                        "soil.w0_pct[0]=1", "output.snapshot_w_pct[3]=1", "preset=other",
+  const auto problems = Problems(WithPreset(""), {"hydraulics.nn=1", "hydraulics.n=abc", "threads=1.5", "soil.w0_pct.x=1",
+                                        "soil.w0_pct[0]=1", "output.snapshot_w_pct[99]=1", "preset=other",
                                         "geometry.dimension=99999999999", "coupling.hydraulics=yes"});
-  for (const char* field : {"hydraulics.nn", "hydraulics.n", "threads", "soil.w0_pct", "output.snapshot_w_pct[3]",
+  for (const char* field : {"hydraulics.nn", "hydraulics.n", "threads", "soil.w0_pct", "output.snapshot_w_pct[99]",
                             "preset", "geometry.dimension", "coupling.hydraulics"})
     EXPECT_NE(Find(problems, field), nullptr) << field << " not in:\n" << All(problems);
   EXPECT_EQ(problems.size(), 9u) << All(problems);
@@ -259,7 +272,7 @@ TEST_F(CaseResolveTest, BadOverridesAreReportedWithTheirPath) {
 
 TEST_F(CaseResolveTest, AnOverrideWithoutAnEqualsSignIsRefused) {
   for (const char* o : {"hydraulics.n", "=3", "", "..=1", "a..b=1", "x[=1", "x]=1"}) {
-    const auto problems = Problems("{}", {o});
+    const auto problems = Problems(WithPreset(""), {o});
     EXPECT_EQ(problems.size(), 1u) << o << ": " << All(problems);
   }
 }
