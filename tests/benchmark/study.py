@@ -16,8 +16,10 @@ Per run (all from the run's summary.json, timeseries.csv and events.csv):
   w(t)                                 max |Δ w_mean| over the common time span, pp
   top/bottom w at w*                   max of |Δ w_top|, |Δ w_bottom|, pp
   score                                max over the above of error/tolerance (TOLERANCES below); ≤ 1 means
-                                       within every tolerance. A run with no macro-crack where the reference
-                                       has one (or the reverse), or one that failed, scores ∞.
+                                       within every tolerance. Metrics whose seed-to-seed noise (the --seeds
+                                       runs against the base) exceeds their tolerance are left out of the score
+                                       (--score-metrics overrides). A failed run scores ∞; a run with no
+                                       macro-crack where the reference has one (or the reverse) has an ∞ error.
 Wall time: summary.json wall_seconds (the simulation: from the first output to the summary; the scene
 build and packing are outside it) and the process wall time.
 
@@ -59,7 +61,8 @@ TOLERANCES = {
 # Per preset: the knob grid (one at a time around the base), the reference (finest setting), w* and combos.
 PRESETS = {
     "demo": {
-        # the preset: resolution 0.8, Δr/r 4e-3, relax tolerance 1e-2, local damping, Fn 0.5, 1 thread
+        # the preset: resolution 0.8, Δr/r 4e-3, relax tolerance 1e-2, local damping, Fn 0.5, 1 thread; the
+        # study runs it on to w = 100 % (--base stop.end_w_pct=100) so that most packings crack
         "grid": [
             "resolution=0.6,1.0,1.2",
             "geometry.dimension=2",
@@ -67,13 +70,15 @@ PRESETS = {
             "motion.relax_tolerance=1e-3,3e-3,3e-2,1e-1",
             "motion.relaxation=density-scaling,fire",
             "hydraulics.fourier_number=0.25,1.0",
+            "fidelity=quick",
             "threads=2",
         ],
-        "reference": ["resolution=1.2", "coupling.radius_threshold=1e-3", "motion.relax_tolerance=1e-3",
-                      "hydraulics.fourier_number=0.25"],
-        "at_w": 125.0,
-        "seeds": [2, 3],
-        "combos": [],
+        "reference": ["fidelity=reference", "hydraulics.fourier_number=0.25"],
+        "at_w": 110.0,
+        "seeds": [2, 3, 4, 5],
+        "combos": ["fire+Δr/r 8e-3:motion.relaxation=fire;coupling.radius_threshold=8e-3",
+                   "fire+tol 3e-2:motion.relaxation=fire;motion.relax_tolerance=3e-2",
+                   "fire+Δr/r 8e-3+tol 3e-2:motion.relaxation=fire;coupling.radius_threshold=8e-3;motion.relax_tolerance=3e-2"],
         "quick_grid": ["resolution=0.6", "coupling.radius_threshold=8e-3"],
         "quick_reference": ["coupling.radius_threshold=2e-3"],
     },
@@ -110,6 +115,7 @@ KNOB_LABELS = {
     "hydraulics.max_step_s": "max Δt_h",
     "threads": "threads",
     "seed": "seed",
+    "fidelity": "fidelity",
 }
 
 
@@ -181,7 +187,7 @@ def _same(cur, v):
         return str(cur) == v
 
 
-def metrics(run, ref, at_w):
+def metrics(run, at_w):
     m = {}
     m["status"] = (run["summary"] or {}).get("status", {}).get("code", "missing")
     m["particles_soil"] = (run["summary"] or {}).get("particles", {}).get("soil", math.nan)
@@ -209,27 +215,35 @@ def metrics(run, ref, at_w):
         nb = sr.bond_count(run, "soil_soil" if key == "ss" else "soil_boundary")
         m[f"mc_{key}_at_w"] = n
         m[f"mc_{key}_frac_at_w"] = n / nb if nb and not math.isnan(n) else math.nan
-    if ref is None:
-        return m
-    r = ref["m"]
-    m["e_w_fmc_pp"] = _absdiff(m["w_fmc_pct"], r["w_fmc_pct"], missing_is_inf=True)
-    m["e_blocks"] = _absdiff(m["blocks"], r["blocks"])
-    m["e_cif"] = _absdiff(m["cif_at_w"], r["cif_at_w"])
+    m["ok"] = sr.ok(run) and reached
+    return m
+
+
+def errors(m, run, r, refrun):
+    """The errors of a run (metrics m, outputs run) against a reference (metrics r, outputs refrun)."""
+    e = {}
+    e["e_w_fmc_pp"] = _absdiff(m["w_fmc_pct"], r["w_fmc_pct"], missing_is_inf=True)
+    e["e_blocks"] = _absdiff(m["blocks"], r["blocks"])
+    e["e_cif"] = _absdiff(m["cif_at_w"], r["cif_at_w"])
     e_ss = _reldiff(m["mc_ss_frac_at_w"], r["mc_ss_frac_at_w"])
     e_sb = _reldiff(m["mc_sb_frac_at_w"], r["mc_sb_frac_at_w"])
-    m["e_mc_ss_rel"], m["e_mc_sb_rel"] = e_ss, e_sb
-    m["e_mc_rel"] = _nanmax([e_ss, e_sb])
-    m["e_wt_pp"] = sr.wt_max_deviation(run, ref["run"])
-    m["e_topbot_pp"] = _nanmax([_absdiff(m["w_top_at_w"], r["w_top_at_w"]), _absdiff(m["w_bottom_at_w"], r["w_bottom_at_w"])])
+    e["e_mc_ss_rel"], e["e_mc_sb_rel"] = e_ss, e_sb
+    e["e_mc_rel"] = _nanmax([e_ss, e_sb])
+    e["e_wt_pp"] = sr.wt_max_deviation(run, refrun)
+    e["e_topbot_pp"] = _nanmax([_absdiff(m["w_top_at_w"], r["w_top_at_w"]),
+                                _absdiff(m["w_bottom_at_w"], r["w_bottom_at_w"])])
+    return e
+
+
+def score(m, keys):
+    """max over `keys` of error ÷ tolerance; ∞ for a failed run or one that never reached w*."""
+    if not m.get("ok"):
+        return math.inf
     parts = []
-    for k, tol in TOLERANCES.items():
+    for k in keys:
         v = m[k]
-        parts.append(math.inf if (isinstance(v, float) and math.isinf(v)) else (v / tol if not math.isnan(v) else math.nan))
-    score = _nanmax(parts)
-    if not sr.ok(run) or not reached:
-        score = math.inf
-    m["score"] = score
-    return m
+        parts.append(math.inf if math.isinf(v) else (v / TOLERANCES[k] if not math.isnan(v) else math.nan))
+    return _nanmax(parts)
 
 
 def _absdiff(a, b, missing_is_inf=False):
@@ -355,9 +369,15 @@ def markdown(args, tag, points, front, ref, at_w, base_sets, stages):
                      f(m.get("e_topbot_pp"), 2), f(m.get("score"), 2), "●" if p.name in front else ""])
     lines.append(sr.md_table(hdr, rows))
     lines.append("")
-    lines.append("Score = max over metrics of error ÷ tolerance (" +
-                 ", ".join(f"{k} {v:g}" for k, v in TOLERANCES.items()) +
-                 "); ∞: failed, w* not reached, or a macro-crack in only one of the run and the reference. "
+    if any(not math.isnan(v) for v in args.noise.values()):
+        lines.append("Noise floor — the largest error of a seed run (same knobs, another packing) against the base: " +
+                     ", ".join(f"{k} {f(v, 2)} (tolerance {TOLERANCES[k]:g})" for k, v in args.noise.items()) + ".")
+        lines.append("")
+    lines.append("Score = max over " + ", ".join(args.score_keys) + " of error ÷ tolerance (" +
+                 ", ".join(f"{k} {v:g}" for k, v in TOLERANCES.items()) + ")" +
+                 (f"; left out of the score because the seed-to-seed noise exceeds their tolerance: "
+                  f"{', '.join(args.excluded)} (still in the table)" if args.excluded else "") +
+                 "; ∞: failed or w* not reached; an error of ∞: a macro-crack in only one of the run and the reference. "
                  f"● Pareto-optimal in ({args.cost} time, score). Load average (1 min) before the runs: " +
                  ", ".join(f"{f(p.m['load_before'], 1)}" for p in points) + f" ({os.cpu_count()} cores).")
     lines.append("")
@@ -454,6 +474,8 @@ def main():
                     "use as the price of a run: summary.json wall_seconds (default) or the process CPU seconds "
                     "(steadier on a shared machine; equal to wall time for one thread on an idle machine)")
     ap.add_argument("--quick", action="store_true", help="a small grid for a smoke run")
+    ap.add_argument("--score-metrics", type=lambda x: x.split(","), help="comma-separated error columns that "
+                    "enter the score (default: every metric whose seed-to-seed noise is within its tolerance)")
     ap.add_argument("--runs-dir", help="where the runs go (default /tmp/mudcrack-study/<tag>)")
     ap.add_argument("--docs-dir", default=os.path.join(sr.REPO, "docs"), help="where data/, figures/ and "
                     "speed-vs-error.md are written (default the repository's docs/)")
@@ -488,18 +510,33 @@ def main():
             p.record = sr.run_case(binary, args.preset, out, sets, p.threads, args.timeout, args.rerun)
         p.run = sr.load_run(out)
 
-    refp = next(p for p in points if p.kind == "reference")
-    refp.m = metrics(refp.run, None, at_w)
-    ref = {"run": refp.run, "m": refp.m}
     for p in points:
-        p.m = metrics(p.run, ref, at_w)
+        p.m = metrics(p.run, at_w)
+    refp = next(p for p in points if p.kind == "reference")
+    base = next(p for p in points if p.kind == "base")
+    for p in points:
+        p.m.update(errors(p.m, p.run, refp.m, refp.run))
+    # the noise floor: the seed runs against the base (same knobs, another packing)
+    seeds = [p for p in points if p.kind == "seed" and p.m["ok"]]
+    noise = {}
+    for k in TOLERANCES:
+        vals = [errors(p.m, p.run, base.m, base.run)[k] for p in seeds]
+        noise[k] = _nanmax(vals) if vals else math.nan
+    if args.score_metrics:
+        keys = args.score_metrics
+    else:
+        keys = [k for k in TOLERANCES if not (noise[k] > TOLERANCES[k])]
+    excluded = [k for k in TOLERANCES if k not in keys]
+    for p in points:
+        p.m["score"] = score(p.m, keys)
+    args.noise, args.score_keys, args.excluded = noise, keys, excluded
     front = pareto(points)
 
     os.makedirs(os.path.join(args.docs_dir, "data"), exist_ok=True)
     os.makedirs(os.path.join(args.docs_dir, "figures"), exist_ok=True)
     write_csv(os.path.join(args.docs_dir, "data", f"study_{tag}.csv"), points, front)
     stages = write_stage_csv(os.path.join(args.docs_dir, "data", f"study_{tag}_stages.csv"), points)
-    md = markdown(args, tag, points, front, ref, at_w, base_sets, stages)
+    md = markdown(args, tag, points, front, None, at_w, base_sets, stages)
     md += f"\n![speed against error, {tag}](figures/study_{tag}.png)\n"
     with open(os.path.join(args.docs_dir, "data", f"study_{tag}.md"), "w") as f:
         f.write(md.replace("](figures/", "](../figures/"))

@@ -38,6 +38,21 @@ def find_mudcrack(explicit=None):
     sys.exit("error: no mudcrack binary (build it: cmake --build build --target mudcrack, or pass --mudcrack PATH)")
 
 
+def binary_build(binary):
+    """Size and modification time of the binary: a rebuilt binary is a different engine."""
+    st = os.stat(binary)
+    return f"{st.st_size}-{int(st.st_mtime)}"
+
+
+def git_head():
+    """`git describe --always --dirty` of the repository when the run started ('' outside git)."""
+    try:
+        return subprocess.run(["git", "-C", REPO, "describe", "--always", "--dirty"], capture_output=True, text=True,
+                              timeout=20).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
 def preset_case(binary, preset, sets=()):
     """The complete case of a preset (with overrides) as a dict, from `mudcrack preset NAME`."""
     cmd = [binary, "preset", preset]
@@ -73,12 +88,14 @@ def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun
     out_dir = os.path.abspath(out_dir)
     cmd = command_for(binary, case, out_dir, list(sets), threads)
     rec_path = os.path.join(out_dir, RUN_RECORD)
-    # the binary path is not part of the identity: the same case from another build dir is the same run
+    # the binary path is not part of the identity (the same case from another build dir is the same run),
+    # but the binary's build is: a rebuilt engine runs again
     ident = cmd[1:]
+    build = binary_build(binary)
     if not rerun and os.path.exists(rec_path) and os.path.exists(os.path.join(out_dir, "summary.json")):
         with open(rec_path) as f:
             rec = json.load(f)
-        if rec.get("ident") == ident and rec.get("rc") == 0:
+        if rec.get("ident") == ident and rec.get("rc") == 0 and rec.get("binary_build") == build:
             rec["reused"] = True
             log(f"  reuse {out_dir}")
             return rec
@@ -108,6 +125,8 @@ def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun
         "loadavg_before": load0,
         "loadavg_after": os.getloadavg(),
         "cpu_count": os.cpu_count(),
+        "binary_build": build,
+        "git_head": git_head(),
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S"),
         "reused": False,
     }
