@@ -20,6 +20,7 @@ namespace {
 const std::vector<std::string> kMoulds = {"rectangular", "circular"};
 const std::vector<std::string> kAlphaUnits = {"1/m", "1/kPa", "1/cm"};
 const std::vector<std::string> kRelaxations = {"local-damping", "density-scaling", "fire"};
+const std::vector<std::string> kHydraulicSchemes = {"explicit", "implicit"};
 const std::vector<std::string> kFidelities = {"quick", "default", "reference"};
 
 constexpr double kMinResolution = 0.05;  // particle fineness: radii = geometry radii ÷ resolution [-]
@@ -261,6 +262,7 @@ void CheckHydraulics(const CaseSpec& c, Checker& k) {
   k.Range("hydraulics.saturation_guard", h.saturation_guard, Positive(0.5));
   k.Range("hydraulics.fourier_number", h.fourier_number, Positive(1.0));
   k.Range("hydraulics.max_step_s", h.max_step_s, Positive(86400.0), "s");
+  k.OneOf("hydraulics.scheme", h.scheme, kHydraulicSchemes);
 }
 
 void CheckEvaporation(const CaseSpec& c, Checker& k) {

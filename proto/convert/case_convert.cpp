@@ -61,6 +61,7 @@ void CaseToProto(const CaseSpec& c, v1::Case* out) {
   h->set_saturation_guard(c.hydraulics.saturation_guard);
   h->set_fourier_number(c.hydraulics.fourier_number);
   h->set_max_step_s(c.hydraulics.max_step_s);
+  h->set_scheme(c.hydraulics.scheme);
 
   v1::Evaporation* e = out->mutable_evaporation();
   TableToProto(c.evaporation.rate_mm_per_h, e->mutable_rate_mm_per_h());
@@ -164,6 +165,7 @@ void CaseFromProto(const v1::Case& p, CaseSpec* out) {
   c.hydraulics.saturation_guard = h.saturation_guard();
   c.hydraulics.fourier_number = h.fourier_number();
   c.hydraulics.max_step_s = h.max_step_s();
+  c.hydraulics.scheme = h.scheme();
 
   const v1::Evaporation& e = p.evaporation();
   c.evaporation.rate_mm_per_h = TableFromProto(e.rate_mm_per_h());

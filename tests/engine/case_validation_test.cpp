@@ -208,6 +208,15 @@ TEST_F(CaseValidationTest, NamesMustBeOneOfTheAllowedAndTheMessageListsThem) {
   ExpectProblem(c, "preset", {Presets().front().name});
 }
 
+TEST_F(CaseValidationTest, HydraulicSchemeMustBeExplicitOrImplicit) {
+  CaseSpec c = Valid();
+  EXPECT_EQ(c.hydraulics.scheme, "explicit");
+  c.hydraulics.scheme = "implicit";
+  EXPECT_TRUE(ValidateCase(c).empty()) << All(ValidateCase(c));
+  c.hydraulics.scheme = "crank";
+  ExpectProblem(c, "hydraulics.scheme", {"\"explicit\"", "\"implicit\"", "\"crank\""});
+}
+
 TEST_F(CaseValidationTest, DimensionMustBeTwoOrThree) {
   for (int d : {0, 1, 4, -3}) {
     CaseSpec c = Valid();

@@ -39,6 +39,7 @@ CaseSpec EveryFieldSet(bool flags) {
   c.hydraulics.saturation_guard = 2e-3;
   c.hydraulics.fourier_number = 0.45;
   c.hydraulics.max_step_s = 33.0;
+  c.hydraulics.scheme = "implicit";
   c.evaporation.rate_mm_per_h = {{0.0, 30.0, 60.0}, {0.18, 0.18, 0.05}};
   c.evaporation.crack_flux_factor = 0.15;
   c.evaporation.crack_open_gap = 0.07;
@@ -152,6 +153,7 @@ TEST_F(CaseConvertTest, ProtoRoundTripKeepsEveryFieldWithFlagsFalse) {
   EXPECT_EQ(back.geometry.dimension, 2);
   EXPECT_DOUBLE_EQ(back.soil.shrinkage_limit_pct, 14.5);
   EXPECT_EQ(back.hydraulics.alpha_unit, "1/kPa");
+  EXPECT_EQ(back.hydraulics.scheme, "implicit");
   EXPECT_EQ(back.evaporation.rate_mm_per_h.y, original.evaporation.rate_mm_per_h.y);
   EXPECT_FALSE(back.evaporation.enabled);
   EXPECT_EQ(back.bond.tensile_strength_kpa.x, original.bond.tensile_strength_kpa.x);
@@ -173,6 +175,7 @@ TEST_F(CaseConvertTest, DefaultsSurviveTheProtoRoundTrip) {
   EXPECT_EQ(Diff(p, again), "");
   EXPECT_TRUE(back.coupling.hydraulics);
   EXPECT_DOUBLE_EQ(back.hydraulics.n, CaseSpec{}.hydraulics.n);
+  EXPECT_EQ(back.hydraulics.scheme, "explicit");
 }
 
 TEST_F(CaseConvertTest, JsonPrintsEveryFieldIncludingZerosAndFalse) {

@@ -51,6 +51,8 @@ struct HydraulicsSpec {
   double saturation_guard = 1e-3;      // ε_sat: D is evaluated at min(Se, 1 − ε_sat) [-]
   double fourier_number = 0.5;         // Fn of Eq. 40 [-]
   double max_step_s = 60.0;            // upper bound on the hydraulic step [s]
+  std::string scheme = "explicit";     // time integration: "explicit" (Eq. 40 step) | "implicit" (backward
+                                       // Euler, steps of max_step_s; step/hydraulics.h)
 };
 
 struct EvaporationSpec {

@@ -53,6 +53,7 @@ struct HydraulicParams {
   double saturation_guard = 1e-3;
   double fourier_number = 0.5;
   double max_step = 60.0;          // [s]
+  std::string scheme = "explicit"; // "explicit" | "implicit" (hydraulics.scheme)
 };
 
 struct SoilParams {

@@ -71,6 +71,24 @@ struct ContactState {    // frictional contacts of unbonded or broken pairs, wri
   int64_t rebuilds = 0;
 };
 
+// Scratch of the implicit hydraulic step (hydraulics.scheme == "implicit", UpdateHydraulicsImplicit in
+// step/hydraulics.h): sized on first use, every entry overwritten before it is read in each step, so a
+// checkpoint does not hold it (a restored state starts with it empty). Empty under the explicit scheme.
+struct HydraulicSolverWork {
+  std::vector<double> x;         // CG iterate, θ^{n+1} [-] (n_soil)
+  std::vector<double> r;         // residual b − A x [m³] (n_soil)
+  std::vector<double> p;         // search direction [-] (n_soil)
+  std::vector<double> q;         // A p [m³] (n_soil)
+  std::vector<double> rhs;       // b = W^n − Δt E' (evaporation after the residual pre-limiter) [m³] (n_soil)
+  std::vector<double> volume;    // V_i [m³] (n_soil)
+  std::vector<double> inv_diag;  // 1 / (V_i + Δt Σ_j d_ij/L_ij), the Jacobi preconditioner [1/m³] (n_soil)
+  std::vector<double> entry_conductance;  // Δt d_ij/L_ij per CSR entry of bond_list, 0 off soil–soil [m³]
+  std::vector<int32_t> entry_neighbor;    // the other soil end per CSR entry (the particle itself where 0)
+  std::vector<double> block_sums;         // per block of particles: p·q, r·z, max |r|/V (3 per block)
+  int64_t iterations = 0;        // CG iterations of the last implicit step [-] (diagnostic)
+  double residual = 0.0;         // max_i |r_i| / V_i at its end: bounds max |θ − θ_exact| [-] (diagnostic)
+};
+
 struct HydraulicState {  // written by UpdateHydraulics (n_soil each)
   std::vector<double> water;        // W_i, water volume [m³] — the conserved quantity
   std::vector<double> evap_rate;    // Qevap_i of the last step [m³/s]
@@ -87,6 +105,7 @@ struct HydraulicState {  // written by UpdateHydraulics (n_soil each)
   std::vector<double> demand;             // prescribed Qevap_i before the residual limiter [m³/s] (n_soil)
   std::vector<int32_t> bond_offset;       // CSR of each soil particle's bonds: offsets (n_soil + 1)
   std::vector<int32_t> bond_list;         // CSR: bond indices, ascending per particle (Σ bonds of soil)
+  HydraulicSolverWork solver;             // scratch of the implicit scheme (not checkpointed, see above)
 };
 
 struct ShrinkState {     // written by ApplyShrinkage (n_soil each)

@@ -4,7 +4,9 @@
 // One pass of the loop, the only place where the stages are ordered:
 //
 //   1. UpdateHydraulics   Δt = min(Eq. 40, max_step, next sample − t, end time − t); evaporation demand
-//                         from the current surfaces (Eqs. 43–44), fluxes, residual limiter.
+//                         from the current surfaces (Eqs. 43–44), fluxes, residual limiter. Under
+//                         hydraulics.scheme "implicit": UpdateHydraulicsImplicit, Δt = min(max_step, the
+//                         marks) (Eq. 40 does not apply); an unconverged solve stops the run (Unstable).
 //   2. ApplyShrinkage     εsk and radii from the new water (Eqs. 42, 23).
 //   3. when max Δr/r since the last mechanical update > coupling.radius_threshold:
 //        mechanics scenes: UpdateMassProperties, UpdateBondParameters (E*, σt, u0 from w: only here),
@@ -186,7 +188,9 @@ Status DryingRun::Run() {
     // 1. hydraulics
     {
       StageTimer t(ctx_.profile, StageType::kUpdateHydraulics);
-      double dt = std::min(PrepareHydraulicStep(m_, s_), m_.hydraulics.max_step);
+      const bool implicit = ImplicitHydraulics(m_);
+      const double dt_explicit = PrepareHydraulicStep(m_, s_);  // also the conductances of either scheme
+      double dt = implicit ? m_.hydraulics.max_step : std::min(dt_explicit, m_.hydraulics.max_step);
       if (!(dt > 0.0) || !std::isfinite(dt))
         return Finish(Status::Unstable("hydraulic step " + std::to_string(s_.counters.hydraulic_steps) +
                                        ": Eq. 40 gave Δt = " + std::to_string(dt) + " s"));
@@ -198,7 +202,12 @@ Status DryingRun::Run() {
         }
       }
       ComputeEvaporationDemand(m_, s_, s_.time, dt);
-      UpdateHydraulics(m_, s_, dt);
+      if (implicit) {
+        if (Status st = UpdateHydraulicsImplicit(m_, s_, dt); !st.ok())
+          return Finish(Status::Unstable(st.message() + " at t = " + std::to_string(s_.time) + " s"));
+      } else {
+        UpdateHydraulics(m_, s_, dt);
+      }
       s_.time = t_next;
     }
     // 2. shrinkage

@@ -37,7 +37,8 @@ nlohmann::ordered_json CaseToJsonObject(const CaseSpec& c) {
                      {"constant_diffusivity_mm2_per_h", h.constant_diffusivity_mm2_per_h},
                      {"saturation_guard", h.saturation_guard},
                      {"fourier_number", h.fourier_number},
-                     {"max_step_s", h.max_step_s}};
+                     {"max_step_s", h.max_step_s},
+                     {"scheme", h.scheme}};
   const EvaporationSpec& e = c.evaporation;
   j["evaporation"] = {{"rate_mm_per_h", TableJson(e.rate_mm_per_h)},
                       {"crack_flux_factor", e.crack_flux_factor},

@@ -80,6 +80,7 @@ void VisitState(S& s, V&& v) {
   v("hydraulics/demand", h.demand, Len::kSoil);
   v("hydraulics/bond_offset", h.bond_offset, Len::kSoilPlusOne);
   v("hydraulics/bond_list", h.bond_list, Len::kAny);
+  // h.solver (the implicit scheme's scratch) is not saved: every entry is overwritten before it is read
   v("shrink/strain", s.shrink.strain, Len::kSoil);
   v("shrink/radius_at_update", s.shrink.radius_at_update, Len::kSoil);
   auto& k = s.counters;

@@ -52,6 +52,7 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   hp.saturation_guard = c.hydraulics.saturation_guard;
   hp.fourier_number = c.hydraulics.fourier_number;
   hp.max_step = c.hydraulics.max_step_s;
+  hp.scheme = c.hydraulics.scheme;
 
   const double mean_radius = 0.5 * (c.geometry.r_min_mm + c.geometry.r_max_mm) * 1e-3 * RadiusScale(c);
   EvaporationParams& ev = m->evaporation;

@@ -227,7 +227,9 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   EXPECT_EQ(sizeof(ParticleState), 9 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(BondState), 16 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(ContactState), 6 * sizeof(std::vector<double>) + 2 * sizeof(double));
-  EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double));
+  // HydraulicState::solver is the implicit scheme's scratch, overwritten before use: not checkpointed
+  EXPECT_EQ(sizeof(HydraulicSolverWork), 10 * sizeof(std::vector<double>) + sizeof(int64_t) + sizeof(double));
+  EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double) + sizeof(HydraulicSolverWork));
   EXPECT_EQ(sizeof(ShrinkState), 2 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(Counters), 5 * sizeof(int64_t));
   EXPECT_EQ(sizeof(MechanicsWork), 8 + 11 * sizeof(std::vector<double>) + 7 * sizeof(double));
