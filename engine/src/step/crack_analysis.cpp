@@ -1,6 +1,7 @@
 // AnalyzeCracks and CrackAnalyzer: micro-crack tallies, soil blocks (union-find over intact soil–soil
-// bonds), the rasterised top view and its crack intensity factor, bond tension statistics, water
-// content of the top and bottom halves, and edge curling. Definitions in crack_analysis.h.
+// bonds in the upper part of the layer), the rasterised top view and its crack intensity factor, bond
+// tension statistics, water content of the top and bottom halves, and edge curling. Definitions in
+// crack_analysis.h.
 #include "step/crack_analysis.h"
 
 #include <algorithm>
@@ -170,13 +171,56 @@ void CrackAnalyzer::Reset() {
   tally_ = MicrocrackTally();
   blocks_state_ = nullptr;
   blocks_broken_ss_ = -1;
+  blocks_network_version_ = -1;
   blocks_ = 0;
+  network_model_ = nullptr;
+  network_n_soil_ = -1;
+}
+
+const std::vector<uint8_t>& CrackAnalyzer::Network(const Model& m) const {
+  const int32_t n = std::max<int32_t>(0, m.n_soil);
+  if (network_model_ == &m && network_n_soil_ == n && network_positions_ == m.position0.data() &&
+      network_positions_size_ == m.position0.size())
+    return in_network_;
+  // the layer's extent from the initial soil centres (z up)
+  const int32_t np = std::min<int32_t>(n, static_cast<int32_t>(m.position0.size()));
+  double z_top = -std::numeric_limits<double>::infinity(), z_bottom = std::numeric_limits<double>::infinity();
+  for (int32_t i = 0; i < np; ++i) {
+    const double z = m.position0[i].z();
+    if (!std::isfinite(z)) continue;
+    z_top = std::max(z_top, z);
+    z_bottom = std::min(z_bottom, z);
+  }
+  const double f = options_.macro_depth_fraction;
+  in_network_.assign(n, 1);
+  network_size_ = n;
+  if (f > 0.0 && f < 1.0 && np == n && z_top > z_bottom) {
+    const double depth = z_top - z_bottom;
+    const double z_cut = z_top - f * depth - 1e-9 * depth;
+    network_size_ = 0;
+    for (int32_t i = 0; i < n; ++i) {
+      in_network_[i] = m.position0[i].z() >= z_cut ? 1 : 0;
+      network_size_ += in_network_[i];
+    }
+  }
+  network_model_ = &m;
+  network_n_soil_ = n;
+  network_positions_ = m.position0.data();
+  network_positions_size_ = m.position0.size();
+  ++network_version_;
+  return in_network_;
+}
+
+int64_t CrackAnalyzer::NetworkSize(const Model& m) const {
+  Network(m);
+  return network_size_;
 }
 
 int64_t CrackAnalyzer::MinBlockSize(const Model& m) const {
+  const int64_t n_net = NetworkSize(m);
   const double f = std::max(0.0, options_.min_block_fraction);
-  const int64_t by_fraction = static_cast<int64_t>(std::ceil(f * m.n_soil - 1e-9));
-  const int64_t grains = std::min<int64_t>(std::max<int64_t>(0, options_.min_block_grains), m.n_soil);
+  const int64_t by_fraction = static_cast<int64_t>(std::ceil(f * static_cast<double>(n_net) - 1e-9));
+  const int64_t grains = std::min<int64_t>(std::max<int64_t>(0, options_.min_block_grains), n_net);
   return std::max<int64_t>({1, by_fraction, grains});
 }
 
@@ -192,6 +236,7 @@ int32_t CrackAnalyzer::Find(int32_t a) {
 int64_t CrackAnalyzer::CountComponents(const Model& m, const uint8_t* broken, const std::vector<int64_t>* rank,
                                        size_t k) {
   const int32_t n = m.n_soil;
+  const uint8_t* net = Network(m).data();
   parent_.resize(n);
   size_.resize(n);
   for (int32_t i = 0; i < n; ++i) {
@@ -207,7 +252,7 @@ int64_t CrackAnalyzer::CountComponents(const Model& m, const uint8_t* broken, co
     if (broken != nullptr && broken[b]) continue;
     if (rank != nullptr && (*rank)[b] < kk) continue;
     const int32_t i = m.bond_i[b], j = m.bond_j[b];
-    if (i < 0 || j < 0 || i >= n || j >= n) continue;
+    if (i < 0 || j < 0 || i >= n || j >= n || !net[i] || !net[j]) continue;
     int32_t ri = Find(i), rj = Find(j);
     if (ri == rj) continue;
     if (size_[ri] < size_[rj] || (size_[ri] == size_[rj] && rj < ri)) std::swap(ri, rj);
@@ -217,7 +262,7 @@ int64_t CrackAnalyzer::CountComponents(const Model& m, const uint8_t* broken, co
   const int64_t min_size = MinBlockSize(m);
   int64_t blocks = 0;
   for (int32_t i = 0; i < n; ++i)
-    if (parent_[i] == i && size_[i] >= min_size) ++blocks;
+    if (net[i] && parent_[i] == i && size_[i] >= min_size) ++blocks;
   return blocks;
 }
 
@@ -228,10 +273,13 @@ int64_t CrackAnalyzer::CountBlocks(const Model& m, const State& s) {
   int64_t broken_ss = 0;
   if (have_flags)
     for (int32_t b = 0; b < nb; ++b) broken_ss += (s.bonds.broken[b] != 0 && m.bond_type[b] == BondType::kSoilSoil);
-  if (blocks_state_ == &s && blocks_broken_ss_ == broken_ss) return blocks_;
+  Network(m);  // may rebuild (another model), which invalidates the cached count
+  if (blocks_state_ == &s && blocks_broken_ss_ == broken_ss && blocks_network_version_ == network_version_)
+    return blocks_;
   blocks_ = CountComponents(m, have_flags ? s.bonds.broken.data() : nullptr, nullptr, 0);
   blocks_state_ = &s;
   blocks_broken_ss_ = broken_ss;
+  blocks_network_version_ = network_version_;
   return blocks_;
 }
 

@@ -17,10 +17,20 @@
 //    bond (u0 = 2 u_e) pulled along u_s = λ u_n fails tensile up to λ ≈ 3, mixed for λ ≈ 3–6, shear
 //    beyond (or whenever the dilatancy outruns the opening into compression). A break whose producer
 //    left the mode kNone is classified here from its bond's mode_angle.
-//  * soil blocks: connected components (union-find) of the soil particles joined by intact soil–soil
-//    bonds that hold at least `min_block_fraction` (1 %) of the soil particles and at least
-//    `min_block_grains` (20) of them, or all of them in a smaller sample. Loose grains and crumbs at a
-//    crack lip or the base are debris, not blocks; with both set to 0 every component counts.
+//  * soil blocks: what a top-view photograph shows as separate pieces. A macro-crack is a crack that
+//    cuts through the upper part of the layer: near the mould's base the bonds mostly stay intact, so
+//    the full-depth network of a cracked layer would stay one piece. The block network is therefore
+//    the soil particles whose initial centre (Model::position0, so the set never changes during a run)
+//    lies in the upper `macro_depth_fraction` (0.5: the upper half) of the layer's depth: with z_top /
+//    z_bottom the highest / lowest initial soil centre (z is up: gravity −z, 2D scenes in x–z too),
+//    particle i is in it when z0_i ≥ z_top − f (z_top − z_bottom) (less 1e-9 of the depth, a guard
+//    for lattices with a layer exactly on the cut). f = 1 is the whole depth; a flat sample
+//    (z_top = z_bottom) or one without initial positions uses every soil particle. Blocks are the
+//    connected components (union-find) of the network particles joined by intact soil–soil bonds
+//    between two network particles (paths through the lower part do not join) that hold at least
+//    `min_block_fraction` (1 %) of the network particles and at least `min_block_grains` (20) of
+//    them, or all of them in a smaller network. Loose grains and crumbs at a crack lip are debris, not
+//    blocks; with both set to 0 every component of the network counts.
 //  * crack intensity factor (CIF): the top view is rasterised on a grid of cells (cell ≈ r_min/2).
 //    Each soil sphere stamps, over the cells its slightly enlarged disc covers (radius ×
 //    coverage_radius_factor, which closes the pores between touching grains), the height of its cap.
@@ -84,8 +94,10 @@ const char* BreakModeName(BreakMode mode);  // "tensile" | "shear" | "mixed" | "
 const char* BondTypeName(BondType type);    // "soil-soil" | "soil-boundary"
 
 struct CrackAnalysisOptions {
-  double min_block_fraction = 0.01;     // a block holds ≥ this fraction of the soil particles [-]
+  double min_block_fraction = 0.01;     // a block holds ≥ this fraction of the network's particles [-]
   int64_t min_block_grains = 20;        // … and ≥ this many (at most all of them) [particles]
+  double macro_depth_fraction = 0.5;    // blocks: network = soil in this upper fraction of the depth,
+                                        // (0, 1], 1 = whole depth; outside (or NaN): whole depth [-]
   double cell_radii = 0.5;              // top-view cell size in units of the smallest soil radius [-]
   int max_cells_per_side = 2048;        // the cell grows when the mould would need more [-]
   double coverage_radius_factor = 1.15; // stamped disc radius / sphere radius [-]
@@ -137,7 +149,9 @@ class CrackAnalyzer {
   // Fills the same fields of *sample as AnalyzeCracks.
   void Analyze(const Model& m, const State& s, Sample* sample);
 
-  // Blocks of the intact soil–soil network as given by s.bonds.broken (empty: nothing broken).
+  // Blocks (above: components of the upper-part network) as given by s.bonds.broken (empty: nothing
+  // broken). The same definition in CountBlocks, CountBlocksAfterBreaks, FirstBreakRaisingBlocks
+  // and MinBlockSize. O(n_soil + n_bonds) per count; the network membership is cached per model.
   int64_t CountBlocks(const Model& m, const State& s);
   // Blocks when exactly the bonds of breaks[0, k) are broken (the network after the k-th break).
   int64_t CountBlocksAfterBreaks(const Model& m, const std::vector<BreakEvent>& breaks, size_t k);
@@ -146,8 +160,14 @@ class CrackAnalyzer {
   // completed the split is breaks[k − 1]. Returns hi when only hi qualifies. O(n_bonds · log(hi − lo)).
   size_t FirstBreakRaisingBlocks(const Model& m, const std::vector<BreakEvent>& breaks, size_t lo,
                                  size_t hi, int64_t base);
-  // Smallest block size counted [particles]: max(⌈fraction · n_soil⌉, grains), at most n_soil, ≥ 1.
+  // Smallest block size counted [particles]: max(⌈fraction · n_net⌉, grains), at most n_net, ≥ 1,
+  // with n_net = NetworkSize(m).
   int64_t MinBlockSize(const Model& m) const;
+  // Number of soil particles in the block network (the upper macro_depth_fraction of the layer).
+  int64_t NetworkSize(const Model& m) const;
+  // Per soil particle: 1 when it is in the block network (cached; valid until the next call with
+  // another model).
+  const std::vector<uint8_t>& Network(const Model& m) const;
 
   // Micro-crack tally of s.breaks (incremental: only entries appended since the last call).
   const MicrocrackTally& TallyBreaks(const State& s);
@@ -174,9 +194,19 @@ class CrackAnalyzer {
   const State* tally_state_ = nullptr;
   size_t tally_cursor_ = 0;
   MicrocrackTally tally_;
+  // block network membership (n_soil), valid for the model (address, n_soil, position0 buffer) it
+  // was built for; mutable: a cache of a pure function of the model and the options
+  mutable std::vector<uint8_t> in_network_;
+  mutable const Model* network_model_ = nullptr;
+  mutable const Vec3* network_positions_ = nullptr;
+  mutable size_t network_positions_size_ = 0;
+  mutable int32_t network_n_soil_ = -1;
+  mutable int64_t network_size_ = 0;
+  mutable int64_t network_version_ = 0;  // bumped at every rebuild (invalidates the blocks cache)
   // blocks cache: valid while the same state has the same number of broken soil–soil bonds
   const State* blocks_state_ = nullptr;
   int64_t blocks_broken_ss_ = -1;
+  int64_t blocks_network_version_ = -1;
   int64_t blocks_ = 0;
   // top view workspace
   TopView view_;

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "../io/lattice_sample.h"
 
@@ -34,6 +36,23 @@ class CrackAnalysisTest : public ::testing::Test {
     s->bonds.broken.assign(n - 1, 0);
     s->particles.x = m->position0;
     s->particles.radius = m->radius0;
+  }
+  // The soil–soil bonds crossing the plane x = x_cut between particles whose initial centre is at
+  // or above z_min, the highest layer first (a crack growing down from the surface).
+  static std::vector<int32_t> BondsCrossingXFromTheTop(const Model& m, double x_cut, double z_min) {
+    std::vector<int32_t> out;
+    for (int32_t b : BondsCrossingX(m, x_cut))
+      if (m.position0[m.bond_i[b]].z() >= z_min && m.position0[m.bond_j[b]].z() >= z_min) out.push_back(b);
+    std::stable_sort(out.begin(), out.end(), [&](int32_t a, int32_t b) {
+      return m.position0[m.bond_i[a]].z() > m.position0[m.bond_i[b]].z();
+    });
+    return out;
+  }
+  // An analyzer whose block network is the whole depth (the definition before macro_depth_fraction).
+  static CrackAnalysisOptions WholeDepth() {
+    CrackAnalysisOptions o;
+    o.macro_depth_fraction = 1.0;
+    return o;
   }
   Model m_;
   State s_;
@@ -112,7 +131,8 @@ TEST_F(CrackAnalysisTest, IntactLatticeIsOneBlockAndAPlanarCutMakesTwo) {
 }
 
 TEST_F(CrackAnalysisTest, DetachedGrainIsDebrisNotABlock) {
-  // cut out one corner particle: 960 soil particles, the minimum block is max(1 % = 10, 20) particles
+  // cut out one (top) corner particle: 480 of the 960 soil particles are in the upper half, the
+  // minimum block is max(1 % = 5, 20) particles
   const int32_t corner = lat_.Soil(0, 0, lat_.nz - 1);
   for (int32_t b = 0; b < m_.n_bonds0(); ++b)
     if (m_.bond_i[b] == corner || m_.bond_j[b] == corner) BreakBond(m_, &s_, b, 1.0, BreakMode::kShear);
@@ -133,7 +153,90 @@ TEST_F(CrackAnalysisTest, MinimumBlockIsOnePercentButAtLeastTwentyGrains) {
   MakeChain(10, &chain, &s1);
   EXPECT_EQ(a.MinBlockSize(chain), 10) << "a sample smaller than 20 grains: all of it";
   MakeLattice(50, 20, 10, kH, 0.75 * kH, &big, &s2);
-  EXPECT_EQ(a.MinBlockSize(big), 100) << "1 % of 10 000";
+  CrackAnalyzer whole(WholeDepth());
+  EXPECT_EQ(whole.MinBlockSize(big), 100) << "1 % of 10 000";
+  EXPECT_EQ(a.NetworkSize(big), 5000) << "the upper five of ten layers";
+  EXPECT_EQ(a.MinBlockSize(big), 50) << "1 % of the 5 000 in the upper half";
+}
+
+TEST_F(CrackAnalysisTest, BlockNetworkIsTheUpperFractionOfTheLayerByInitialHeight) {
+  // ten layers, centres 1.5 h … 10.5 h: the upper half (z0 ≥ 6 h) holds layers 5–9
+  Model m;
+  State s;
+  const Lattice L = MakeLattice(20, 4, 10, kH, 0.75 * kH, &m, &s);
+  CrackAnalyzer a;
+  const std::vector<uint8_t>& net = a.Network(m);
+  ASSERT_EQ(net.size(), 800u);
+  EXPECT_EQ(net[L.Soil(3, 2, 4)], 0);
+  EXPECT_EQ(net[L.Soil(3, 2, 5)], 1);
+  EXPECT_EQ(a.NetworkSize(m), 400);
+  CrackAnalysisOptions top_fifth;
+  top_fifth.macro_depth_fraction = 0.2;  // z0 ≥ 10.5 h − 1.8 h = 8.7 h: layers 8 and 9 (layer 7 is at 8.5 h)
+  EXPECT_EQ(CrackAnalyzer(top_fifth).NetworkSize(m), 160);
+  EXPECT_EQ(CrackAnalyzer(WholeDepth()).NetworkSize(m), 800);
+  // the current positions do not matter: the layer settling by 3 h changes nothing
+  for (int32_t i = 0; i < m.n_soil; ++i) s.particles.x[i].z() -= 3 * kH;
+  CrackAnalyzer b;
+  EXPECT_EQ(b.NetworkSize(m), 400);
+  EXPECT_EQ(b.CountBlocks(m, s), 1);
+}
+
+TEST_F(CrackAnalysisTest, CrackThroughTheTopSeventyPercentMakesTwoBlocksButNotOverTheWholeDepth) {
+  // ten layers; break every bond across x = 10 h in layers 3–9 (centres ≥ 4.5 h, the top 70 %)
+  Model m;
+  State s;
+  MakeLattice(20, 4, 10, kH, 0.75 * kH, &m, &s);
+  const std::vector<int32_t> cut = BondsCrossingXFromTheTop(m, 10 * kH, 4.5 * kH - 1e-9);
+  ASSERT_EQ(cut.size(), 7u * 4u);
+  for (int32_t b : cut) BreakBond(m, &s, b, 1.0, BreakMode::kTensile);
+  CrackAnalyzer a;
+  EXPECT_EQ(a.CountBlocks(m, s), 2) << "the upper half is cut through";
+  CrackAnalyzer whole(WholeDepth());
+  EXPECT_EQ(whole.CountBlocks(m, s), 1) << "the bottom three layers still hold the halves together";
+  Sample sample;
+  AnalyzeCracks(m, s, &sample);
+  EXPECT_EQ(sample.blocks, 2);
+}
+
+TEST_F(CrackAnalysisTest, CrackThroughTheTopThirtyPercentOnlyIsNoMacroCrack) {
+  // layers 7–9 (centres ≥ 8.5 h) cut, layers 5 and 6 of the upper half intact
+  Model m;
+  State s;
+  MakeLattice(20, 4, 10, kH, 0.75 * kH, &m, &s);
+  const std::vector<int32_t> cut = BondsCrossingXFromTheTop(m, 10 * kH, 8.5 * kH - 1e-9);
+  ASSERT_EQ(cut.size(), 3u * 4u);
+  for (int32_t b : cut) BreakBond(m, &s, b, 1.0, BreakMode::kTensile);
+  CrackAnalyzer a;
+  EXPECT_EQ(a.CountBlocks(m, s), 1);
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m, s.breaks, s.breaks.size()), 1);
+  CrackAnalysisOptions top_fifth;
+  top_fifth.macro_depth_fraction = 0.2;  // layers 8–9 only: this shallow crack cuts them
+  EXPECT_EQ(CrackAnalyzer(top_fifth).CountBlocks(m, s), 2);
+}
+
+TEST_F(CrackAnalysisTest, FirstMacroCrackIsTheBreakThatCompletesTheCutThroughTheUpperHalf) {
+  // a crack growing down from the surface across x = 10 h, layer by layer (4 bonds each), after
+  // one unrelated break; the upper half (layers 9 … 5) is cut through after 1 + 5 × 4 breaks, the
+  // whole depth after 1 + 10 × 4
+  Model m;
+  State s;
+  const Lattice L = MakeLattice(20, 4, 10, kH, 0.75 * kH, &m, &s);
+  for (int32_t b = 0; b < m.n_bonds0(); ++b)
+    if (m.bond_i[b] == L.Soil(3, 1, 9) && m.bond_j[b] == L.Soil(4, 1, 9)) BreakBond(m, &s, b, 1.0, BreakMode::kShear);
+  ASSERT_EQ(s.breaks.size(), 1u);
+  const std::vector<int32_t> cut = BondsCrossingXFromTheTop(m, 10 * kH, 0.0);
+  ASSERT_EQ(cut.size(), 10u * 4u);
+  for (size_t k = 0; k < cut.size(); ++k) BreakBond(m, &s, cut[k], 2.0 + k, BreakMode::kTensile);
+  const size_t upper_half = 1 + 5 * 4, whole_depth = 1 + 10 * 4;
+  CrackAnalyzer a;
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m, s.breaks, 0), 1);
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m, s.breaks, upper_half - 1), 1);
+  EXPECT_EQ(a.CountBlocksAfterBreaks(m, s.breaks, upper_half), 2);
+  const size_t k = a.FirstBreakRaisingBlocks(m, s.breaks, 0, s.breaks.size(), 1);
+  EXPECT_EQ(k, upper_half);
+  EXPECT_NEAR(m.position0[s.breaks[k - 1].i].z(), 6.5 * kH, 1e-12) << "completed in the deepest layer of the upper half";
+  CrackAnalyzer whole(WholeDepth());
+  EXPECT_EQ(whole.FirstBreakRaisingBlocks(m, s.breaks, 0, s.breaks.size(), 1), whole_depth);
 }
 
 TEST_F(CrackAnalysisTest, FirstBreakRaisingBlocksIsTheBondThatCompletesTheCut) {
