@@ -12,10 +12,14 @@
 //
 // A snapshot or crack map "at w" is taken at the first sample whose mean w is at or below w.
 //
-// First macro-crack: the first bond break after which the intact soil–soil bond network holds more
-// soil blocks (components of ≥ 1 % of the soil particles and ≥ 20 grains, see
-// step/crack_analysis.h) than the initial network. It is detected at a sample and pinned to the exact break by bisection over the
-// break list; its w is that break's sample-mean w. Every later rise of the block count is listed too.
+// First macro-crack: the first bond break that cuts through the upper part of the layer, i.e. after
+// which the block network — the soil particles whose initial centre lies in the upper half of the
+// layer's depth (CrackAnalysisOptions::macro_depth_fraction = 0.5), joined by intact soil–soil bonds
+// between two of them — holds more soil blocks (components of ≥ 1 % of those particles and ≥ 20 of
+// them, see step/crack_analysis.h) than the initial network. It is detected at a sample and pinned to
+// the exact break by bisection over the break list; its w is that break's sample-mean w. Every later
+// rise of the block count is listed too. summary.json gives the fraction and the network's size
+// (blocks.macro_depth_fraction, blocks.network_particles).
 //
 // Errors: Create fails with a Status naming the directory when it cannot be made or written. A
 // failure while writing (disk full, removed directory) never stops the run or crashes: that output

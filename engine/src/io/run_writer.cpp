@@ -410,11 +410,20 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
                  {"final", fin.blocks},
                  {"max", max_blocks_},
                  {"min_block_particles", analyzer_.MinBlockSize(m)},
+                 {"macro_depth_fraction", analyzer_.options().macro_depth_fraction},
+                 {"network_particles", analyzer_.NetworkSize(m)},
                  {"rises", rises}};
   j["first_macro_crack"] = rises_.empty() ? Json(nullptr) : rises[0];
+  const double depth_fraction = analyzer_.options().macro_depth_fraction;
+  const std::string upper = depth_fraction == 0.5 ? "upper half" : "upper macro_depth_fraction";
   j["first_macro_crack_criterion"] =
-      "first bond break after which the intact soil-soil network has more blocks (components of at least "
-      "min_block_particles soil particles) than the initial network; w is the sample mean at that break";
+      "first bond break after which the block network has more blocks than the initial network, i.e. the first "
+      "crack that cuts through the upper part of the layer. Block network: the soil particles whose initial "
+      "centre lies in the " + upper + " of the layer's depth (z0 >= z_top - macro_depth_fraction "
+      "(z_top - z_bottom), z_top / z_bottom the highest / lowest initial soil centre; network_particles of "
+      "them), joined by intact soil-soil bonds between two of them; a block is a component of at least "
+      "min_block_particles of them (>= 1 % of the network and >= 20 particles). w is the sample mean at that "
+      "break";
 
   // micro-cracks by type and mode
   auto modes = [&](BondType t) {

@@ -65,7 +65,12 @@ TEST_F(DryingDriverTest, DemoSliceDetachesFromTheMouldFirstThenSplitsIntoBlocks)
   const auto first_ss = std::find_if(s_.breaks.begin(), s_.breaks.end(),
                                      [](const BreakEvent& e) { return e.type == BondType::kSoilSoil; });
   ASSERT_NE(first_ss, s_.breaks.end());
-  CrackAnalyzer analyzer;
+  // blocks over the whole depth: the slice is ~4 discs deep, and the discs of its upper half (39 of 86)
+  // form 7 separately bonded pieces before it dries, so the default macro-crack network (the upper
+  // half, step/crack_analysis.h) has no piece of ≥ 20 discs here and counts 0 blocks
+  CrackAnalysisOptions whole_depth;
+  whole_depth.macro_depth_fraction = 1.0;
+  CrackAnalyzer analyzer(whole_depth);
   EXPECT_GE(analyzer.CountBlocks(m_, s_), 2);
   std::printf("demo slice: first soil–boundary break at w = %.1f %%, first soil–soil at %.1f %%, %lld blocks at %.1f %%\n",
               100 * s_.breaks.front().w_mean, 100 * first_ss->w_mean, (long long)analyzer.CountBlocks(m_, s_),

@@ -220,6 +220,10 @@ TEST_F(RunWriterTest, SummaryTimeseriesAndEventsAgree) {
   EXPECT_NEAR(first["time_h"].get<double>(), ev.Num(k, "time_h"), 1e-12);
   EXPECT_EQ(sum["blocks"]["rises"].size(), 2u);
   EXPECT_EQ(sum["blocks"]["rises"][1]["blocks"], 3);
+  // blocks are counted in the upper half of the layer: its top two of four lattice layers
+  EXPECT_EQ(sum["blocks"]["macro_depth_fraction"], 0.5);
+  EXPECT_EQ(sum["blocks"]["network_particles"], 40 * 6 * 2);
+  EXPECT_EQ(sum["blocks"]["min_block_particles"], 20);
 
   // run facts
   EXPECT_EQ(sum["particles"]["soil"], m_.n_soil);
