@@ -12,14 +12,17 @@
 //   mudcrack_bench --preset sr1 [--resolution 0.5] [--threads 1] [--steps 200]
 //                  (a registered scene: memory per particle of the full model, hydraulics included)
 //   mudcrack_bench --hydraulics [--preset sr1] [--resolution 0.5] [--threads 1,2] [--steps 500] [--warm 50]
-//                  [--repeat 3] [--w-pct W]
+//                  [--repeat 3] [--w-pct W] [--scheme explicit|implicit] [--max-step S]
 //                  (the drying driver's per-hydraulic-step work on a registered scene, without relaxations:
 //                  PrepareHydraulicStep, ComputeEvaporationDemand, UpdateHydraulics,
 //                  ApplyShrinkageAndMeasureChange; wall ns per soil particle per step for each and in total, the
 //                  median over the repeats, and the process CPU ns (all threads) of the whole step: on a
 //                  loaded box the CPU figure is the steadier one; the scene is rebuilt for every run so
 //                  that each starts alike; --w-pct starts from w_i = W % ± 5 % (a fixed scatter) with its
-//                  shrinkage applied instead of the saturated slurry, to time a later stage of drying)
+//                  shrinkage applied instead of the saturated slurry, to time a later stage of drying;
+//                  --scheme implicit times UpdateHydraulicsImplicit at steps of hydraulics.max_step_s (the
+//                  case's, or --max-step S [s]) and adds ms per step, the mean step [s] and the mean
+//                  conjugate-gradient iterations per step, so both schemes compare per simulated second)
 //
 // Prints one line per (threads, repeat) and, with --csv, appends rows
 //   machine,pack,n,threads,repeat,steps,seconds,cpu_seconds,particle_steps_per_s,bond_steps_per_s,bonds_per_particle,
@@ -132,6 +135,8 @@ struct Options {
   std::string preset;       // instead of --pack: build this preset's scene (memory of a full model)
   double resolution = 0.0;  // with --preset: override the case's resolution (0: keep)
   double w_pct = 0.0;       // with --hydraulics: initial w [%] (0: the scene's saturated slurry)
+  std::string scheme;       // with --hydraulics: hydraulics.scheme (empty: the case's)
+  double max_step = 0.0;    // with --hydraulics: hydraulics.max_step_s [s] (0: the case's)
   std::vector<int> threads = {1, 2};
   int steps = 500, warm = 50, repeat = 1;
   double strain = 3e-4, tol = 0.04;
@@ -156,12 +161,16 @@ int RunHydraulicsBenchmark(const Options& o) {
     return 2;
   }
   if (o.resolution > 0.0) c.resolution = o.resolution;
+  if (!o.scheme.empty()) c.hydraulics.scheme = o.scheme;
+  if (o.max_step > 0.0) c.hydraulics.max_step_s = o.max_step;
   const SceneInfo* scene = FindScene(c.scene);
   if (scene == nullptr) return 2;
   const char* kPart[] = {"prepare", "demand", "update", "shrinkage", "total", "cpu"};
   for (int threads : o.threads) {
     std::vector<double> ns[6];
-    double checksum = 0.0;
+    double checksum = 0.0, sim_seconds = 0.0, wall_seconds = 0.0;
+    int64_t cg_iterations = 0, timed_steps = 0;
+    bool implicit = false;
     int32_t n_soil = 0, n_all = 0, n_bonds = 0;
     for (int rep = 0; rep < o.repeat; ++rep) {
       c.threads = threads;
@@ -193,11 +202,20 @@ int RunHydraulicsBenchmark(const Options& o) {
         const bool timed = k >= o.warm;
         const double c0 = timed ? CpuSeconds() : 0.0;
         const auto t0 = Clock::now();
-        const double dt = std::min(PrepareHydraulicStep(m, s), m.hydraulics.max_step);
+        implicit = ImplicitHydraulics(m);
+        const double dt_explicit = PrepareHydraulicStep(m, s);
+        const double dt = implicit ? m.hydraulics.max_step : std::min(dt_explicit, m.hydraulics.max_step);
         const auto t1 = Clock::now();
         ComputeEvaporationDemand(m, s, t, dt);
         const auto t2 = Clock::now();
-        UpdateHydraulics(m, s, dt);
+        if (implicit) {
+          if (Status st = UpdateHydraulicsImplicit(m, s, dt); !st.ok()) {
+            std::fprintf(stderr, "step %d: %s\n", k, st.ToString().c_str());
+            return 1;
+          }
+        } else {
+          UpdateHydraulics(m, s, dt);
+        }
         const auto t3 = Clock::now();
         checksum += ApplyShrinkageAndMeasureChange(m, s);  // as the drying driver does
         const auto t4 = Clock::now();
@@ -212,6 +230,10 @@ int RunHydraulicsBenchmark(const Options& o) {
           sec[1] += std::chrono::duration<double>(t2 - t1).count();
           sec[2] += std::chrono::duration<double>(t3 - t2).count();
           sec[3] += std::chrono::duration<double>(t4 - t3).count();
+          wall_seconds += std::chrono::duration<double>(t4 - t0).count();
+          sim_seconds += dt;
+          cg_iterations += implicit ? s.hydraulics.solver.iterations : 0;
+          timed_steps += 1;
         }
       }
       const double per = 1e9 / (double(n_soil) * o.steps);
@@ -229,6 +251,10 @@ int RunHydraulicsBenchmark(const Options& o) {
     std::printf("  [totals:");
     for (double v : ns[4]) std::printf(" %.1f", v);
     std::printf("] (checksum %.17g)\n", checksum);
+    std::printf("  scheme %s: %.3f ms per step, mean step %.4g s, %.4g ms per simulated hour", implicit ? "implicit" : "explicit",
+                1e3 * wall_seconds / timed_steps, sim_seconds / timed_steps, 1e3 * wall_seconds / sim_seconds * 3600.0);
+    if (implicit) std::printf(", %.1f CG iterations per step", double(cg_iterations) / timed_steps);
+    std::printf(" (all repeats)\n");
   }
   return 0;
 }
@@ -246,6 +272,8 @@ int main(int argc, char** argv) {
     else if (k == "--preset") o.preset = v, ++a;
     else if (k == "--resolution") o.resolution = std::atof(v), ++a;
     else if (k == "--w-pct") o.w_pct = std::atof(v), ++a;
+    else if (k == "--scheme") o.scheme = v, ++a;
+    else if (k == "--max-step") o.max_step = std::atof(v), ++a;
     else if (k == "--steps") o.steps = std::atoi(v), ++a;
     else if (k == "--warm") o.warm = std::atoi(v), ++a;
     else if (k == "--repeat") o.repeat = std::atoi(v), ++a;
