@@ -311,6 +311,9 @@ void CheckMotion(const CaseSpec& c, Checker& k) {
   k.Range("motion.relax_tolerance", m.relax_tolerance, Interval{0.0, 1.0, true, true});
   k.Integer("motion.relax_max_steps", m.relax_max_steps, 1, 10'000'000'000LL);
   k.Range("motion.density", m.density, Closed(1.0, 1e5), "kg/m³");
+  // above √2 critical steps the explicit step may exceed the stability limit 2/ω_max that the
+  // Gershgorin bound ω_max² ≤ 2 k/m guarantees
+  k.Range("motion.fire_max_step", m.fire_max_step, Interval{0.0, 1.41, true, false}, "critical steps");
 }
 
 void CheckCoupling(const CaseSpec& c, Checker& k) {

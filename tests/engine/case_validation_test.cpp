@@ -100,6 +100,7 @@ class CaseValidationTest : public ::testing::Test {
         {"motion.safety_factor", [](CaseSpec& c) -> double& { return c.motion.safety_factor; }},
         {"motion.relax_tolerance", [](CaseSpec& c) -> double& { return c.motion.relax_tolerance; }},
         {"motion.density", [](CaseSpec& c) -> double& { return c.motion.density; }},
+        {"motion.fire_max_step", [](CaseSpec& c) -> double& { return c.motion.fire_max_step; }},
         {"coupling.radius_threshold", [](CaseSpec& c) -> double& { return c.coupling.radius_threshold; }},
         {"loading.rate_mm_per_s", [](CaseSpec& c) -> double& { return c.loading.rate_mm_per_s; }},
         {"loading.max_displacement_mm", [](CaseSpec& c) -> double& { return c.loading.max_displacement_mm; }},

@@ -65,6 +65,7 @@ CaseSpec EveryFieldSet(bool flags) {
   c.motion.relax_tolerance = 2e-3;
   c.motion.relax_max_steps = 123456789012;
   c.motion.density = 1400.0;
+  c.motion.fire_max_step = 0.8;
   c.coupling = {2e-4, flags, flags};
   c.loading = {0.02, 1.5, 22.0, 11.0, 101.0};
   c.output.sample_every_h = 0.5;

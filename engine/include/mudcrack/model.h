@@ -77,6 +77,7 @@ struct MotionParams {
   Vec3 gravity{0.0, 0.0, -9.81};   // [m/s²]
   double safety_factor = 0.3;
   std::string relaxation = "local-damping";
+  double fire_max_step = 1.0;      // FIRE's largest step / the critical step √(m/k) [-]
   double relax_tolerance = 1e-3;
   int64_t relax_max_steps = 20000;
 };

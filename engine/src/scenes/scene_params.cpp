@@ -85,6 +85,7 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   mp.gravity = Vec3(0.0, 0.0, -c.motion.gravity_m_per_s2);
   mp.safety_factor = c.motion.safety_factor;
   mp.relaxation = c.motion.relaxation;
+  mp.fire_max_step = c.motion.fire_max_step;
   mp.relax_tolerance = c.motion.relax_tolerance;
   mp.relax_max_steps = c.motion.relax_max_steps;
   m->particle_density = c.motion.density;

@@ -217,7 +217,8 @@ Status IntegrateMotion(const Model& m, State& s) {
     std::array<double, 5> sum{0, 0, 0, 0, 0};
     for (const auto& a : part)
       for (int c = 0; c < 5; ++c) sum[c] += a[c];
-    const double scale_max = std::min(2.0, 0.9 / std::max(m.motion.safety_factor, 1e-12));
+    // FIRE grows the step up to fire_max_step critical steps (Δt = safety · scale · √(m/k))
+    const double scale_max = std::max(1.0, m.motion.fire_max_step / std::max(m.motion.safety_factor, 1e-12));
     if (sum[0] > 0.0) {
       const double a = w.fire_alpha;
       mix_v = 1.0 - a;
