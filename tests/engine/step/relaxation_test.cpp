@@ -1,11 +1,13 @@
 // Tests for engine/src/step/relaxation.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "lattice.h"
 #include "sample/packing.h"
+#include "step/integration.h"
 #include "step/mechanics.h"
 
 namespace mudcrack {
@@ -50,7 +52,8 @@ TEST_F(RelaxationTest, LatticeUnderGravityRelaxesToTheStaticSettlement) {
 
 // A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
 // relaxation method; returns the steps used and the mean settlement of the soil.
-void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3) {
+void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3,
+                 double fire_max_step = 1.0, double* largest_step_ratio = nullptr) {
   PackingSpec spec;
   spec.length = 10e-3;
   spec.width = 6e-3;
@@ -80,10 +83,25 @@ void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settle
   m.motion.relaxation = relaxation;
   m.motion.relax_tolerance = tol;
   m.motion.relax_max_steps = 200000;
+  m.motion.fire_max_step = fire_max_step;
   m.source.threads = 1;
   State s;
   InitMechanics(m, s);
-  ASSERT_TRUE(RelaxToEquilibrium(m, s, nullptr, rep).ok());
+  if (largest_step_ratio != nullptr) {
+    // step by step: the largest Δt over the relaxation against the critical step √(m/k) of that moment
+    *largest_step_ratio = 0.0;
+    *rep = RelaxReport();
+    while (rep->steps < m.motion.relax_max_steps && !rep->converged) {
+      const double critical = CriticalTimeStep(m, s) / m.motion.safety_factor;
+      if (critical > 0.0) *largest_step_ratio = std::max(*largest_step_ratio, s.dt_mech / critical);
+      ASSERT_TRUE(StepMechanics(m, s, nullptr).ok());
+      ++rep->steps;
+      rep->unbalanced = s.mech.unbalanced;
+      rep->converged = rep->unbalanced < tol;
+    }
+  } else {
+    ASSERT_TRUE(RelaxToEquilibrium(m, s, nullptr, rep).ok());
+  }
   double sum = 0.0;
   for (int32_t i = 0; i < m.n_soil; ++i) sum += m.position0[i].z() - s.particles.x[i].z();
   *settlement = sum / m.n_soil;
@@ -112,6 +130,20 @@ TEST_F(RelaxationTest, FireReachesTheSameEquilibriumInFewerSteps) {
   ASSERT_TRUE(fire.converged) << "unbalanced " << fire.unbalanced << " after " << fire.steps;
   EXPECT_NEAR(d_fire, d_plain, 0.01 * d_plain);
   EXPECT_LT(fire.steps, plain.steps);
+}
+
+TEST_F(RelaxationTest, FireStepsNeverExceedTheirCapAndALargerCapConvergesInFewerSteps) {
+  RelaxReport small, large;
+  double d_small = 0.0, d_large = 0.0, ratio_small = 0.0, ratio_large = 0.0;
+  SettleLayer("fire", &small, &d_small, 1e-3, 0.6, &ratio_small);
+  SettleLayer("fire", &large, &d_large, 1e-3, 1.2, &ratio_large);
+  ASSERT_TRUE(small.converged);
+  ASSERT_TRUE(large.converged);
+  EXPECT_LE(ratio_small, 0.6 * (1.0 + 1e-9));
+  EXPECT_LE(ratio_large, 1.2 * (1.0 + 1e-9));
+  EXPECT_GT(ratio_large, 0.6);  // FIRE did grow its step past the smaller cap
+  EXPECT_LT(large.steps, small.steps);
+  EXPECT_NEAR(d_large, d_small, 0.03 * d_small);
 }
 
 // A packed layer on a fixed base with weak bonds and a strong pseudo-gravity: bonds break, particles
