@@ -93,10 +93,12 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   // fidelity bundles the coupling knobs as multipliers on the case's values (docs/speed-vs-error.md):
   // "quick" updates the mechanics 4× less often (in the demo study a 4× coarser update stayed within
   // the seed-to-seed spread, while a 10× looser tolerance lost the macro-crack), "reference" 4× more
-  // often and to a 10× tighter tolerance, "default" takes the case's values as they are
+  // often, to a 10× tighter tolerance and with the explicit hydraulic step of Eq. 40, "default" takes
+  // the case's values as they are
   const bool quick = c.fidelity == "quick", reference = c.fidelity == "reference";
   const double radius_knob = quick ? 4.0 : reference ? 0.25 : 1.0;
   mp.relax_tolerance *= reference ? 0.1 : 1.0;
+  if (reference) m->hydraulics.scheme = "explicit";
 
   CouplingParams& cp = m->coupling;
   cp.radius_threshold = c.coupling.radius_threshold * radius_knob;

@@ -95,7 +95,7 @@ TEST_F(DryingSceneTest, EveryPresetIsValidAndUnknownNamesAreListed) {
   EXPECT_NE(st.message().find("demo"), std::string::npos);
 }
 
-TEST_F(DryingSceneTest, FidelityCoarsensTheMechanicalUpdatesOrRefinesThemAndTheRelaxationTolerance) {
+TEST_F(DryingSceneTest, FidelityCoarsensTheMechanicalUpdatesOrRefinesThemTheToleranceAndTheWaterStep) {
   CaseSpec c = Preset("sr1");
   Model base, quick, reference;
   ASSERT_TRUE(ModelParamsFromCase(c, &base).ok());
@@ -109,6 +109,9 @@ TEST_F(DryingSceneTest, FidelityCoarsensTheMechanicalUpdatesOrRefinesThemAndTheR
   EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 1e-3);
   EXPECT_DOUBLE_EQ(quick.motion.relax_tolerance, base.motion.relax_tolerance);
   EXPECT_DOUBLE_EQ(reference.motion.relax_tolerance, 0.1 * base.motion.relax_tolerance);
+  EXPECT_EQ(base.hydraulics.scheme, "implicit");
+  EXPECT_EQ(quick.hydraulics.scheme, "implicit");
+  EXPECT_EQ(reference.hydraulics.scheme, "explicit");
 }
 
 TEST_F(DryingSceneTest, SceneVolumesSolidsAndBondsFollowTheCase) {
