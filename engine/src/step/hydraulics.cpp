@@ -233,9 +233,16 @@ void UpdateHydraulics(const Model& m, State& s, double dt) {
     }
   }
 
+  FinishHydraulicStep(m, s, dt);
+}
+
+void FinishHydraulicStep(const Model& m, State& s, double dt) {
+  HydraulicState& h = s.hydraulics;
+  const double* demand = h.demand.data();
+  double* evap = h.evap_rate.data();
   // serial sums: delivered and missing volumes of this step
   double delivered = 0.0, wanted = 0.0;
-  for (int32_t i = 0; i < n; ++i) {
+  for (int32_t i = 0; i < m.n_soil; ++i) {
     delivered += evap[i];
     wanted += demand[i] * dt;
     evap[i] /= dt;

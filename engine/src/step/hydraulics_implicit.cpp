@@ -262,17 +262,7 @@ Status UpdateHydraulicsImplicit(const Model& m, State& s, double dt) {
         Sci(residual) + " (tolerance " + Sci(kTolerance) +
         "); lower hydraulics.max_step_s or use hydraulics.scheme \"explicit\"");
 
-  // serial sums: delivered and missing volumes of this step, as UpdateHydraulics
-  double delivered = 0.0, wanted = 0.0;
-  for (int32_t i = 0; i < n; ++i) {
-    delivered += evap[i];
-    wanted += demand[i] * dt;
-    evap[i] /= dt;
-  }
-  h.evaporated += delivered;
-  h.shortfall += wanted - delivered;
-  h.last_dt = dt;
-  s.counters.hydraulic_steps += 1;
+  FinishHydraulicStep(m, s, dt);
   return Status::Ok();
 }
 
