@@ -105,7 +105,7 @@ TEST_F(DryingSceneTest, FidelityCoarsensTheMechanicalUpdatesOrRefinesThemTheTole
   ASSERT_TRUE(ModelParamsFromCase(c, &reference).ok());
   EXPECT_DOUBLE_EQ(base.coupling.radius_threshold, 4e-3);
   EXPECT_EQ(base.motion.relaxation, "fire");
-  EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 1.6e-2);
+  EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 8e-3);
   EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 1e-3);
   EXPECT_DOUBLE_EQ(quick.motion.relax_tolerance, base.motion.relax_tolerance);
   EXPECT_DOUBLE_EQ(reference.motion.relax_tolerance, 0.1 * base.motion.relax_tolerance);
