@@ -6,6 +6,7 @@
 #include <numbers>
 #include <vector>
 
+#include "../step/hydraulic_column.h"
 #include "scenes/scenes.h"
 #include "step/hydraulics.h"
 #include "step/shrinkage.h"
@@ -13,19 +14,6 @@
 
 namespace mudcrack {
 namespace {
-
-// θ(z, t) of ∂θ/∂t = D ∂²θ/∂z² on 0 ≤ z ≤ L from θ0, no flux at z = 0 and outflow q at z = L:
-// θ = θ0 − qt/L − (qL/D) [ (3z²/L² − 1)/6 − (2/π²) Σ (−1)^k/k² e^(−k²π²Dt/L²) cos(kπz/L) ].
-double SeriesSolution(double z, double t, double theta0, double q, double d, double l) {
-  const double pi = std::numbers::pi;
-  double sum = 0.0;
-  for (int k = 1; k <= 2000; ++k) {
-    const double decay = std::exp(-k * k * pi * pi * d * t / (l * l));
-    if (decay < 1e-300) break;
-    sum += (k % 2 == 0 ? 1.0 : -1.0) / (k * k) * decay * std::cos(k * pi * z / l);
-  }
-  return theta0 - q * t / l - q * l / d * ((3.0 * z * z / (l * l) - 1.0) / 6.0 - 2.0 / (pi * pi) * sum);
-}
 
 class ColumnTest : public ::testing::Test {
  protected:
@@ -52,7 +40,7 @@ class ColumnTest : public ::testing::Test {
       }
       double err = 0.0, norm = 0.0;
       for (int32_t i = 0; i < m.n_soil; ++i) {
-        const double exact = SeriesSolution(s.particles.x[i].z(), t, theta0, q, d, l);
+        const double exact = ColumnSeriesSolution(s.particles.x[i].z(), t, theta0, q, d, l);
         const double theta = s.hydraulics.water[i] / ContinuumVolume(m, s, i);
         err += (theta - exact) * (theta - exact);
         norm += (theta0 - exact) * (theta0 - exact);

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "hydraulic_column.h"
 #include "scenes/scenes.h"
 #include "step/hydraulics.h"
 #include "step/shrinkage.h"
@@ -16,34 +17,12 @@
 namespace mudcrack {
 namespace {
 
-// θ(z, t) of ∂θ/∂t = D ∂²θ/∂z² on 0 ≤ z ≤ L from θ0, no flux at z = 0 and outflow q at z = L (as in
-// tests/engine/scenes/column_test.cpp).
-double SeriesSolution(double z, double t, double theta0, double q, double d, double l) {
-  const double pi = std::numbers::pi;
-  double sum = 0.0;
-  for (int k = 1; k <= 2000; ++k) {
-    const double decay = std::exp(-k * k * pi * pi * d * t / (l * l));
-    if (decay < 1e-300) break;
-    sum += (k % 2 == 0 ? 1.0 : -1.0) / (k * k) * decay * std::cos(k * pi * z / l);
-  }
-  return theta0 - q * t / l - q * l / d * ((3.0 * z * z / (l * l) - 1.0) / 6.0 - 2.0 / (pi * pi) * sum);
-}
-
 class HydraulicsImplicitTest : public ::testing::Test {
  protected:
-  // A lattice column (see scenes/column.cpp): `across` particles a side, `high` tall, spacing 1 mm,
-  // constant D = 1e-8 m²/s, 0.18 mm/h from the top.
+  // The lattice column of hydraulic_column.h under the implicit scheme.
   static CaseSpec LatticeCase(int across, int high, const char* law = "constant") {
-    CaseSpec c;
-    c.scene = "column";
-    c.geometry.r_min_mm = c.geometry.r_max_mm = 0.5;
-    c.geometry.height_mm = high * 1.0;
-    c.geometry.width_mm = across * 1.0;
-    c.hydraulics.law = law;
-    c.hydraulics.constant_diffusivity_mm2_per_h = 36.0;
+    CaseSpec c = LatticeColumnCase(across, high, law);
     c.hydraulics.scheme = "implicit";
-    c.evaporation.rate_mm_per_h = {{0.0}, {0.18}};
-    c.soil.shrinkage_coefficient = 0.0;
     return c;
   }
   void Build(const CaseSpec& c) {
@@ -166,7 +145,7 @@ TEST_F(HydraulicsImplicitTest, TimeErrorAgainstTheExactLatticeSolutionFallsAtFir
     const double q = 0.18e-3 / 3600.0, d = 36e-6 / 3600.0, l = c.geometry.height_mm * 1e-3, theta0 = Theta(0);
     double err = 0.0, norm = 0.0;
     for (int32_t i = 0; i < n; ++i) {
-      const double series = SeriesSolution(s_.particles.x[i].z(), t_end, theta0, q, d, l);
+      const double series = ColumnSeriesSolution(s_.particles.x[i].z(), t_end, theta0, q, d, l);
       err += (exact[i] - series) * (exact[i] - series);
       norm += (theta0 - series) * (theta0 - series);
     }

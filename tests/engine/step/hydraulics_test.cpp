@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "hydraulic_column.h"
 #include "mudcrack/hydraulic_law.h"
 #include "scenes/scenes.h"
 #include "step/shrinkage.h"
@@ -19,18 +20,8 @@ namespace {
 
 class HydraulicsTest : public ::testing::Test {
  protected:
-  // A lattice column (see scenes/column.cpp): `across` particles a side, `high` tall, spacing 1 mm.
   static CaseSpec LatticeCase(int across, int high, const char* law = "constant") {
-    CaseSpec c;
-    c.scene = "column";
-    c.geometry.r_min_mm = c.geometry.r_max_mm = 0.5;
-    c.geometry.height_mm = high * 1.0;
-    c.geometry.width_mm = across * 1.0;
-    c.hydraulics.law = law;
-    c.hydraulics.constant_diffusivity_mm2_per_h = 36.0;  // 1e-8 m²/s
-    c.evaporation.rate_mm_per_h = {{0.0}, {0.18}};
-    c.soil.shrinkage_coefficient = 0.0;
-    return c;
+    return LatticeColumnCase(across, high, law);
   }
   void Build(const CaseSpec& c) { ASSERT_TRUE(BuildColumnScene(c, &m_, &s_).ok()); }
   void SetTheta(double (*theta)(const Vec3&)) {
