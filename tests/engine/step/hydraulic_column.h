@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "mudcrack/case.h"
+#include "mudcrack/vec3.h"
 
 namespace mudcrack {
 
@@ -37,6 +38,13 @@ inline CaseSpec LatticeColumnCase(int across, int high, const char* law = "const
   c.evaporation.rate_mm_per_h = {{0.0}, {0.18}};
   c.soil.shrinkage_coefficient = 0.0;
   return c;
+}
+
+// θ of an odd–even checkerboard on the 1 mm lattice (0.7 and 0.5), the mode an explicit step amplifies
+// first.
+inline double CheckerboardTheta(const Vec3& x) {
+  const long k = std::lround(x.x() * 1e3 - 0.5) + std::lround(x.y() * 1e3 - 0.5) + std::lround(x.z() * 1e3 - 0.5);
+  return k % 2 == 0 ? 0.7 : 0.5;
 }
 
 }  // namespace mudcrack

@@ -174,10 +174,7 @@ TEST_F(HydraulicsImplicitTest, AHundredTimesTheExplicitLimitStaysBoundedAndMonot
   CaseSpec c = LatticeCase(4, 8);
   c.evaporation.enabled = false;
   Build(c);
-  SetTheta([](const Vec3& x) {
-    const long k = std::lround(x.x() * 1e3 - 0.5) + std::lround(x.y() * 1e3 - 0.5) + std::lround(x.z() * 1e3 - 0.5);
-    return k % 2 == 0 ? 0.7 : 0.5;
-  });
+  SetTheta(CheckerboardTheta);
   const double dt = 100.0 * PrepareHydraulicStep(m_, s_);
   double spread = 0.2;
   for (int k = 0; k < 20; ++k) {
