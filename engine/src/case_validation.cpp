@@ -19,7 +19,7 @@ namespace {
 // The names a case may use for options, in one place. Laws and scenes are looked up in their registries.
 const std::vector<std::string> kMoulds = {"rectangular", "circular"};
 const std::vector<std::string> kAlphaUnits = {"1/m", "1/kPa", "1/cm"};
-const std::vector<std::string> kRelaxations = {"local-damping", "density-scaling", "fire"};
+const std::vector<std::string> kRelaxations = {"local-damping", "density-scaling", "fire", "fire-scaled"};
 const std::vector<std::string> kHydraulicSchemes = {"explicit", "implicit"};
 const std::vector<std::string> kFidelities = {"quick", "default", "reference"};
 

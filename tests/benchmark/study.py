@@ -482,6 +482,8 @@ def main():
     ap.add_argument("--timeout", type=float, default=None, help="kill a run after this many seconds")
     ap.add_argument("--rerun", action="store_true", help="run again even where a finished run exists")
     ap.add_argument("--report-only", action="store_true", help="no new runs: report the runs already there")
+    ap.add_argument("--run-missing", action="store_true", help="report the finished runs already there whatever "
+                    "build made them, and run only the points that have none (a point added to a committed study)")
     ap.add_argument("--no-speed-doc", action="store_true", help="do not touch speed-vs-error.md")
     args = ap.parse_args()
     args.argv = sys.argv[1:]
@@ -504,7 +506,8 @@ def main():
         sets = [f"{k}={v}" for k, v in base_sets] + [f"{k}={v}" for k, v in p.overrides]
         out = os.path.join(runs_dir, slug(p.overrides) + (f"__threads={p.threads}" if p.threads != args.threads else ""))
         print(f"[{p.name}]")
-        if args.report_only:
+        done = os.path.exists(os.path.join(out, "summary.json")) and os.path.exists(os.path.join(out, sr.RUN_RECORD))
+        if args.report_only or (args.run_missing and done):
             p.record = sr.load_run(out)["record"]
         else:
             p.record = sr.run_case(binary, args.preset, out, sets, p.threads, args.timeout, args.rerun)

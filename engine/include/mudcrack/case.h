@@ -90,7 +90,7 @@ struct MotionSpec {
   double local_damping = 0.7;          // Cundall α [-]
   double gravity_m_per_s2 = 9.81;      // along −z [m/s²]
   double safety_factor = 0.3;          // Δt = safety · min √(m/k) (Eq. 41) [-]
-  std::string relaxation = "local-damping";  // "local-damping" | "density-scaling" | "fire"
+  std::string relaxation = "local-damping";  // "local-damping" | "density-scaling" | "fire" | "fire-scaled"
   double fire_max_step = 1.0;          // FIRE's largest step, in critical steps √(m/k) of Eq. 41 [-]
   double relax_tolerance = 1e-3;       // unbalanced-force ratio against the fixed force scale [-]
   int64_t relax_max_steps = 20000;     // step cap per relaxation [-]

@@ -76,10 +76,12 @@ struct MotionParams {
   double local_damping = 0.7;
   Vec3 gravity{0.0, 0.0, -9.81};   // [m/s²]
   double safety_factor = 0.3;
-  std::string relaxation = "local-damping";
+  std::string relaxation = "local-damping";  // "local-damping" | "density-scaling" | "fire" | "fire-scaled"
   double fire_max_step = 1.0;      // FIRE's largest step / the critical step √(m/k) [-]
   double relax_tolerance = 1e-3;
   int64_t relax_max_steps = 20000;
+
+  bool UsesFire() const { return relaxation == "fire" || relaxation == "fire-scaled"; }
 };
 
 struct CouplingParams {

@@ -186,7 +186,7 @@ Status IntegrateMotion(const Model& m, State& s) {
 
   // FIRE (Bitzek et al. 2006): gather first, then from the global power P = F·v + T·ω either mix the
   // velocities towards the force (P > 0) or stop everything (P ≤ 0), adapting the step
-  const bool fire = m.motion.relaxation == "fire";
+  const bool fire = m.motion.UsesFire();
   double mix_v = 0.0, mix_f = 0.0, mix_w = 0.0, mix_t = 0.0;  // v ← mix_v v + mix_f F*, ω likewise
   bool fire_stop = false;
   if (fire) {
@@ -207,9 +207,9 @@ Status IntegrateMotion(const Model& m, State& s) {
         if (q >= m.n_soil) continue;
         const Vec3 fstar = f + p.mass[q] * g;
         a[0] += fstar.dot(p.v[q]) + t.dot(p.omega[q]);
-        a[1] += fstar.squaredNorm();
+        a[1] += scaled ? (fstar / w.inertial_mass[q]).squaredNorm() : fstar.squaredNorm();
         a[2] += p.v[q].squaredNorm();
-        a[3] += t.squaredNorm();
+        a[3] += scaled ? (t / w.inertial_inertia[q]).squaredNorm() : t.squaredNorm();
         a[4] += p.omega[q].squaredNorm();
       }
       part[blk] = a;
@@ -282,8 +282,8 @@ Status IntegrateMotion(const Model& m, State& s) {
             v.setZero();
             om.setZero();
           } else {
-            v = mix_v * v + mix_f * fstar;
-            om = mix_w * om + mix_t * t;
+            v = mix_v * v + mix_f * (scaled ? Vec3(fstar / mi) : fstar);
+            om = mix_w * om + mix_t * (scaled ? Vec3(t / ii) : t);
           }
           v += fstar / mi * dt;
           om += t / ii * dt;

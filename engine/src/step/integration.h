@@ -11,8 +11,11 @@
 // 2D (x–z plane): v_y = 0 and only ω_y. Boundary particles move only by their prescribed velocity.
 // With motion.relaxation == "fire" the local damping is replaced by FIRE (Bitzek et al. 2006): from the
 // global power P = Σ F*·v + T·ω, P > 0 mixes v ← (1−α) v + α |v|/|F*| F* (ω likewise) and, after 5 such
-// steps, grows the step ×1.1 (up to min(2, 0.9/safety) × the damped step) and α × 0.99; P ≤ 0 stops
+// steps, grows the step ×1.1 (up to motion.fire_max_step critical steps) and α × 0.99; P ≤ 0 stops
 // every particle, halves the step and resets α = 0.1. The sums are block-wise, so still deterministic.
+// "fire-scaled" is FIRE on density-scaled masses (mechanics_init.h): every particle has the same critical
+// step, and the mixing turns v towards the scaled acceleration F*/m_i (Jacobi-preconditioned FIRE), so
+// soft (wet) particles no longer creep at the step the stiffest (dry) particle allows.
 //
 // Critical step (Eq. 41): Δt = safety · min_i min(√(m_i/k_i), √(I_i/(r_i² k_s,i))), k_i = Σ (K_n + K_s)
 // over the particle's intact bonds and touching contacts (undamaged stiffness, a bound on the damaged

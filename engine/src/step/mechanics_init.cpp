@@ -91,7 +91,10 @@ void RefreshInertialMasses(const Model& m, State& s) {
   w.inertial_inertia.clear();
   w.inertial_mass.shrink_to_fit();
   w.inertial_inertia.shrink_to_fit();
-  if (m.motion.relaxation != "density-scaling" || static_cast<int32_t>(s.particles.stiffness.size()) != n) return;
+  const bool both_ways = m.motion.relaxation == "fire-scaled";
+  if ((m.motion.relaxation != "density-scaling" && !both_ways) ||
+      static_cast<int32_t>(s.particles.stiffness.size()) != n)
+    return;
   w.inertial_mass = s.particles.mass;
   w.inertial_inertia = s.particles.inertia;
   std::vector<double> t;
@@ -105,7 +108,7 @@ void RefreshInertialMasses(const Model& m, State& s) {
     const double k = s.particles.stiffness[i];
     if (!(k > 0.0)) continue;
     const double scaled = k * t2;
-    if (scaled > s.particles.mass[i]) {
+    if (scaled > s.particles.mass[i] || both_ways) {
       const double f = scaled / s.particles.mass[i];
       w.inertial_mass[i] = scaled;
       w.inertial_inertia[i] = s.particles.inertia[i] * f;

@@ -33,7 +33,9 @@ void UpdateContactParameters(const Model& m, State& s);
 
 // Inertial masses and moments from physical ones; with motion.relaxation == "density-scaling" each
 // soil particle's mass is raised (never lowered) so that its own critical step √(m/k) reaches the
-// median over soil particles: all then relax at the same rate. Gravity always uses the physical mass.
+// median over soil particles: all then relax at the same rate. With "fire-scaled" every soil particle
+// with stiffness gets m_i = k_i t² (raised or lowered; t² the median m/k), the Jacobi preconditioner of
+// the quasi-static problem. Gravity always uses the physical mass.
 void RefreshInertialMasses(const Model& m, State& s);
 
 }  // namespace mudcrack

@@ -132,6 +132,19 @@ TEST_F(RelaxationTest, FireReachesTheSameEquilibriumInFewerSteps) {
   EXPECT_LT(fire.steps, plain.steps);
 }
 
+TEST_F(RelaxationTest, ScaledFireReachesTheSameEquilibriumInFewerStepsThanFire) {
+  // radius ratio 2: m/k ∝ r² differs 4× between the smallest and the largest particles, so plain FIRE's
+  // step is set by the small ones while the scaled masses let every particle take its own
+  RelaxReport fire, scaled;
+  double d_fire = 0.0, d_scaled = 0.0;
+  SettleLayer("fire", &fire, &d_fire, 1e-4);
+  SettleLayer("fire-scaled", &scaled, &d_scaled, 1e-4);
+  ASSERT_TRUE(fire.converged);
+  ASSERT_TRUE(scaled.converged) << "unbalanced " << scaled.unbalanced << " after " << scaled.steps;
+  EXPECT_NEAR(d_scaled, d_fire, 0.01 * d_fire);
+  EXPECT_LT(scaled.steps, fire.steps);
+}
+
 TEST_F(RelaxationTest, FireStepsNeverExceedTheirCapAndALargerCapConvergesInFewerSteps) {
   RelaxReport small, large;
   double d_small = 0.0, d_large = 0.0, ratio_small = 0.0, ratio_large = 0.0;
