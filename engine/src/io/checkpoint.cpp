@@ -21,6 +21,12 @@ constexpr const char* kFormat = "mudcrack-checkpoint";
 constexpr int64_t kVersion = 1;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
 
+// Fields added to version 1 after its first files: a checkpoint without one reads it as empty or 0
+// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation count).
+bool AddedLater(const char* name) {
+  return std::strcmp(name, "bonds/mode_angle") == 0 || std::strcmp(name, "counters/unconverged_relaxations") == 0;
+}
+
 // Which model count an array's length must equal (or be empty).
 enum class Len { kParticles, kParticlesPlusOne, kSoil, kSoilPlusOne, kBonds, kAny };
 
@@ -87,6 +93,7 @@ void VisitState(S& s, V&& v) {
   v("counters/hydraulic_steps", k.hydraulic_steps, Len::kAny);
   v("counters/mechanical_steps", k.mechanical_steps, Len::kAny);
   v("counters/relaxations", k.relaxations, Len::kAny);
+  v("counters/unconverged_relaxations", k.unconverged_relaxations, Len::kAny);
   v("counters/broken_soil_soil", k.broken_soil_soil, Len::kAny);
   v("counters/broken_soil_boundary", k.broken_soil_boundary, Len::kAny);
   // the mechanics work arrays are derived, but saving them too makes the restored state the saved one
@@ -209,6 +216,7 @@ struct Reader {
       mech_missing = true;
       return;
     }
+    if (AddedLater(name) && !f->Exists(Name(name))) return;
     std::vector<uint64_t> dims;
     if constexpr (std::is_arithmetic_v<T>) {
       using Stored = std::conditional_t<std::is_same_v<T, bool>, uint8_t, T>;

@@ -457,7 +457,8 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
 
   j["steps"] = {{"hydraulic", s.counters.hydraulic_steps},
                 {"mechanical", s.counters.mechanical_steps},
-                {"relaxations", s.counters.relaxations}};
+                {"relaxations", s.counters.relaxations},
+                {"unconverged_relaxations", s.counters.unconverged_relaxations}};
   j["wall_seconds"] = wall;
   Json stages = Json::object(), calls = Json::object();
   if (profile_ != nullptr)

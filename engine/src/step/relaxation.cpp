@@ -1,6 +1,7 @@
 // StepMechanics (the ordered script of one DEM step) and RelaxToEquilibrium (quasi-static relaxation:
 // steps until the unbalanced-force ratio against the FIXED force scale s.force_scale is below the
-// tolerance, physics.md §6).
+// tolerance, physics.md §6); a relaxation that reaches motion.relax_max_steps first is counted in
+// s.counters.unconverged_relaxations, so a run's summary says how many equilibria were not reached).
 #include "step/bond_forces.h"
 #include "step/contact_forces.h"
 #include "step/integration.h"
@@ -55,6 +56,7 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
     }
   }
   ++s.counters.relaxations;
+  if (st.ok() && !rep.converged) ++s.counters.unconverged_relaxations;
   if (report != nullptr) *report = rep;
   return st;
 }

@@ -94,7 +94,7 @@ class CheckpointTest : public ::testing::Test {
     s->hydraulics.bond_list = {4, 5, 6};
     fill(s->shrink.strain);
     fill(s->shrink.radius_at_update);
-    s->counters = {11, 22, 33, 0, 0};
+    s->counters = {11, 22, 33, 4, 0, 0};
     s->mech.valid = true;
     s->mech.rebuild_contacts = false;
     s->mech.bond_offset.assign(s->particles.x.size() + 1, 2);
@@ -184,6 +184,7 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
   EXPECT_EQ(r.counters.hydraulic_steps, s_.counters.hydraulic_steps);
   EXPECT_EQ(r.counters.mechanical_steps, s_.counters.mechanical_steps);
   EXPECT_EQ(r.counters.relaxations, s_.counters.relaxations);
+  EXPECT_EQ(r.counters.unconverged_relaxations, s_.counters.unconverged_relaxations);
   EXPECT_EQ(r.counters.broken_soil_soil, s_.counters.broken_soil_soil);
   EXPECT_EQ(r.counters.broken_soil_boundary, s_.counters.broken_soil_boundary);
   EXPECT_EQ(r.mech.valid, s_.mech.valid);
@@ -231,7 +232,7 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   EXPECT_EQ(sizeof(HydraulicSolverWork), 10 * sizeof(std::vector<double>) + sizeof(int64_t) + sizeof(double));
   EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double) + sizeof(HydraulicSolverWork));
   EXPECT_EQ(sizeof(ShrinkState), 2 * sizeof(std::vector<double>));
-  EXPECT_EQ(sizeof(Counters), 5 * sizeof(int64_t));
+  EXPECT_EQ(sizeof(Counters), 6 * sizeof(int64_t));
   EXPECT_EQ(sizeof(MechanicsWork), 8 + 11 * sizeof(std::vector<double>) + 7 * sizeof(double));
   EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
                                sizeof(HydraulicState) + sizeof(ShrinkState) + sizeof(Counters) +
@@ -310,6 +311,25 @@ TEST_F(CheckpointTest, OlderCheckpointWithoutMechanicsWorkLoadsWithWorkToRebuild
   const Status bad = ReadCheckpoint(path, m_, &r);
   EXPECT_FALSE(bad.ok());
   EXPECT_NE(bad.message().find("bonds/damage"), std::string::npos) << bad.message();
+}
+
+TEST_F(CheckpointTest, OlderCheckpointWithoutTheLaterFieldsReadsThemAsEmptyAndZero) {
+  const std::string path = Path("v1-first.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  {
+    std::unique_ptr<H5File> f;
+    ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
+    ASSERT_TRUE(f->Remove("/state/bonds/mode_angle").ok());
+    ASSERT_TRUE(f->Remove("/state/counters/unconverged_relaxations").ok());
+    ASSERT_TRUE(f->Close().ok());
+  }
+  State r;
+  const Status st = ReadCheckpoint(path, m_, &r);
+  ASSERT_TRUE(st.ok()) << st.ToString();
+  EXPECT_TRUE(r.bonds.mode_angle.empty());
+  EXPECT_EQ(r.counters.unconverged_relaxations, 0);
+  EXPECT_TRUE(SameBits(r.bonds.damage, s_.bonds.damage));
+  EXPECT_TRUE(r.mech.valid);  // the mechanics work was all there
 }
 
 TEST_F(CheckpointTest, GarbageAndMissingFilesAreErrorsNotCrashes) {

@@ -50,6 +50,21 @@ TEST_F(RelaxationTest, LatticeUnderGravityRelaxesToTheStaticSettlement) {
   EXPECT_NEAR(sink, expected, 0.02 * expected);
 }
 
+TEST_F(RelaxationTest, ARelaxationStoppedByTheStepCapIsCountedAsUnconverged) {
+  RelaxReport rep;
+  ASSERT_TRUE(RelaxToEquilibrium(m_, s_, nullptr, &rep).ok());
+  ASSERT_TRUE(rep.converged);
+  EXPECT_EQ(s_.counters.unconverged_relaxations, 0);
+  // shrink every soil particle by 1 %: five steps cannot settle that
+  for (int32_t i = 0; i < m_.n_soil; ++i) s_.particles.radius[i] *= 0.99;
+  m_.motion.relax_max_steps = 5;
+  ASSERT_TRUE(RelaxToEquilibrium(m_, s_, nullptr, &rep).ok());
+  EXPECT_FALSE(rep.converged);
+  EXPECT_EQ(rep.steps, 5);
+  EXPECT_EQ(s_.counters.relaxations, 2);
+  EXPECT_EQ(s_.counters.unconverged_relaxations, 1);
+}
+
 // A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
 // relaxation method; returns the steps used and the mean settlement of the soil.
 void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3,
