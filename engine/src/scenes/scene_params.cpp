@@ -92,8 +92,9 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
 
   // fidelity bundles the coupling knobs as multipliers on the case's values (docs/speed-vs-error.md):
   // "quick" updates the mechanics 2× less often (in the sr1/sc1 studies the update threshold is the knob
-  // that costs accuracy: 2× coarser moved sc1's first macro-crack by 4 pp at a quarter of the reference's
-  // cost, 4× coarser by 10 pp), "reference" 4× more often, to a 10× tighter tolerance and with the
+  // that costs accuracy: with the presets' scaled FIRE, 2× coarser moved sc1's first macro-crack by
+  // 2.1 pp at a quarter of the reference's cost; with plain FIRE by 4 pp, and 4× coarser by 10 pp),
+  // "reference" 4× more often, to a 10× tighter tolerance and with the
   // explicit hydraulic step of Eq. 40, "default" takes the case's values as they are
   const bool quick = c.fidelity == "quick", reference = c.fidelity == "reference";
   const double radius_knob = quick ? 2.0 : reference ? 0.25 : 1.0;

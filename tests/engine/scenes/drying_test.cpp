@@ -104,7 +104,7 @@ TEST_F(DryingSceneTest, FidelityCoarsensTheMechanicalUpdatesOrRefinesThemTheTole
   c.fidelity = "reference";
   ASSERT_TRUE(ModelParamsFromCase(c, &reference).ok());
   EXPECT_DOUBLE_EQ(base.coupling.radius_threshold, 4e-3);
-  EXPECT_EQ(base.motion.relaxation, "fire");
+  EXPECT_EQ(base.motion.relaxation, "fire-scaled");
   EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 8e-3);
   EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 1e-3);
   EXPECT_DOUBLE_EQ(quick.motion.relax_tolerance, base.motion.relax_tolerance);
