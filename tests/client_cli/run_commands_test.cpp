@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/ioctl.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -17,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "../terminal_child.h"
 #include "case_convert.h"
 #include "mudcrack/scene.h"
 
@@ -252,31 +252,10 @@ TEST_F(RunCommandsTest, RunOfACaseFileWithOverridesSucceeds) {
 
 TEST_F(RunCommandsTest, OnATerminalTheProgressIsOneLineRedrawnInPlace) {
   // a pseudo-terminal 100 columns wide as the run's stdout and stderr
-  const int master = posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(master, 0);
-  ASSERT_EQ(grantpt(master), 0);
-  ASSERT_EQ(unlockpt(master), 0);
-  winsize size{};
-  size.ws_row = 24;
-  size.ws_col = 100;
-  ASSERT_EQ(ioctl(master, TIOCSWINSZ, &size), 0);
-  const int slave = open(ptsname(master), O_RDWR | O_NOCTTY);
-  ASSERT_GE(slave, 0);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, slave, 1);
-  posix_spawn_file_actions_adddup2(&actions, slave, 2);
-  posix_spawn_file_actions_addclose(&actions, master);
-  const std::string binary = Binary(), out = dir_ + "/tty";
-  const char* argv[] = {binary.c_str(), "run", "column", "--out", out.c_str(), nullptr};
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, binary.c_str(), &actions, nullptr, const_cast<char**>(argv), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  close(slave);
-  std::string output;
-  char buf[4096];
-  ssize_t n = 0;
-  while ((n = read(master, buf, sizeof buf)) > 0) output.append(buf, static_cast<size_t>(n));  // EIO at the end
+  int master = -1;
+  const pid_t pid = testing::SpawnOnTerminal({Binary(), "run", "column", "--out", dir_ + "/tty"}, 100, {}, &master);
+  ASSERT_GT(pid, 0);
+  const std::string output = testing::ReadUntilClosed(master);
   close(master);
   int status = 0;
   waitpid(pid, &status, 0);

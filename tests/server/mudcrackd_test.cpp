@@ -5,9 +5,6 @@
 // jobs queued and running (all complete, none lost or duplicated), and 20 jobs from 4 users on 2
 // workers starting in fair order.
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/ioctl.h>
-#include <termios.h>
 
 #include <grpcpp/generic/generic_stub.h>
 
@@ -16,6 +13,7 @@
 #include <set>
 
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "../terminal_child.h"
 #include "test_support.h"
 
 namespace mudcrack::server {
@@ -371,39 +369,14 @@ TEST_F(MudcrackdTest, OnATerminalAWatchIsOneLineRedrawnWithinTheTerminalsWidth) 
   v1::Job job = Submit(alice, {"stop.end_time_h=100000"});
   ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().fraction() > 0; }, 30s));
   // `mudcrack watch` with a pseudo-terminal 60 columns wide as its stdout and stderr
-  const int master = posix_openpt(O_RDWR | O_NOCTTY);
-  ASSERT_GE(master, 0);
-  ASSERT_EQ(grantpt(master), 0);
-  ASSERT_EQ(unlockpt(master), 0);
-  winsize size{};
-  size.ws_row = 24;
-  size.ws_col = 60;
-  ASSERT_EQ(ioctl(master, TIOCSWINSZ, &size), 0);
-  const int slave = open(ptsname(master), O_RDWR | O_NOCTTY);
-  ASSERT_GE(slave, 0);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, slave, 1);
-  posix_spawn_file_actions_adddup2(&actions, slave, 2);
-  posix_spawn_file_actions_addclose(&actions, master);
-  const std::string binary = kBin + "/mudcrack";
-  std::vector<std::string> env = {"TERM=xterm", "HOME=" + dir_.path(), "XDG_CONFIG_HOME=" + (dir_ / "config"),
-                                  "MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice};
-  std::vector<char*> envp;
-  for (std::string& e : env) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  std::string id = job.id();
-  char* argv[] = {const_cast<char*>(binary.c_str()), const_cast<char*>("watch"), id.data(), nullptr};
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv, envp.data()), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  close(slave);
+  const std::vector<std::string> env = {"TERM=xterm", "HOME=" + dir_.path(), "XDG_CONFIG_HOME=" + (dir_ / "config"),
+                                        "MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice};
+  const std::string id = job.id();
+  int master = -1;
+  const pid_t pid = mudcrack::testing::SpawnOnTerminal({kBin + "/mudcrack", "watch", id}, 60, env, &master);
+  ASSERT_GT(pid, 0);
   std::string output;
-  std::thread reader([&] {
-    char buf[4096];
-    ssize_t n = 0;
-    while ((n = read(master, buf, sizeof buf)) > 0) output.append(buf, static_cast<size_t>(n));  // EIO at the end
-  });
+  std::thread reader([&] { output = mudcrack::testing::ReadUntilClosed(master); });
   std::this_thread::sleep_for(800ms);  // several redraws (at most 10 a second)
   v1::CancelJobRequest cancel;
   cancel.set_job_id(id);

@@ -20,7 +20,8 @@ struct Sample {
   double w_bottom = 0.0;             // mean w of the bottom half [-]
   int64_t microcracks_soil_soil = 0;
   int64_t microcracks_soil_boundary = 0;
-  int64_t blocks = 0;                // connected components of the intact soil–soil bond network
+  int64_t blocks = 0;                // connected components of the intact soil–soil bonds among the soil
+                                     // particles in the layer's upper half (crack_analysis.h)
   double crack_intensity = 0.0;      // CIF: cracked fraction of the top-view area [-]
   double tension_fraction = 0.0;     // fraction of intact bonds in tension [-]
   double mean_tensile_force = 0.0;   // [N]
