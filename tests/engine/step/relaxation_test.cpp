@@ -122,42 +122,35 @@ void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settle
   *settlement = sum / m.n_soil;
 }
 
+// Settles the layer with the slower and the faster method: both converge, to settlements within
+// `rel` of each other, the faster in fewer steps.
+void ExpectSameSettlementInFewerSteps(const std::string& slower, const std::string& faster, double tol, double rel) {
+  RelaxReport a, b;
+  double d_a = 0.0, d_b = 0.0;
+  SettleLayer(slower, &a, &d_a, tol);
+  SettleLayer(faster, &b, &d_b, tol);
+  ASSERT_TRUE(a.converged) << slower << ": unbalanced " << a.unbalanced << " after " << a.steps;
+  ASSERT_TRUE(b.converged) << faster << ": unbalanced " << b.unbalanced << " after " << b.steps;
+  EXPECT_GT(d_a, 0.0);
+  EXPECT_NEAR(d_b, d_a, rel * d_a);
+  EXPECT_LT(b.steps, a.steps) << slower << " " << a.steps << " steps, " << faster << " " << b.steps;
+}
+
 TEST_F(RelaxationTest, DensityScalingReachesTheSameEquilibriumInFewerSteps) {
-  RelaxReport plain, scaled;
-  double d_plain = 0.0, d_scaled = 0.0;
-  SettleLayer("local-damping", &plain, &d_plain);
-  SettleLayer("density-scaling", &scaled, &d_scaled);
-  ASSERT_TRUE(plain.converged);
-  ASSERT_TRUE(scaled.converged);
-  EXPECT_GT(d_plain, 0.0);
-  EXPECT_NEAR(d_scaled, d_plain, 0.02 * d_plain);
-  EXPECT_LT(scaled.steps, plain.steps);
+  ExpectSameSettlementInFewerSteps("local-damping", "density-scaling", 1e-3, 0.02);
 }
 
 TEST_F(RelaxationTest, FireReachesTheSameEquilibriumInFewerSteps) {
   // at a tight tolerance: FIRE's path differs, and the tangential springs remember paths, so the two
   // equilibria agree to ~0.3 % (at 1e-3 FIRE stops ~2 % short of the creeping settlement)
-  RelaxReport plain, fire;
-  double d_plain = 0.0, d_fire = 0.0;
-  SettleLayer("local-damping", &plain, &d_plain, 1e-4);
-  SettleLayer("fire", &fire, &d_fire, 1e-4);
-  ASSERT_TRUE(plain.converged);
-  ASSERT_TRUE(fire.converged) << "unbalanced " << fire.unbalanced << " after " << fire.steps;
-  EXPECT_NEAR(d_fire, d_plain, 0.01 * d_plain);
-  EXPECT_LT(fire.steps, plain.steps);
+  ExpectSameSettlementInFewerSteps("local-damping", "fire", 1e-4, 0.01);
 }
 
 TEST_F(RelaxationTest, ScaledFireReachesTheSameEquilibriumInFewerStepsThanFire) {
   // radius ratio 2: m/k ∝ r² differs 4× between the smallest and the largest particles, so plain FIRE's
-  // step is set by the small ones while the scaled masses let every particle take its own
-  RelaxReport fire, scaled;
-  double d_fire = 0.0, d_scaled = 0.0;
-  SettleLayer("fire", &fire, &d_fire, 1e-4);
-  SettleLayer("fire-scaled", &scaled, &d_scaled, 1e-4);
-  ASSERT_TRUE(fire.converged);
-  ASSERT_TRUE(scaled.converged) << "unbalanced " << scaled.unbalanced << " after " << scaled.steps;
-  EXPECT_NEAR(d_scaled, d_fire, 0.01 * d_fire);
-  EXPECT_LT(scaled.steps, fire.steps);
+  // step is set by the small ones while the scaled masses let every particle take its own (968 steps
+  // against 1862 when written)
+  ExpectSameSettlementInFewerSteps("fire", "fire-scaled", 1e-4, 0.01);
 }
 
 TEST_F(RelaxationTest, FireStepsNeverExceedTheirCapAndALargerCapConvergesInFewerSteps) {
