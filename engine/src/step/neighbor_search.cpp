@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -170,7 +171,8 @@ void BuildNeighborList(const Model& m, State& s) {
     for (int32_t i = 0; i < n; ++i) list[fill[cid[i]]++] = i;
   }
 
-  // candidates of each i (j > i), two passes over the same deterministic traversal
+  // candidates of each i (j > i), in one pass: each chunk of particles (one thread) appends its pairs,
+  // sorted per i, to its own buffer; the buffers are then joined in chunk order (deterministic)
   auto visit = [&](int32_t i, auto&& emit) {
     const int cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
     const bool bi = i >= m.n_soil;
@@ -189,23 +191,29 @@ void BuildNeighborList(const Model& m, State& s) {
         }
   };
   const int nt = MechanicsThreads(m, n);
+  constexpr int32_t kChunk = 256;
+  const int32_t nchunks = (n + kChunk - 1) / kChunk;
+  std::vector<std::vector<int32_t>> chunk_j(nchunks);
   std::vector<int32_t> count(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(nt)
-  for (int32_t i = 0; i < n; ++i) {
-    int32_t k = 0;
-    visit(i, [&](int32_t) { ++k; });
-    count[i + 1] = k;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+  for (int32_t ch = 0; ch < nchunks; ++ch) {
+    std::vector<int32_t>& out = chunk_j[ch];
+    out.reserve(8 * kChunk);
+    for (int32_t i = ch * kChunk; i < std::min(n, (ch + 1) * kChunk); ++i) {
+      const size_t first = out.size();
+      visit(i, [&](int32_t j) { out.push_back(j); });
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+      count[i + 1] = static_cast<int32_t>(out.size() - first);
+    }
   }
   for (int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
   std::vector<int32_t> ni(count[n]), nj(count[n]);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(nt)
-  for (int32_t i = 0; i < n; ++i) {
-    int32_t k = count[i];
-    visit(i, [&](int32_t j) {
-      ni[k] = i;
-      nj[k++] = j;
-    });
-    std::sort(nj.begin() + count[i], nj.begin() + k);
+#pragma omp parallel for schedule(static) num_threads(nt)
+  for (int32_t ch = 0; ch < nchunks; ++ch) {
+    int32_t k = count[ch * kChunk];
+    std::copy(chunk_j[ch].begin(), chunk_j[ch].end(), nj.begin() + k);
+    for (int32_t i = ch * kChunk; i < std::min(n, (ch + 1) * kChunk); ++i)
+      for (int32_t e = count[i]; e < count[i + 1]; ++e) ni[e] = i;
   }
 
   // carry the tangential springs over (both lists are sorted by (i, j))
