@@ -232,6 +232,11 @@ void RunRun(const RunArgs& a) {
   if (!ran.ok()) Fail(kExitRunFailed, "the run failed: " + ran.ToString() + " (partial results in " + a.out_dir + ")");
   if (!writer->status().ok())
     Fail(kExitOutputsFailed, "the run finished but some outputs could not be written: " + writer->status().ToString());
+  if (StopCriterionReached(sim->model(), sim->state()) == "max_wall_s") {
+    std::printf("mudcrack: stopped by the wall-time limit (stop.max_wall_s = %g s) at t = %.2f h; results so far in %s\n",
+                c.stop.max_wall_s, sim->state().time / 3600.0, a.out_dir.c_str());
+    return;
+  }
   std::printf("mudcrack: done; results in %s\n", a.out_dir.c_str());
 }
 

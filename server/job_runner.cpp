@@ -315,6 +315,10 @@ RunOutcome SimulationRunner::Run(const JobRecord& job, RunControl& control) {
   } else if (st.ok()) {
     out.kind = RunOutcome::Kind::kSucceeded;
     out.code = ErrorCode::kOk;
+    if (StopCriterionReached(sim->model(), sim->state()) == "max_wall_s")
+      store_->AppendLog(id, "stopped",
+                        "stopped by the wall-time limit (stop.max_wall_s) at t = " +
+                            std::to_string(sim->state().time / 3600.0) + " h, before its end time or end w");
   } else {
     out.kind = RunOutcome::Kind::kFailed;
     out.code = EngineCode(st);

@@ -319,6 +319,16 @@ void ExpectSignalCancelsTheRun(const std::string& dir, int sig) {
   EXPECT_EQ(stat((out + "/summary.json").c_str(), &st), 0) << "no summary after the cancel";
 }
 
+TEST_F(RunCommandsTest, ARunCutShortByItsWallTimeLimitSaysSoNotDone) {
+  const std::string out = dir_ + "/walled";
+  const Result r = Run(std::string("run ") + kSmallDrying + " --out " + out +
+                       " --set stop.end_time_h=0 --set stop.max_wall_s=0.5 -q");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("stopped by the wall-time limit (stop.max_wall_s = 0.5 s)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("done;"), std::string::npos) << r.output;
+  EXPECT_NE(Read(out + "/summary.json").find("\"stopped_by\": \"max_wall_s\""), std::string::npos);
+}
+
 TEST_F(RunCommandsTest, InterruptStopsARunCleanlyWithExitThree) { ExpectSignalCancelsTheRun(dir_, SIGINT); }
 
 TEST_F(RunCommandsTest, TerminateStopsARunCleanlyWithExitThree) { ExpectSignalCancelsTheRun(dir_, SIGTERM); }

@@ -466,6 +466,18 @@ TEST_F(MudcrackdTest, AJobOverTheParticleLimitFailsNamingTheCount) {
   EXPECT_EQ(StopDaemon(), 0);
 }
 
+TEST_F(MudcrackdTest, AJobCutShortByItsWallTimeLimitSaysSoInItsLog) {
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  v1::Job job = Submit(alice, {"stop.end_time_h=100000", "stop.max_wall_s=1"});
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 60s));
+  EXPECT_EQ(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  CommandResult show = Cli(alice, {"show", job.id()});
+  EXPECT_EQ(show.code, 0) << show.err;
+  EXPECT_NE(show.out.find("stopped by the wall-time limit"), std::string::npos) << show.out;
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
 TEST_F(MudcrackdTest, CancellingARunningJobStopsItWithinSeconds) {
   std::string alice = AddUser("alice");
   std::string bob = AddUser("bob");

@@ -353,6 +353,15 @@ void RunWriter::Impl::Finish(const Model& m, const State& s, const Status& statu
   Report(kSummaryFile, WriteFileAtomically(Path(kSummaryFile), text + "\n"));
 }
 
+std::string StopCriterionReached(const Model& m, const State& s) {
+  const CouplingParams& c = m.coupling;
+  if (!m.run_hydraulics) return "";
+  if (c.end_time > 0.0 && s.time >= c.end_time) return "end_time_h";
+  if (c.end_w > 0.0 && m.n_soil > 0 && MeanWaterContent(m, s) <= c.end_w) return "end_w_pct";
+  if (c.max_wall > 0.0) return "max_wall_s";
+  return "";
+}
+
 Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& status) {
   mudcrack::Sample fin;
   analyzer_.Analyze(m, s, &fin);
@@ -361,6 +370,8 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   Json j;
   j["format"] = "mudcrack-summary-1";
   j["status"] = {{"code", CodeName(status.code())}, {"message", status.message()}};
+  const std::string stopped_by = status.ok() ? StopCriterionReached(m, s) : "";
+  j["stopped_by"] = stopped_by.empty() ? Json(nullptr) : Json(stopped_by);
   j["scene"] = m.scene;
   j["dimension"] = m.dimension;
   j["particles"] = {{"total", m.n_particles}, {"soil", m.n_soil}, {"boundary", m.n_particles - m.n_soil}};

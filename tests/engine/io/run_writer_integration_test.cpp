@@ -136,6 +136,7 @@ TEST_F(DemoOutputsTest, ShortRealRunWritesOutputsThatAgree) {
   EXPECT_EQ(sum["steps"]["mechanical"], s.counters.mechanical_steps);
   EXPECT_GT(sum["stage_seconds"]["bond_forces"].get<double>(), 0.0);
   EXPECT_EQ(sum["saturation_guard"], case_.hydraulics.saturation_guard);
+  EXPECT_EQ(sum["stopped_by"], "end_time_h");
   // result.h5 holds what the XDMF points at: the initial, the w=157 % and the final snapshot
   std::unique_ptr<H5File> f;
   ASSERT_TRUE(H5File::Open((dir_ / kResultFile).string(), H5File::Mode::kRead, &f).ok());
@@ -144,6 +145,24 @@ TEST_F(DemoOutputsTest, ShortRealRunWritesOutputsThatAgree) {
   EXPECT_EQ(shape, (std::vector<uint64_t>{static_cast<uint64_t>(sim->model().n_particles), 3}));
   EXPECT_TRUE(fs::exists(dir_ / CrackMapFileName(157.0)));
   EXPECT_TRUE(fs::exists(dir_ / "crack_map_final.png"));
+}
+
+TEST_F(DemoOutputsTest, ARunCutShortByTheWallTimeLimitSaysSoInItsSummary) {
+  case_.stop.end_time_h = 0.0;
+  case_.stop.max_wall_s = 0.5;
+  case_.output.hdf5 = false;
+  case_.output.png = false;
+  std::unique_ptr<Simulation> sim;
+  ASSERT_TRUE(Simulation::Create(case_, &sim).ok());
+  std::unique_ptr<RunWriter> w;
+  ASSERT_TRUE(RunWriter::Create(dir_.string(), &sim->profile(), &w).ok());
+  sim->AddObserver(w.get());
+  ASSERT_TRUE(sim->Run().ok());
+  std::ifstream in(dir_ / kSummaryFile);
+  const Json sum = Json::parse(in);
+  EXPECT_EQ(sum["status"]["code"], "ok");
+  EXPECT_EQ(sum["stopped_by"], "max_wall_s");
+  EXPECT_GT(sum["final"]["w_mean_pct"].get<double>(), 100.0);  // far from dry: the limit ended it
 }
 
 TEST_F(DemoOutputsTest, RunResumedFromACheckpointIsBitIdentical) {
