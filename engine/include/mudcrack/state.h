@@ -119,7 +119,10 @@ struct MechanicsWork {
   bool valid = false;
   bool rebuild_contacts = true;          // force a neighbour-list rebuild at the next step
   std::vector<int32_t> bond_offset;      // CSR over particles of bond ends (n_particles + 1)
-  std::vector<int32_t> bond_entry;       // 2·bond + side (0: the particle is i, 1: j), ascending per particle
+  std::vector<int32_t> bond_entry;       // 2·bond + side (0: the particle is i, 1: j); per particle the
+                                         // intact bonds first, each part in ascending bond order
+  std::vector<int32_t> bond_intact_end;  // per particle: [bond_offset[q], bond_intact_end[q]) holds every
+                                         // intact bond of q (n_particles; the force gather reads no more)
   std::vector<int32_t> contact_offset;   // CSR over particles of contact ends (n_particles + 1)
   std::vector<int32_t> contact_entry;    // 2·contact + side, ascending per particle
   std::vector<Vec3> contact_normal;      // unit normal i→j of the last step (n_contacts)

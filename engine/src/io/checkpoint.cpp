@@ -103,6 +103,7 @@ void VisitState(S& s, V&& v) {
   v("mech/rebuild_contacts", w.rebuild_contacts, Len::kAny);
   v("mech/bond_offset", w.bond_offset, Len::kParticlesPlusOne);
   v("mech/bond_entry", w.bond_entry, Len::kAny);
+  v("mech/bond_intact_end", w.bond_intact_end, Len::kParticles);
   v("mech/contact_offset", w.contact_offset, Len::kParticlesPlusOne);
   v("mech/contact_entry", w.contact_entry, Len::kAny);
   v("mech/contact_normal", w.contact_normal, Len::kAny);

@@ -43,7 +43,8 @@ inline void Gather(const Model& m, const State& s, int32_t q, Vec3* f, Vec3* t, 
   const double rq = s.particles.radius[q];
   const double inv_ratio_b = 1.0 / m.bond.stiffness_ratio;
   Vec3 fs = Vec3::Zero(), ts = Vec3::Zero();
-  for (int32_t e = w.bond_offset[q]; e < w.bond_offset[q + 1]; ++e) {
+  const int32_t e_end = w.bond_intact_end.empty() ? w.bond_offset[q + 1] : w.bond_intact_end[q];
+  for (int32_t e = w.bond_offset[q]; e < e_end; ++e) {
     const int32_t entry = w.bond_entry[e];
     const int32_t bi = entry >> 1;
     const Vec3& fb = b.force[bi];
@@ -107,14 +108,20 @@ void RefreshBondStiffness(const Model& m, State& s, const std::vector<int32_t>* 
   const BondState& b = s.bonds;
   const double factor = 1.0 + 1.0 / m.bond.stiffness_ratio;
   auto one = [&](int32_t q) {
+    // intact entries first, keeping their ascending order (so the gather's sum order is the same
+    // whether the list was partitioned break by break or rebuilt)
+    const auto first = w.bond_entry.begin() + w.bond_offset[q], last = w.bond_entry.begin() + w.bond_offset[q + 1];
+    const auto mid = std::stable_partition(first, last, [&](int32_t entry) { return !b.broken[entry >> 1]; });
+    w.bond_intact_end[q] = static_cast<int32_t>(mid - w.bond_entry.begin());
     double k = 0.0;
-    for (int32_t e = w.bond_offset[q]; e < w.bond_offset[q + 1]; ++e) {
-      const int32_t bi = w.bond_entry[e] >> 1;
-      if (!b.broken[bi]) k += b.kn[bi] * b.area[bi] * factor;
+    for (auto e = first; e != mid; ++e) {
+      const int32_t bi = *e >> 1;
+      k += b.kn[bi] * b.area[bi] * factor;
     }
     w.bond_stiffness[q] = k;
   };
-  if (only != nullptr && static_cast<int32_t>(w.bond_stiffness.size()) == n) {
+  if (only != nullptr && static_cast<int32_t>(w.bond_stiffness.size()) == n &&
+      static_cast<int32_t>(w.bond_intact_end.size()) == n) {
     for (int32_t bi : *only) {
       one(m.bond_i[bi]);
       one(m.bond_j[bi]);
@@ -122,6 +129,7 @@ void RefreshBondStiffness(const Model& m, State& s, const std::vector<int32_t>* 
     return;
   }
   w.bond_stiffness.assign(n, 0.0);
+  w.bond_intact_end.assign(n, 0);
   for (int32_t q = 0; q < n; ++q) one(q);
 }
 

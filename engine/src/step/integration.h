@@ -45,8 +45,9 @@ double CriticalTimeStep(const Model& m, const State& s);
 // s.particles.stiffness, without moving anything (used before the first step).
 void ComputeParticleStiffness(const Model& m, State& s);
 
-// Recomputes MechanicsWork::bond_stiffness (Σ (K_n + K_s) of intact bonds per particle): for every
-// particle, or only the two ends of the listed bonds (after they broke).
+// Recomputes MechanicsWork::bond_stiffness (Σ (K_n + K_s) of intact bonds per particle) and moves each
+// particle's broken bonds behind its intact ones in bond_entry (bond_intact_end): for every particle, or
+// only the two ends of the listed bonds (after they broke).
 void RefreshBondStiffness(const Model& m, State& s, const std::vector<int32_t>* only);
 
 // Kinetic energy Σ ½ m v² + ½ I ω² with the given velocities and physical masses [J].

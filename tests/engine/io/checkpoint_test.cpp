@@ -99,6 +99,7 @@ class CheckpointTest : public ::testing::Test {
     s->mech.rebuild_contacts = false;
     s->mech.bond_offset.assign(s->particles.x.size() + 1, 2);
     s->mech.bond_entry = {1, 2, 3, 4};
+    s->mech.bond_intact_end.assign(s->particles.x.size(), 2);
     s->mech.contact_offset.assign(s->particles.x.size() + 1, 1);
     s->mech.contact_entry = {7, 8};
     s->mech.contact_normal = s->contacts.shear;
@@ -191,6 +192,7 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
   EXPECT_EQ(r.mech.rebuild_contacts, s_.mech.rebuild_contacts);
   EXPECT_TRUE(SameBits(r.mech.bond_offset, s_.mech.bond_offset));
   EXPECT_TRUE(SameBits(r.mech.bond_entry, s_.mech.bond_entry));
+  EXPECT_TRUE(SameBits(r.mech.bond_intact_end, s_.mech.bond_intact_end));
   EXPECT_TRUE(SameBits(r.mech.contact_offset, s_.mech.contact_offset));
   EXPECT_TRUE(SameBits(r.mech.contact_entry, s_.mech.contact_entry));
   EXPECT_TRUE(SameBits(r.mech.contact_normal, s_.mech.contact_normal));
@@ -233,7 +235,7 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double) + sizeof(HydraulicSolverWork));
   EXPECT_EQ(sizeof(ShrinkState), 2 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(Counters), 6 * sizeof(int64_t));
-  EXPECT_EQ(sizeof(MechanicsWork), 8 + 11 * sizeof(std::vector<double>) + 7 * sizeof(double));
+  EXPECT_EQ(sizeof(MechanicsWork), 8 + 12 * sizeof(std::vector<double>) + 7 * sizeof(double));
   EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
                                sizeof(HydraulicState) + sizeof(ShrinkState) + sizeof(Counters) +
                                sizeof(std::vector<BreakEvent>) + sizeof(MechanicsWork));
