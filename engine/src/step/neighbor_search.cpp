@@ -13,10 +13,11 @@
 namespace mudcrack {
 namespace {
 
-// True when i and j share an intact bond (scan of i's few bond ends).
+// True when i and j share an intact bond (scan of i's few intact bond ends).
 bool IntactBond(const Model& m, const State& s, int32_t i, int32_t j) {
   const MechanicsWork& w = s.mech;
-  for (int32_t e = w.bond_offset[i]; e < w.bond_offset[i + 1]; ++e) {
+  const int32_t end = w.bond_intact_end.empty() ? w.bond_offset[i + 1] : w.bond_intact_end[i];
+  for (int32_t e = w.bond_offset[i]; e < end; ++e) {
     const int32_t b = w.bond_entry[e] >> 1;
     const int32_t other = (w.bond_entry[e] & 1) ? m.bond_i[b] : m.bond_j[b];
     if (other == j && !s.bonds.broken[b]) return true;
