@@ -65,12 +65,6 @@ struct RunOutputOptions {
 // The crack-map file name for a target water content, e.g. 120 → "crack_map_w120.png".
 std::string CrackMapFileName(double w_pct);
 
-// Which stop criterion of a drying case its state has reached, in the driver's order: "end_time_h",
-// "end_w_pct", else "max_wall_s" when the case has a wall-time limit (a run that ended without error
-// and reached neither was cut short by it); "" for scenes without drying or none. summary.json's
-// "stopped_by" (null for a failed or cancelled run).
-std::string StopCriterionReached(const Model& m, const State& s);
-
 class RunWriter : public Observer {
  public:
   // Makes `dir` (and parents) if needed and checks that files can be created in it.

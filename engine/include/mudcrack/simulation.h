@@ -53,6 +53,12 @@ class Simulation {
   std::unique_ptr<Impl> impl_;
 };
 
+// Which stop criterion of a drying case its state has reached, by the test the drying driver stops on
+// (same order, same mean w): "end_time_h", "end_w_pct", else "max_wall_s" when the case has a wall-time
+// limit (a run that ended without error and reached neither was cut short by it); "" for scenes without
+// drying or none. summary.json's "stopped_by" (null for a failed or cancelled run).
+std::string StopCriterionReached(const Model& m, const State& s);
+
 }  // namespace mudcrack
 
 #endif  // MUDCRACK_SIMULATION_H_

@@ -30,6 +30,7 @@
 #include <string>
 
 #include "driver/run_context.h"
+#include "mudcrack/simulation.h"
 #include "step/crack_analysis.h"
 #include "step/hydraulics.h"
 #include "step/mechanics.h"
@@ -41,10 +42,33 @@ namespace mudcrack {
 
 namespace {
 
+bool HasWater(const Model& m, const State& s) {
+  return m.run_hydraulics && m.n_soil > 0 && !s.hydraulics.water.empty();
+}
+
+// Mean w from the conserved total: (W0 − evaporated) / (Gs Σ Vs), O(1) given solids = Σ Vs.
+double MeanWFromTotals(const Model& m, const State& s, double solids) {
+  return solids > 0.0 ? (s.hydraulics.water_initial - s.hydraulics.evaporated) / (m.soil.specific_gravity * solids) : 0.0;
+}
+
+double SolidVolume(const Model& m) {
+  double solids = 0.0;
+  for (int32_t i = 0; i < m.n_soil; ++i) solids += m.solid_volume[i];
+  return solids;
+}
+
+// The first of the case's stop criteria that holds, in this order: end time, end mean w, wall time.
+const char* MetStopCriterion(const Model& m, const State& s, double solids, double wall_s) {
+  const CouplingParams& c = m.coupling;
+  if (c.end_time > 0.0 && s.time >= c.end_time) return "end_time_h";
+  if (c.end_w > 0.0 && HasWater(m, s) && MeanWFromTotals(m, s, solids) <= c.end_w) return "end_w_pct";
+  if (c.max_wall > 0.0 && wall_s >= c.max_wall) return "max_wall_s";
+  return "";
+}
+
 class DryingRun {
  public:
-  DryingRun(const Model& m, State& s, RunContext& ctx) : m_(m), s_(s), ctx_(ctx) {
-    for (int32_t i = 0; i < m.n_soil; ++i) solids_ += m.solid_volume[i];
+  DryingRun(const Model& m, State& s, RunContext& ctx) : m_(m), s_(s), ctx_(ctx), solids_(SolidVolume(m)) {
     // sample k is at k · every exactly (a product, never a running sum, so that a resumed run lands
     // on the same times as one that never stopped)
     const double every = m.coupling.sample_every;
@@ -58,12 +82,8 @@ class DryingRun {
  private:
   static constexpr double kNever = std::numeric_limits<double>::infinity();
 
-  // Mean w from the conserved total: (W0 − evaporated) / (Gs Σ Vs), O(1).
-  double MeanW() const {
-    return solids_ > 0.0 ? (s_.hydraulics.water_initial - s_.hydraulics.evaporated) / (m_.soil.specific_gravity * solids_)
-                         : 0.0;
-  }
-  bool HasWater() const { return m_.run_hydraulics && m_.n_soil > 0 && !s_.hydraulics.water.empty(); }
+  double MeanW() const { return MeanWFromTotals(m_, s_, solids_); }
+  bool HasWater() const { return mudcrack::HasWater(m_, s_); }
   double Progress() const;
   bool StopCriterionMet() const;
   Status Relax();
@@ -75,7 +95,7 @@ class DryingRun {
   State& s_;
   RunContext& ctx_;
   CrackAnalyzer analyzer_;
-  double solids_ = 0.0;
+  const double solids_;  // Σ solid volume of the soil [m³]
   double next_index_ = 0.0;
   double next_sample_ = kNever;
   double last_sample_time_ = -1.0;
@@ -91,13 +111,7 @@ double DryingRun::Progress() const {
   return std::clamp(p, 0.0, 1.0);
 }
 
-bool DryingRun::StopCriterionMet() const {
-  const CouplingParams& c = m_.coupling;
-  if (c.end_time > 0.0 && s_.time >= c.end_time) return true;
-  if (c.end_w > 0.0 && HasWater() && MeanW() <= c.end_w) return true;
-  if (c.max_wall > 0.0 && ctx_.WallSeconds() >= c.max_wall) return true;
-  return false;
-}
+bool DryingRun::StopCriterionMet() const { return *MetStopCriterion(m_, s_, solids_, ctx_.WallSeconds()) != '\0'; }
 
 void DryingRun::StampNewBreaks(size_t first) {
   if (first >= s_.breaks.size()) return;
@@ -236,6 +250,12 @@ Status DryingRun::Run() {
 }
 
 }  // namespace
+
+std::string StopCriterionReached(const Model& m, const State& s) {
+  if (!m.run_hydraulics) return "";
+  // after the run: a wall-time limit counts as reached when nothing else is
+  return MetStopCriterion(m, s, SolidVolume(m), std::numeric_limits<double>::infinity());
+}
 
 Status RunDrying(const Model& m, State& s, RunContext& ctx) {
   DryingRun run(m, s, ctx);

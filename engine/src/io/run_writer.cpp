@@ -1,6 +1,7 @@
 // RunWriter: the run's output directory — time series, events, snapshots, crack maps and the
 // summary — written from observer callbacks (contract in mudcrack/outputs.h).
 #include "mudcrack/outputs.h"
+#include "mudcrack/simulation.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -351,15 +352,6 @@ void RunWriter::Impl::Finish(const Model& m, const State& s, const Status& statu
     return;
   }
   Report(kSummaryFile, WriteFileAtomically(Path(kSummaryFile), text + "\n"));
-}
-
-std::string StopCriterionReached(const Model& m, const State& s) {
-  const CouplingParams& c = m.coupling;
-  if (!m.run_hydraulics) return "";
-  if (c.end_time > 0.0 && s.time >= c.end_time) return "end_time_h";
-  if (c.end_w > 0.0 && m.n_soil > 0 && MeanWaterContent(m, s) <= c.end_w) return "end_w_pct";
-  if (c.max_wall > 0.0) return "max_wall_s";
-  return "";
 }
 
 Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& status) {

@@ -99,12 +99,12 @@ void UpdateHydraulics(const Model& m, State& s, double dt);
 // the water, the totals and the counters untouched.
 Status UpdateHydraulicsImplicit(const Model& m, State& s, double dt);
 
-// True when the model asks for the implicit scheme (hydraulics.scheme == "implicit").
 // The end of either scheme's step, with s.hydraulics.evap_rate holding the volume each particle lost to
 // evaporation: the serial sums of the delivered and the wanted volume into evaporated and shortfall,
 // evap_rate turned into a rate, last_dt, and the step counted.
 void FinishHydraulicStep(const Model& m, State& s, double dt);
 
+// True when the model asks for the implicit scheme (hydraulics.scheme == "implicit").
 inline bool ImplicitHydraulics(const Model& m) { return m.hydraulics.scheme == "implicit"; }
 
 }  // namespace mudcrack
