@@ -27,7 +27,7 @@ struct BlockResult {
   double kinetic = 0.0;     // Σ ½ m v² + ½ I ω² (inertial masses) [J]
   int32_t n_free = 0;
   double min_dt2 = std::numeric_limits<double>::infinity();  // min m/k over particles [s²]
-  double max_move = 0.0;    // max |v| Δt of this step [m]
+  double max_v2 = 0.0;      // max |v|² of this step [m²/s²] (max |v| Δt = √max_v2 · Δt: one root per step)
   int32_t bad = std::numeric_limits<int32_t>::max();
   int fault = kNoFault;
   double fault_value = 0.0;
@@ -269,7 +269,7 @@ Status IntegrateMotion(const Model& m, State& s) {
         p.v[q] = v;
         p.omega[q].setZero();
         p.x[q] += v * dt;
-        r.max_move = std::max(r.max_move, v.norm() * dt);
+        r.max_v2 = std::max(r.max_v2, v.squaredNorm());
       } else {
         const Vec3 fstar = f + p.mass[q] * g;
         if (!std::isfinite(fstar.squaredNorm())) {
@@ -306,19 +306,20 @@ Status IntegrateMotion(const Model& m, State& s) {
           om.x() = 0.0;
           om.z() = 0.0;
         }
-        const double move = v.norm() * dt;
-        if (!std::isfinite(move) || !std::isfinite(om.squaredNorm())) {
-          if (q < r.bad) { r.bad = q; r.fault = kVelocityNotFinite; r.fault_value = move; }
+        const double v2 = v.squaredNorm();
+        if (!std::isfinite(v2) || !std::isfinite(om.squaredNorm())) {
+          if (q < r.bad) { r.bad = q; r.fault = kVelocityNotFinite; r.fault_value = std::sqrt(v2) * dt; }
           continue;
         }
-        if (move > 0.5 * rq) {
-          if (q < r.bad) { r.bad = q; r.fault = kMovedTooFar; r.fault_value = move; }
+        // |v| Δt > r/2, tested exactly only past a looser bound on |v|² Δt², so no root per particle
+        if (v2 * (dt * dt) > 0.2 * (rq * rq) && std::sqrt(v2) * dt > 0.5 * rq) {
+          if (q < r.bad) { r.bad = q; r.fault = kMovedTooFar; r.fault_value = std::sqrt(v2) * dt; }
           continue;
         }
         p.v[q] = v;
         p.omega[q] = om;
         p.x[q] += v * dt;
-        r.max_move = std::max(r.max_move, move);
+        r.max_v2 = std::max(r.max_v2, v2);
         r.kinetic += 0.5 * mi * v.squaredNorm() + 0.5 * ii * om.squaredNorm();
         r.min_dt2 = std::min(r.min_dt2, ParticleDt2(mi, ii, rq, k, ks));
       }
@@ -332,7 +333,7 @@ Status IntegrateMotion(const Model& m, State& s) {
     total.kinetic += r.kinetic;
     total.n_free += r.n_free;
     total.min_dt2 = std::min(total.min_dt2, r.min_dt2);
-    total.max_move = std::max(total.max_move, r.max_move);
+    total.max_v2 = std::max(total.max_v2, r.max_v2);
     if (r.bad < total.bad) {
       total.bad = r.bad;
       total.fault = r.fault;
@@ -352,7 +353,8 @@ Status IntegrateMotion(const Model& m, State& s) {
   }
   if (std::isfinite(total.min_dt2))
     s.dt_mech = m.motion.safety_factor * std::sqrt(total.min_dt2) * (fire ? w.fire_scale : 1.0);
-  UpdateRebuildFlag(m, s, total.max_move);
+  // √ and × Δt are monotone, so this is the largest |v| Δt, to the bit
+  UpdateRebuildFlag(m, s, std::sqrt(total.max_v2) * dt);
   return Status::Ok();
 }
 
