@@ -49,7 +49,7 @@ struct HydraulicsSpec {
   double ks_m_per_h = 7.92e-7;         // saturated conductivity Ks [m/h]
   double constant_diffusivity_mm2_per_h = 0.0;  // law "constant": D [mm²/h]
   double saturation_guard = 1e-3;      // ε_sat: D is evaluated at min(Se, 1 − ε_sat) [-]
-  double fourier_number = 0.5;         // Fn of Eq. 40 [-]
+  double fourier_number = 0.5;         // Fn of Eq. 40, the explicit step (unused by "implicit") [-]
   double max_step_s = 60.0;            // upper bound on the hydraulic step [s]
   std::string scheme = "explicit";     // time integration: "explicit" (Eq. 40 step) | "implicit" (backward
                                        // Euler, steps of max_step_s; step/hydraulics.h)
