@@ -12,6 +12,7 @@ and the crack maps.
 Usage:
   /usr/bin/python3 tests/benchmark/validate_paper.py                       # resolution 0.5, both units
   /usr/bin/python3 tests/benchmark/validate_paper.py --resolution 1.0      # the paper's particle size
+  /usr/bin/python3 tests/benchmark/validate_paper.py --to-paper-end        # each case to the paper's last state
   /usr/bin/python3 tests/benchmark/validate_paper.py --report-only         # rewrite the report from the runs
 Runs are kept in --runs-dir (default /tmp/mudcrack-validation) and reused when their command is the same.
 """
@@ -110,8 +111,11 @@ def run_all(args, binary):
             if unit not in args.units:
                 continue
             sets = [f"resolution={args.resolution}", f"hydraulics.alpha_unit={unit}"]
-            if args.end_time_h:
-                sets.append(f"stop.end_time_h={args.end_time_h}")
+            end_h = args.end_time_h
+            if not end_h and args.to_paper_end:
+                end_h = float(math.ceil(PAPER[case]["wt"][-1][0]))
+            if end_h:
+                sets.append(f"stop.end_time_h={end_h}")
             if args.max_wall_s:
                 sets.append(f"stop.max_wall_s={args.max_wall_s}")
             sets += args.set
@@ -397,6 +401,9 @@ def main():
     ap.add_argument("--units", type=lambda s: s.split(","), default=["1/m", "1/kPa"], help="α unit readings")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--end-time-h", type=float, help="stop.end_time_h for every run (default: the preset's)")
+    ap.add_argument("--to-paper-end", action="store_true",
+                    help="stop each case at the first whole hour at or past the paper's last w(t) point "
+                    "(sr1 47 h, sc1 20 h) instead of the preset's end time; --end-time-h wins")
     ap.add_argument("--max-wall-s", type=float, help="stop.max_wall_s for every run (a run that hits it ends "
                     "cleanly with its outputs; the report says where it stopped)")
     ap.add_argument("--set", action="append", default=[], help="extra field=value for every run")
