@@ -318,6 +318,12 @@ void CheckMotion(const CaseSpec& c, Checker& k) {
 
 void CheckCoupling(const CaseSpec& c, Checker& k) {
   k.Range("coupling.radius_threshold", c.coupling.radius_threshold, Positive(0.1));
+  // a relaxation cannot end before its ramp does, so the ramp must fit under the step cap
+  if (k.Integer("coupling.radius_ramp_steps", c.coupling.radius_ramp_steps, 0, 1'000'000) &&
+      c.coupling.radius_ramp_steps >= c.motion.relax_max_steps && c.motion.relax_max_steps >= 1)
+    k.Add("coupling.radius_ramp_steps", "must be below motion.relax_max_steps (" +
+                                            std::to_string(c.motion.relax_max_steps) + "), got " +
+                                            std::to_string(c.coupling.radius_ramp_steps));
   if (!c.coupling.hydraulics && !c.coupling.mechanics)
     k.Add("coupling.mechanics", "coupling.hydraulics and coupling.mechanics are both false: at least one must run");
 }

@@ -103,6 +103,7 @@ void CaseToProto(const CaseSpec& c, v1::Case* out) {
 
   v1::Coupling* cp = out->mutable_coupling();
   cp->set_radius_threshold(c.coupling.radius_threshold);
+  cp->set_radius_ramp_steps(c.coupling.radius_ramp_steps);
   cp->set_hydraulics(c.coupling.hydraulics);
   cp->set_mechanics(c.coupling.mechanics);
 
@@ -208,6 +209,7 @@ void CaseFromProto(const v1::Case& p, CaseSpec* out) {
 
   const v1::Coupling& cp = p.coupling();
   c.coupling.radius_threshold = cp.radius_threshold();
+  c.coupling.radius_ramp_steps = cp.radius_ramp_steps();
   c.coupling.hydraulics = cp.hydraulics();
   c.coupling.mechanics = cp.mechanics();
 

@@ -348,6 +348,17 @@ TEST_F(CaseValidationTest, ADryingRunWithoutAStopCriterionIsRefused) {
   ExpectProblem(c, "stop.end_w_pct", {"159.6"});
 }
 
+TEST_F(CaseValidationTest, ARadiusRampMustBeNonNegativeAndShorterThanTheRelaxationStepCap) {
+  CaseSpec c = Valid();
+  c.coupling.radius_ramp_steps = -1;
+  ExpectProblem(c, "coupling.radius_ramp_steps", {"[0, 1000000]", "-1"});
+  c.motion.relax_max_steps = 500;
+  c.coupling.radius_ramp_steps = 500;  // the relaxation could never end after its ramp
+  ExpectProblem(c, "coupling.radius_ramp_steps", {"motion.relax_max_steps", "500"});
+  c.coupling.radius_ramp_steps = 100;
+  EXPECT_TRUE(ValidateCase(c).empty());
+}
+
 TEST_F(CaseValidationTest, AtLeastOneOfHydraulicsAndMechanicsMustRun) {
   CaseSpec c = Valid();
   c.coupling.hydraulics = false;

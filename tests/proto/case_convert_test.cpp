@@ -66,7 +66,7 @@ CaseSpec EveryFieldSet(bool flags) {
   c.motion.relax_max_steps = 123456789012;
   c.motion.density = 1400.0;
   c.motion.fire_max_step = 0.8;
-  c.coupling = {2e-4, flags, flags};
+  c.coupling = {2e-4, 150, flags, flags};
   c.loading = {0.02, 1.5, 22.0, 11.0, 101.0};
   c.output.sample_every_h = 0.5;
   c.output.snapshot_w_pct = {120.0, 96.5};
@@ -161,6 +161,7 @@ TEST_F(CaseConvertTest, ProtoRoundTripKeepsEveryFieldWithFlagsFalse) {
   EXPECT_DOUBLE_EQ(back.contact.mould_friction, 0.05);
   EXPECT_EQ(back.motion.relax_max_steps, 123456789012);
   EXPECT_FALSE(back.coupling.mechanics);
+  EXPECT_EQ(back.coupling.radius_ramp_steps, 150);
   EXPECT_DOUBLE_EQ(back.loading.span_mm, 101.0);
   EXPECT_EQ(back.output.crack_map_w_pct, original.output.crack_map_w_pct);
   EXPECT_DOUBLE_EQ(back.stop.max_wall_s, 3600.0);

@@ -99,6 +99,8 @@ struct MotionSpec {
 
 struct CouplingSpec {
   double radius_threshold = 1e-4;      // mechanical update when max Δr/r since the last one exceeds this [-]
+  int64_t radius_ramp_steps = 0;       // a mechanical update moves the radii to their new values over this many
+                                       // DEM steps instead of at once (0: at once) [-]
   bool hydraulics = true;              // run the hydraulic stages
   bool mechanics = true;               // run the mechanical stages
 };

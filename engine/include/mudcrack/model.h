@@ -86,6 +86,7 @@ struct MotionParams {
 
 struct CouplingParams {
   double radius_threshold = 1e-4;
+  int64_t radius_ramp_steps = 0;   // DEM steps over which a relaxation moves the radii to their new values [-]
   double end_time = 0.0;           // [s]
   double end_w = 0.0;              // [-]
   double max_wall = 0.0;           // [s]

@@ -10,8 +10,10 @@
 //   2. ApplyShrinkage     εsk and radii from the new water (Eqs. 42, 23).
 //   3. when max Δr/r since the last mechanical update > coupling.radius_threshold:
 //        mechanics scenes: UpdateMassProperties, UpdateBondParameters (E*, σt, u0 from w: only here),
-//                          RelaxToEquilibrium; new bond breaks stamped with t, the bond's w and the
-//                          sample's mean w, and reported by OnBreak;
+//                          RelaxToEquilibrium, which with coupling.radius_ramp_steps > 0 moves the radii
+//                          from those of the last update to the new ones over its first steps; new bond
+//                          breaks stamped with t, the bond's w and the sample's mean w, and reported by
+//                          OnBreak;
 //        then FindSurfaces (the geometry or the bonds changed: only here) and the new reference radii.
 //   4. at every output.sample_every: AnalyzeCracks → Observer::OnSample.
 //
@@ -86,7 +88,7 @@ class DryingRun {
   bool HasWater() const { return mudcrack::HasWater(m_, s_); }
   double Progress() const;
   bool StopCriterionMet() const;
-  Status Relax();
+  Status Relax(bool ramp);
   void StampNewBreaks(size_t first);
   void EmitSample();
   Status Finish(const Status& st);
@@ -130,7 +132,7 @@ void DryingRun::StampNewBreaks(size_t first) {
   }
 }
 
-Status DryingRun::Relax() {
+Status DryingRun::Relax(bool ramp) {
   {
     StageTimer t(ctx_.profile, StageType::kApplyShrinkage);
     UpdateMassProperties(m_, s_);
@@ -138,7 +140,10 @@ Status DryingRun::Relax() {
   }
   const size_t first = s_.breaks.size();
   RelaxReport report;
-  Status st = RelaxToEquilibrium(m_, s_, ctx_.profile, &report, ctx_.cancel);
+  // masses and bond parameters are those of the new radii and water from the first step on
+  const RadiusRamp from_last_update{&s_.shrink.radius_at_update, m_.coupling.radius_ramp_steps};
+  const bool ramped = ramp && HasWater() && m_.coupling.radius_ramp_steps > 0;
+  Status st = RelaxToEquilibrium(m_, s_, ctx_.profile, &report, ctx_.cancel, ramped ? &from_last_update : nullptr);
   StampNewBreaks(first);
   return st;
 }
@@ -181,7 +186,7 @@ Status DryingRun::Run() {
   const bool fresh = s_.time == 0.0 && s_.counters.hydraulic_steps == 0 && s_.counters.relaxations == 0;
   if (fresh) {
     if (m_.run_mechanics) {
-      if (Status st = Relax(); !st.ok()) return Finish(st);
+      if (Status st = Relax(false); !st.ok()) return Finish(st);  // settling: no radius change to ramp
       if (HasWater()) MarkRadiusUpdate(m_, s_);
     }
     if (HasWater()) {
@@ -233,7 +238,7 @@ Status DryingRun::Run() {
     // 3. mechanical update and surfaces, only when the radii moved enough
     if (change > c.radius_threshold) {
       if (m_.run_mechanics)
-        if (Status st = Relax(); !st.ok()) return Finish(st);
+        if (Status st = Relax(true); !st.ok()) return Finish(st);
       MarkRadiusUpdate(m_, s_);
       StageTimer t(ctx_.profile, StageType::kFindSurfaces);
       FindSurfaces(m_, s_);

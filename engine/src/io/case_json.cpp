@@ -71,7 +71,8 @@ nlohmann::ordered_json CaseToJsonObject(const CaseSpec& c) {
                  {"density", mo.density},                 {"fire_max_step", mo.fire_max_step}};
   const CouplingSpec& cp = c.coupling;
   j["coupling"] = {
-      {"radius_threshold", cp.radius_threshold}, {"hydraulics", cp.hydraulics}, {"mechanics", cp.mechanics}};
+      {"radius_threshold", cp.radius_threshold}, {"radius_ramp_steps", cp.radius_ramp_steps},
+      {"hydraulics", cp.hydraulics},             {"mechanics", cp.mechanics}};
   const LoadingSpec& l = c.loading;
   j["loading"] = {{"rate_mm_per_s", l.rate_mm_per_s},
                   {"max_displacement_mm", l.max_displacement_mm},

@@ -103,6 +103,7 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
 
   CouplingParams& cp = m->coupling;
   cp.radius_threshold = c.coupling.radius_threshold * radius_knob;
+  cp.radius_ramp_steps = c.coupling.radius_ramp_steps;
   cp.end_time = c.stop.end_time_h * kSecondsPerHour;
   cp.end_w = c.stop.end_w_pct / 100.0;
   cp.max_wall = c.stop.max_wall_s;

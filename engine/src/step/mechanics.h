@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <vector>
 
 #include "mudcrack/model.h"
 #include "mudcrack/stages.h"
@@ -36,10 +37,22 @@ struct RelaxReport {
   bool converged = false;     // ratio fell below Model::motion.relax_tolerance within the cap
 };
 
+// A radius change applied gradually (coupling.radius_ramp_steps): over the relaxation's first `steps`
+// DEM steps the soil radii move linearly from `from` to the values they had when the relaxation began,
+// which they reach exactly at step `steps`. Applied at once, a drying increment is a step load: the
+// dynamic response overshoots the static strains and breaks bonds that a quasi-static drying would
+// not, more the larger the increment (docs/speed-vs-error.md, "Radius ramps").
+struct RadiusRamp {
+  const std::vector<double>* from = nullptr;  // soil radii at the last mechanical update (n_soil) [m]
+  int64_t steps = 0;
+};
+
 // Runs DEM steps until the unbalanced-force ratio (against s's fixed force scale) is below the case's
-// tolerance, or the step cap. `cancel` (may be null) is polled every few hundred steps.
+// tolerance, or the step cap. `cancel` (may be null) is polled every few hundred steps. With a ramp
+// (may be null) the relaxation does not end before the ramp has, and a relaxation stopped early
+// (cancelled, unstable) still leaves the radii at their new values.
 Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, RelaxReport* report,
-                          const std::atomic<bool>* cancel = nullptr);
+                          const std::atomic<bool>* cancel = nullptr, const RadiusRamp* ramp = nullptr);
 
 }  // namespace mudcrack
 

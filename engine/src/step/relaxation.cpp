@@ -1,7 +1,11 @@
 // StepMechanics (the ordered script of one DEM step) and RelaxToEquilibrium (quasi-static relaxation:
 // steps until the unbalanced-force ratio against the FIXED force scale s.force_scale is below the
-// tolerance, physics.md §6); a relaxation that reaches motion.relax_max_steps first is counted in
-// s.counters.unconverged_relaxations, so a run's summary says how many equilibria were not reached).
+// tolerance, physics.md §6, optionally moving the radii to their new values over its first steps); a
+// relaxation that reaches motion.relax_max_steps first is counted in s.counters.unconverged_relaxations,
+// so a run's summary says how many equilibria were not reached).
+#include <algorithm>
+#include <vector>
+
 #include "step/bond_forces.h"
 #include "step/contact_forces.h"
 #include "step/integration.h"
@@ -11,6 +15,21 @@
 #include "util/stage_timer.h"
 
 namespace mudcrack {
+namespace {
+
+// Soil radii a fraction f ∈ (0, 1] of the way from `from` to `to` (exactly `to` at f = 1).
+void SetRampRadii(const Model& m, State& s, const std::vector<double>& from, const std::vector<double>& to,
+                  double f) {
+  double* r = s.particles.radius.data();
+  if (f >= 1.0) {
+    std::copy(to.begin(), to.end(), r);
+    return;
+  }
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, m.n_soil))
+  for (int32_t i = 0; i < m.n_soil; ++i) r[i] = from[i] + (to[i] - from[i]) * f;
+}
+
+}  // namespace
 
 Status StepMechanics(const Model& m, State& s, StageProfile* profile) {
   EnsureMechanicsWork(m, s);
@@ -36,25 +55,35 @@ Status StepMechanics(const Model& m, State& s, StageProfile* profile) {
 }
 
 Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, RelaxReport* report,
-                          const std::atomic<bool>* cancel) {
+                          const std::atomic<bool>* cancel, const RadiusRamp* ramp) {
   RelaxReport rep;
   const int64_t cap = m.motion.relax_max_steps > 0 ? m.motion.relax_max_steps : 1;
   const double tol = m.motion.relax_tolerance;
+  // the ramp's end point: the radii as the caller left them (n_soil values, once per relaxation)
+  const int64_t ramp_steps = ramp != nullptr && ramp->from != nullptr &&
+                                     static_cast<int32_t>(ramp->from->size()) >= m.n_soil &&
+                                     static_cast<int32_t>(s.particles.radius.size()) >= m.n_soil
+                                 ? std::min(ramp->steps, cap)
+                                 : 0;
+  std::vector<double> target;
+  if (ramp_steps > 0) target.assign(s.particles.radius.begin(), s.particles.radius.begin() + m.n_soil);
   Status st;
   while (rep.steps < cap) {
     if (cancel != nullptr && (rep.steps & 255) == 0 && cancel->load(std::memory_order_relaxed)) {
       st = Status::Cancelled("relaxation cancelled");
       break;
     }
+    if (rep.steps < ramp_steps) SetRampRadii(m, s, *ramp->from, target, static_cast<double>(rep.steps + 1) / ramp_steps);
     st = StepMechanics(m, s, profile);
     ++rep.steps;
     if (!st.ok()) break;
     rep.unbalanced = s.mech.unbalanced;
-    if (rep.unbalanced < tol) {
+    if (rep.unbalanced < tol && rep.steps >= ramp_steps) {
       rep.converged = true;
       break;
     }
   }
+  if (rep.steps < ramp_steps) SetRampRadii(m, s, *ramp->from, target, 1.0);  // stopped early
   ++s.counters.relaxations;
   if (st.ok() && !rep.converged) ++s.counters.unconverged_relaxations;
   if (report != nullptr) *report = rep;

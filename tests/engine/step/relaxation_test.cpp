@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "lattice.h"
 #include "sample/packing.h"
@@ -63,6 +64,40 @@ TEST_F(RelaxationTest, ARelaxationStoppedByTheStepCapIsCountedAsUnconverged) {
   EXPECT_EQ(rep.steps, 5);
   EXPECT_EQ(s_.counters.relaxations, 2);
   EXPECT_EQ(s_.counters.unconverged_relaxations, 1);
+}
+
+TEST_F(RelaxationTest, ARampMovesTheRadiiToTheirNewValuesAndTheRelaxationEndsOnlyAfterIt) {
+  RelaxReport rep;
+  ASSERT_TRUE(RelaxToEquilibrium(m_, s_, nullptr, &rep).ok());
+  ASSERT_TRUE(rep.converged);
+  const std::vector<double> from(s_.particles.radius.begin(), s_.particles.radius.begin() + m_.n_soil);
+  for (int32_t i = 0; i < m_.n_soil; ++i) s_.particles.radius[i] *= 0.999;
+  const std::vector<double> target = s_.particles.radius;
+  // a relaxation capped at half the ramp's length
+  State half = s_;
+  m_.motion.relax_max_steps = 40;
+  const RadiusRamp ramp{&from, 80};
+  ASSERT_TRUE(RelaxToEquilibrium(m_, half, nullptr, &rep, nullptr, &ramp).ok());
+  EXPECT_EQ(rep.steps, 40);
+  // stopped early: the radii are put at their new values all the same
+  for (int32_t i = 0; i < m_.n_soil; ++i) EXPECT_EQ(half.particles.radius[i], target[i]) << i;
+  // a shrinkage of 0.1 % that settles in fewer steps than the ramp still takes the ramp's steps
+  m_.motion.relax_max_steps = 20000;
+  State free_ = s_;
+  ASSERT_TRUE(RelaxToEquilibrium(m_, free_, nullptr, &rep).ok());
+  ASSERT_TRUE(rep.converged);
+  const RadiusRamp slow{&from, rep.steps + 200};
+  ASSERT_TRUE(RelaxToEquilibrium(m_, s_, nullptr, &rep, nullptr, &slow).ok());
+  EXPECT_TRUE(rep.converged);
+  EXPECT_GE(rep.steps, slow.steps);
+  for (int32_t i = 0; i < m_.n_soil; ++i) ASSERT_EQ(s_.particles.radius[i], target[i]) << i;
+  // and reaches the same equilibrium as the radius change applied at once
+  double gap = 0.0, settle = 0.0;
+  for (int32_t i = 0; i < m_.n_soil; ++i) {
+    gap = std::max(gap, (s_.particles.x[i] - free_.particles.x[i]).norm());
+    settle = std::max(settle, std::abs(m_.position0[i].z() - free_.particles.x[i].z()));
+  }
+  EXPECT_LT(gap, 0.02 * settle) << "largest difference " << gap << " m, largest settlement " << settle << " m";
 }
 
 // A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
