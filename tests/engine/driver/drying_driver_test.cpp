@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "demo_slice.h"
@@ -12,6 +13,7 @@
 #include "scenes/scenes.h"
 #include "step/crack_analysis.h"
 #include "step/hydraulics.h"
+#include "step/shrinkage.h"
 
 namespace mudcrack {
 namespace {
@@ -133,6 +135,48 @@ TEST_F(DryingDriverTest, RelaxesOnlyWhenTheRadiusThresholdIsPassed) {
   EXPECT_GT(relax, 2);
   EXPECT_LT(relax, s_.counters.hydraulic_steps / 4);
   EXPECT_EQ(profile_.calls[static_cast<int>(StageType::kFindSurfaces)], relax + 1);
+}
+
+TEST_F(DryingDriverTest, ARampedUpdateTakesAtLeastTheRampsStepsAndEndsOnTheRadiiOfTheWater) {
+  CaseSpec c = DemoSliceCase(145.0);
+  c.coupling.radius_ramp_steps = 150;
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run().ok()) << rec_.status.ToString();
+  const int64_t updates = s_.counters.relaxations - 1;  // the settling at t = 0 has no ramp
+  ASSERT_GT(updates, 2);
+  EXPECT_GE(s_.counters.mechanical_steps, updates * c.coupling.radius_ramp_steps);
+  // after the run the radii are those ApplyShrinkage gives for the water, to the bit
+  const std::vector<double> after = s_.particles.radius;
+  ApplyShrinkage(m_, s_);
+  for (int32_t i = 0; i < m_.n_soil; ++i) ASSERT_EQ(after[i], s_.particles.radius[i]) << i;
+}
+
+// Soil–soil and soil–mould micro-cracks of the demo slice dried to w = 130 % with the given update
+// threshold and ramp.
+std::pair<int64_t, int64_t> SliceMicroCracks(double threshold, int64_t ramp_steps) {
+  CaseSpec c = DemoSliceCase(130.0);
+  c.coupling.radius_threshold = threshold;
+  c.coupling.radius_ramp_steps = ramp_steps;
+  Model m;
+  State s;
+  RunContext ctx;
+  EXPECT_TRUE(BuildDryingScene(c, &m, &s).ok());
+  EXPECT_TRUE(RunDrying(m, s, ctx).ok());
+  return {s.counters.broken_soil_soil, s.counters.broken_soil_boundary};
+}
+
+TEST_F(DryingDriverTest, CoarseUpdatesWithARampCrackLikeFineUpdatesAndAtOnceFarMore) {
+  // 16× coarser than the fine threshold: applied at once each increment is a step load whose dynamic
+  // overshoot breaks soil–soil bonds that the fine, nearly quasi-static updates keep (measured 22
+  // against 4, with 11 soil–mould against 34); moved over 300 DEM steps, 6 and 27
+  const auto fine = SliceMicroCracks(1e-3, 0);
+  const auto at_once = SliceMicroCracks(1.6e-2, 0);
+  const auto ramped = SliceMicroCracks(1.6e-2, 300);
+  ASSERT_GT(fine.first + fine.second, 10);
+  const auto off = [&](std::pair<int64_t, int64_t> r) { return std::abs(r.first - fine.first); };
+  EXPECT_GT(off(at_once), 10) << "at once: " << at_once.first << " soil-soil, fine: " << fine.first;
+  EXPECT_LT(3 * off(ramped), off(at_once)) << "ramped: " << ramped.first << ", at once: " << at_once.first
+                                           << ", fine: " << fine.first;
 }
 
 TEST_F(DryingDriverTest, RunUntilStopsAtAStepBoundaryAndContinuesAsIfNeverStopped) {
