@@ -1,5 +1,6 @@
 // ModelParamsFromCase: the one place where a case's lab units (mm, h, %, kPa, µm) become the Model's
 // SI parameters shared by every scene.
+#include <cmath>
 #include <string>
 
 #include "mudcrack/hydraulic_law.h"
@@ -91,19 +92,23 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   m->particle_density = c.motion.density;
 
   // fidelity bundles the coupling knobs as multipliers on the case's values (docs/speed-vs-error.md):
-  // "quick" updates the mechanics 2× less often (in the sr1/sc1 studies the update threshold is the knob
-  // that costs accuracy: with the presets' scaled FIRE, 2× coarser moved sc1's first macro-crack by
-  // 2.1 pp at a quarter of the reference's cost; with plain FIRE by 4 pp, and 4× coarser by 10 pp),
-  // "reference" 4× more often, to a 10× tighter tolerance and with the
-  // explicit hydraulic step of Eq. 40, "default" takes the case's values as they are
+  // "quick" moves the radii 4× faster (a quarter of the ramp's steps), "reference" updates the mechanics
+  // 4× more often with the ramp's rate kept (a quarter of the threshold and of the ramp), to a 10×
+  // tighter tolerance and with the explicit hydraulic step of Eq. 40; "default" takes the case's values
+  // as they are. In the sr1/sc1 studies a coarser threshold is what costs accuracy: every break of an
+  // update carries that update's w, so the update's step in w bounds the first macro-crack's error
+  // (1.5× and 2× the presets' threshold moved sc1's by 3.2–3.4 pp). The quick ramp kept micro-cracks
+  // and the first macro-crack at the default's errors but suppressed sr1's late curling (0.04 mm at
+  // 40 h against 1.5–2.4 mm with the default's rate, resolution 0.35)
   const bool quick = c.fidelity == "quick", reference = c.fidelity == "reference";
-  const double radius_knob = quick ? 2.0 : reference ? 0.25 : 1.0;
+  const double radius_knob = reference ? 0.25 : 1.0;
+  const double ramp_knob = quick || reference ? 0.25 : 1.0;
   mp.relax_tolerance *= reference ? 0.1 : 1.0;
   if (reference) m->hydraulics.scheme = "explicit";
 
   CouplingParams& cp = m->coupling;
   cp.radius_threshold = c.coupling.radius_threshold * radius_knob;
-  cp.radius_ramp_steps = c.coupling.radius_ramp_steps;
+  cp.radius_ramp_steps = std::llround(static_cast<double>(c.coupling.radius_ramp_steps) * ramp_knob);
   cp.end_time = c.stop.end_time_h * kSecondsPerHour;
   cp.end_w = c.stop.end_w_pct / 100.0;
   cp.max_wall = c.stop.max_wall_s;

@@ -95,7 +95,7 @@ TEST_F(DryingSceneTest, EveryPresetIsValidAndUnknownNamesAreListed) {
   EXPECT_NE(st.message().find("demo"), std::string::npos);
 }
 
-TEST_F(DryingSceneTest, FidelityCoarsensTheMechanicalUpdatesOrRefinesThemTheToleranceAndTheWaterStep) {
+TEST_F(DryingSceneTest, FidelityQuickensTheRampOrRefinesTheUpdatesTheToleranceAndTheWaterStep) {
   CaseSpec c = Preset("sr1");
   Model base, quick, reference;
   ASSERT_TRUE(ModelParamsFromCase(c, &base).ok());
@@ -103,10 +103,14 @@ TEST_F(DryingSceneTest, FidelityCoarsensTheMechanicalUpdatesOrRefinesThemTheTole
   ASSERT_TRUE(ModelParamsFromCase(c, &quick).ok());
   c.fidelity = "reference";
   ASSERT_TRUE(ModelParamsFromCase(c, &reference).ok());
-  EXPECT_DOUBLE_EQ(base.coupling.radius_threshold, 4e-3);
+  EXPECT_DOUBLE_EQ(base.coupling.radius_threshold, 1.6e-2);
   EXPECT_EQ(base.motion.relaxation, "fire-scaled");
-  EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 8e-3);
-  EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 1e-3);
+  EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 1.6e-2);
+  EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 4e-3);
+  // quick: 4× the radius change per DEM step; reference: the default's rate over a quarter of the change
+  EXPECT_EQ(base.coupling.radius_ramp_steps, 400);
+  EXPECT_EQ(quick.coupling.radius_ramp_steps, 100);
+  EXPECT_EQ(reference.coupling.radius_ramp_steps, 100);
   EXPECT_DOUBLE_EQ(quick.motion.relax_tolerance, base.motion.relax_tolerance);
   EXPECT_DOUBLE_EQ(reference.motion.relax_tolerance, 0.1 * base.motion.relax_tolerance);
   EXPECT_EQ(base.hydraulics.scheme, "implicit");
