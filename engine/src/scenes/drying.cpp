@@ -119,16 +119,19 @@ Status BuildDryingScene(const CaseSpec& c, Model* m, State* s) {
 namespace {
 
 // The speed knobs the speed-vs-error studies recommend (docs/speed-vs-error.md): relax with FIRE on
-// density-scaled masses after every 1.6 % of radius change, moving the radii over the first 400 DEM
-// steps, to an unbalanced-force ratio of 1e-2. The scaled masses took 2.7× fewer DEM steps than plain
-// FIRE for the same errors in the sr1 study; the ramp removes the step-load overshoot that made coarse
-// updates crack too much, so that 4× coarser updates than before (0.4 %, applied at once) are cheaper
-// and closer to the finest runs (docs/speed-vs-error.md, "Radius ramps"). The water takes implicit
-// steps of max_step_s (60 s) instead of the explicit Eq. 40 step (≈ 0.4 s near saturation at the
-// paper's particle size): 13× cheaper hydraulics, w_top within 0.1 pp after 2 h (sr1 study).
+// density-scaled masses, with steps up to 1.3 critical steps, after every 1.6 % of radius change, moving
+// the radii over the first 400 DEM steps, to an unbalanced-force ratio of 1e-2. The scaled masses took
+// 2.7× fewer DEM steps than plain FIRE for the same errors in the sr1 study; the ramp removes the
+// step-load overshoot that made coarse updates crack too much, so that 4× coarser updates than before
+// (0.4 %, applied at once) are cheaper and closer to the finest runs (docs/speed-vs-error.md, "Radius
+// ramps"). With the ramp FIRE's larger step is free too (12–17 % fewer steps, errors unchanged; without
+// it the overshoot moved sc1's first macro-crack by 2 pp). The water takes implicit steps of max_step_s
+// (60 s) instead of the explicit Eq. 40 step (≈ 0.4 s near saturation at the paper's particle size):
+// 13× cheaper hydraulics, w_top within 0.1 pp after 2 h (sr1 study).
 void SetRecommendedSpeedKnobs(CaseSpec* c) {
   c->hydraulics.scheme = "implicit";
   c->motion.relaxation = "fire-scaled";
+  c->motion.fire_max_step = 1.3;
   c->coupling.radius_threshold = 1.6e-2;
   c->coupling.radius_ramp_steps = 400;
   c->motion.relax_tolerance = 1e-2;

@@ -105,6 +105,7 @@ TEST_F(DryingSceneTest, FidelityQuickensTheRampOrRefinesTheUpdatesTheToleranceAn
   ASSERT_TRUE(ModelParamsFromCase(c, &reference).ok());
   EXPECT_DOUBLE_EQ(base.coupling.radius_threshold, 1.6e-2);
   EXPECT_EQ(base.motion.relaxation, "fire-scaled");
+  EXPECT_DOUBLE_EQ(base.motion.fire_max_step, 1.3);
   EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 1.6e-2);
   EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 4e-3);
   // quick: 4× the radius change per DEM step; reference: the default's rate over a quarter of the change
