@@ -26,6 +26,8 @@ struct BreakEvent {
   double w = 0.0;          // bond's gravimetric water content at breaking [-]
   double w_mean = 0.0;     // sample mean w at breaking [-]
   Vec3 position{0, 0, 0};  // contact point [m]
+  int64_t step = -1;       // mechanical step of the break (State::counters; not checkpointed: the drying
+                           // driver reads it only to stamp the breaks of the relaxation just run)
 };
 
 struct ParticleState {   // written by IntegrateMotion / ApplyShrinkage (n_particles each)
@@ -108,9 +110,12 @@ struct HydraulicState {  // written by UpdateHydraulics (n_soil each)
   HydraulicSolverWork solver;             // scratch of the implicit scheme (not checkpointed, see above)
 };
 
-struct ShrinkState {     // written by ApplyShrinkage (n_soil each)
+struct ShrinkState {     // written by ApplyShrinkage (n_soil each) and MarkRadiusUpdate
   std::vector<double> strain;       // εsk_i [-]
   std::vector<double> radius_at_update;  // radius at the last mechanical update [m]
+  std::vector<double> water_at_update;   // W_i at the last mechanical update [m³] (empty: not known, as in a
+                                         // checkpoint from before the field existed)
+  double time_at_update = 0.0;           // physical time of the last mechanical update [s]
 };
 
 // Derived adjacency and work arrays of the mechanical stages (engine/src/step/). Rebuilt from the bonds

@@ -12,9 +12,11 @@
 //        mechanics scenes: UpdateMassProperties, UpdateBondParameters (E*, σt, u0 from w: only here),
 //                          RelaxToEquilibrium, which with coupling.radius_ramp_steps > 0 moves the radii
 //                          from those of the last update to the new ones over its first steps; new bond
-//                          breaks stamped with t, the bond's w and the sample's mean w, and reported by
-//                          OnBreak;
-//        then FindSurfaces (the geometry or the bonds changed: only here) and the new reference radii.
+//                          breaks stamped with t, the bond's w and the sample's mean w (a break within
+//                          the ramp at the time and water its radii stand for, see StampNewBreaks), and
+//                          reported by OnBreak;
+//        then FindSurfaces (the geometry or the bonds changed: only here) and the new reference radii,
+//        water and time (MarkRadiusUpdate).
 //   4. at every output.sample_every: AnalyzeCracks → Observer::OnSample.
 //
 // So nothing is recomputed that did not change: no relaxation while no radius changed by more than the
@@ -89,7 +91,12 @@ class DryingRun {
   double Progress() const;
   bool StopCriterionMet() const;
   Status Relax(bool ramp);
-  void StampNewBreaks(size_t first);
+  // Stamps the breaks from index `first` on (all of the relaxation begun at mechanical step start_step)
+  // with time and water contents and tells the observers. With a radius ramp of N steps, a break at the
+  // relaxation's step k < N happened with the radii (k + 1) / N of the way from the last update's to the
+  // new ones: it is stamped that fraction of the way from the last update's time and water to now
+  // (linear in time between updates, as the radii are); a break after the ramp, or without one, now.
+  void StampNewBreaks(size_t first, int64_t start_step, int64_t ramp_steps);
   void EmitSample();
   Status Finish(const Status& st);
 
@@ -115,18 +122,36 @@ double DryingRun::Progress() const {
 
 bool DryingRun::StopCriterionMet() const { return *MetStopCriterion(m_, s_, solids_, ctx_.WallSeconds()) != '\0'; }
 
-void DryingRun::StampNewBreaks(size_t first) {
+void DryingRun::StampNewBreaks(size_t first, int64_t start_step, int64_t ramp_steps) {
   if (first >= s_.breaks.size()) return;
+  const double gs = m_.soil.specific_gravity;
+  const std::vector<double>& now = s_.hydraulics.water;
+  const std::vector<double>& then = s_.shrink.water_at_update;
+  const bool interpolate = ramp_steps > 0 && HasWater() && then.size() == static_cast<size_t>(m_.n_soil);
   const double w_mean = HasWater() ? MeanWaterContent(m_, s_) : m_.soil.w0;
+  double w_mean_then = w_mean;
+  if (interpolate) {
+    double sum = 0.0;
+    for (int32_t i = 0; i < m_.n_soil; ++i) sum += then[i];
+    w_mean_then = solids_ > 0.0 ? sum / (gs * solids_) : w_mean;
+  }
   for (size_t k = first; k < s_.breaks.size(); ++k) {
     BreakEvent& e = s_.breaks[k];
-    e.time = s_.time;
-    e.w_mean = w_mean;
+    // the fraction of the way from the last update to now at which the radii stood when e broke
+    const double f =
+        interpolate ? std::clamp(static_cast<double>(e.step - start_step + 1) / static_cast<double>(ramp_steps), 0.0, 1.0)
+                    : 1.0;
+    auto w_of = [&](int32_t i) {
+      const double water = interpolate ? then[i] + f * (now[i] - then[i]) : now[i];
+      return water / (gs * m_.solid_volume[i]);
+    };
+    e.time = interpolate ? s_.shrink.time_at_update + f * (s_.time - s_.shrink.time_at_update) : s_.time;
+    e.w_mean = w_mean_then + f * (w_mean - w_mean_then);
     if (HasWater() && e.bond >= 0) {
       const int32_t i = m_.bond_i[e.bond], j = m_.bond_j[e.bond];
-      e.w = m_.IsSoil(j) ? 0.5 * (WaterContent(m_, s_, i) + WaterContent(m_, s_, j)) : WaterContent(m_, s_, i);
+      e.w = m_.IsSoil(j) ? 0.5 * (w_of(i) + w_of(j)) : w_of(i);
     } else {
-      e.w = w_mean;
+      e.w = e.w_mean;
     }
     for (Observer* o : ctx_.observers) o->OnBreak(m_, s_, e);
   }
@@ -139,12 +164,13 @@ Status DryingRun::Relax(bool ramp) {
     UpdateBondParameters(m_, s_);
   }
   const size_t first = s_.breaks.size();
+  const int64_t start_step = s_.counters.mechanical_steps;
   RelaxReport report;
   // masses and bond parameters are those of the new radii and water from the first step on
   const RadiusRamp from_last_update{&s_.shrink.radius_at_update, m_.coupling.radius_ramp_steps};
   const bool ramped = ramp && HasWater() && m_.coupling.radius_ramp_steps > 0;
   Status st = RelaxToEquilibrium(m_, s_, ctx_.profile, &report, ctx_.cancel, ramped ? &from_last_update : nullptr);
-  StampNewBreaks(first);
+  StampNewBreaks(first, start_step, ramped ? std::min(m_.coupling.radius_ramp_steps, m_.motion.relax_max_steps) : 0);
   return st;
 }
 

@@ -22,9 +22,13 @@ constexpr int64_t kVersion = 1;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
 
 // Fields added to version 1 after its first files: a checkpoint without one reads it as empty or 0
-// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation count).
+// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation count; the water
+// and time of the last mechanical update, without which the next update's breaks are stamped at its end).
 bool AddedLater(const char* name) {
-  return std::strcmp(name, "bonds/mode_angle") == 0 || std::strcmp(name, "counters/unconverged_relaxations") == 0;
+  for (const char* later : {"bonds/mode_angle", "counters/unconverged_relaxations", "shrink/water_at_update",
+                            "shrink/time_at_update"})
+    if (std::strcmp(name, later) == 0) return true;
+  return false;
 }
 
 // Which model count an array's length must equal (or be empty).
@@ -89,6 +93,8 @@ void VisitState(S& s, V&& v) {
   // h.solver (the implicit scheme's scratch) is not saved: every entry is overwritten before it is read
   v("shrink/strain", s.shrink.strain, Len::kSoil);
   v("shrink/radius_at_update", s.shrink.radius_at_update, Len::kSoil);
+  v("shrink/water_at_update", s.shrink.water_at_update, Len::kSoil);
+  v("shrink/time_at_update", s.shrink.time_at_update, Len::kAny);
   auto& k = s.counters;
   v("counters/hydraulic_steps", k.hydraulic_steps, Len::kAny);
   v("counters/mechanical_steps", k.mechanical_steps, Len::kAny);

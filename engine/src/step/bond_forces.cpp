@@ -119,6 +119,7 @@ void ComputeBondForces(const Model& m, State& s) {
     e.type = m.bond_type[k];
     e.mode = ClassifyBreakMode(b.mode_angle[k]);
     e.time = s.time;
+    e.step = s.counters.mechanical_steps;
     e.w = PairWaterContent(m, s, e.i, e.j);
     e.w_mean = w_mean;
     const double ri = p.radius[e.i], rj = p.radius[e.j];

@@ -87,6 +87,8 @@ void InitHydraulics(const Model& m, State& s) {
   h.last_dt = 0.0;
   s.shrink.strain.assign(n, 0.0);
   s.shrink.radius_at_update.assign(s.particles.radius.begin(), s.particles.radius.begin() + n);
+  s.shrink.water_at_update = h.water;
+  s.shrink.time_at_update = s.time;
   h.bond_offset.clear();
   h.bond_list.clear();
   EnsureHydraulicWork(m, s);

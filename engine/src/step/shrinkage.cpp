@@ -63,6 +63,10 @@ double MaxRadiusChangeSinceUpdate(const Model& m, const State& s) {
 
 void MarkRadiusUpdate(const Model& m, State& s) {
   std::copy(s.particles.radius.begin(), s.particles.radius.begin() + m.n_soil, s.shrink.radius_at_update.begin());
+  const auto& water = s.hydraulics.water;
+  if (water.size() >= static_cast<size_t>(m.n_soil))
+    s.shrink.water_at_update.assign(water.begin(), water.begin() + m.n_soil);
+  s.shrink.time_at_update = s.time;
 }
 
 }  // namespace mudcrack

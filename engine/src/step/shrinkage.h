@@ -35,7 +35,7 @@ double MaxRadiusChangeSinceUpdate(const Model& m, const State& s);
 // region instead of two): the same strains and radii, and it returns the same value bit for bit.
 double ApplyShrinkageAndMeasureChange(const Model& m, State& s);
 
-// Records the current soil radii as those of the last mechanical (geometry) update.
+// Records the current soil radii, water and time as those of the last mechanical (geometry) update.
 void MarkRadiusUpdate(const Model& m, State& s);
 
 }  // namespace mudcrack

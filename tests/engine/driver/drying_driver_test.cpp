@@ -151,6 +151,49 @@ TEST_F(DryingDriverTest, ARampedUpdateTakesAtLeastTheRampsStepsAndEndsOnTheRadii
   for (int32_t i = 0; i < m_.n_soil; ++i) ASSERT_EQ(after[i], s_.particles.radius[i]) << i;
 }
 
+// Checks each break as it is reported, while the state still holds the last update's time and water.
+class StampChecker : public Observer {
+ public:
+  void OnBreak(const Model& m, const State& s, const BreakEvent& e) override {
+    const double t0 = s.shrink.time_at_update, t1 = s.time;
+    double then = 0.0, vs = 0.0;
+    for (int32_t i = 0; i < m.n_soil; ++i) {
+      then += s.shrink.water_at_update[i];
+      vs += m.solid_volume[i];
+    }
+    const double w0 = then / (m.soil.specific_gravity * vs), w1 = MeanWaterContent(m, s);
+    EXPECT_GE(e.time, t0);
+    EXPECT_LE(e.time, t1);
+    ASSERT_GT(t1, t0);
+    // the time and the mean w are the same fraction of the way from the last update to now
+    EXPECT_NEAR((e.time - t0) / (t1 - t0), (w0 - e.w_mean) / (w0 - w1), 1e-9);
+    if (e.time < t1) ++within;
+    ++breaks;
+  }
+  int within = 0, breaks = 0;
+};
+
+TEST_F(DryingDriverTest, BreaksWithinARampAreStampedAtTheTimeAndWaterTheirRadiiStandFor) {
+  for (const int64_t ramp : {int64_t{0}, int64_t{300}}) {
+    CaseSpec c = DemoSliceCase(130.0);
+    c.coupling.radius_threshold = 1.6e-2;
+    c.coupling.radius_ramp_steps = ramp;
+    Model m;
+    State s;
+    RunContext ctx;
+    StampChecker check;
+    ctx.observers = {&check};
+    ASSERT_TRUE(BuildDryingScene(c, &m, &s).ok());
+    ASSERT_TRUE(RunDrying(m, s, ctx).ok());
+    ASSERT_GT(check.breaks, 5) << "ramp " << ramp;
+    if (ramp == 0) {
+      EXPECT_EQ(check.within, 0) << "without a ramp every break is stamped at its update";
+    } else {
+      EXPECT_GT(check.within, 0) << "with a ramp some breaks happen before its end";
+    }
+  }
+}
+
 // Soil–soil and soil–mould micro-cracks of the demo slice dried to w = 130 % with the given update
 // threshold and ramp.
 std::pair<int64_t, int64_t> SliceMicroCracks(double threshold, int64_t ramp_steps) {

@@ -94,6 +94,8 @@ class CheckpointTest : public ::testing::Test {
     s->hydraulics.bond_list = {4, 5, 6};
     fill(s->shrink.strain);
     fill(s->shrink.radius_at_update);
+    fill(s->shrink.water_at_update);
+    s->shrink.time_at_update = 1234.5;
     s->counters = {11, 22, 33, 4, 0, 0};
     s->mech.valid = true;
     s->mech.rebuild_contacts = false;
@@ -182,6 +184,8 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
   EXPECT_TRUE(SameBits(r.hydraulics.bond_list, s_.hydraulics.bond_list));
   EXPECT_TRUE(SameBits(r.shrink.strain, s_.shrink.strain));
   EXPECT_TRUE(SameBits(r.shrink.radius_at_update, s_.shrink.radius_at_update));
+  EXPECT_TRUE(SameBits(r.shrink.water_at_update, s_.shrink.water_at_update));
+  EXPECT_EQ(r.shrink.time_at_update, s_.shrink.time_at_update);
   EXPECT_EQ(r.counters.hydraulic_steps, s_.counters.hydraulic_steps);
   EXPECT_EQ(r.counters.mechanical_steps, s_.counters.mechanical_steps);
   EXPECT_EQ(r.counters.relaxations, s_.counters.relaxations);
@@ -233,7 +237,7 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   // HydraulicState::solver is the implicit scheme's scratch, overwritten before use: not checkpointed
   EXPECT_EQ(sizeof(HydraulicSolverWork), 10 * sizeof(std::vector<double>) + sizeof(int64_t) + sizeof(double));
   EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double) + sizeof(HydraulicSolverWork));
-  EXPECT_EQ(sizeof(ShrinkState), 2 * sizeof(std::vector<double>));
+  EXPECT_EQ(sizeof(ShrinkState), 3 * sizeof(std::vector<double>) + sizeof(double));
   EXPECT_EQ(sizeof(Counters), 6 * sizeof(int64_t));
   EXPECT_EQ(sizeof(MechanicsWork), 8 + 12 * sizeof(std::vector<double>) + 7 * sizeof(double));
   EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
@@ -323,6 +327,8 @@ TEST_F(CheckpointTest, OlderCheckpointWithoutTheLaterFieldsReadsThemAsEmptyAndZe
     ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
     ASSERT_TRUE(f->Remove("/state/bonds/mode_angle").ok());
     ASSERT_TRUE(f->Remove("/state/counters/unconverged_relaxations").ok());
+    ASSERT_TRUE(f->Remove("/state/shrink/water_at_update").ok());
+    ASSERT_TRUE(f->Remove("/state/shrink/time_at_update").ok());
     ASSERT_TRUE(f->Close().ok());
   }
   State r;
@@ -330,6 +336,8 @@ TEST_F(CheckpointTest, OlderCheckpointWithoutTheLaterFieldsReadsThemAsEmptyAndZe
   ASSERT_TRUE(st.ok()) << st.ToString();
   EXPECT_TRUE(r.bonds.mode_angle.empty());
   EXPECT_EQ(r.counters.unconverged_relaxations, 0);
+  EXPECT_TRUE(r.shrink.water_at_update.empty());
+  EXPECT_EQ(r.shrink.time_at_update, 0.0);
   EXPECT_TRUE(SameBits(r.bonds.damage, s_.bonds.damage));
   EXPECT_TRUE(r.mech.valid);  // the mechanics work was all there
 }
