@@ -105,7 +105,8 @@ struct Model {
   // per particle (n_particles)
   std::vector<double> radius0;     // initial radius [m]
   std::vector<Vec3> position0;     // initial centre [m]
-  std::vector<Vec3> prescribed_velocity;  // boundary particles' imposed velocity [m/s] (zero: fixed)
+  std::vector<Vec3> prescribed_velocity;  // boundary particles' imposed velocity [m/s] (zero: fixed;
+                                          // empty: all fixed, and IntegrateMotion skips them)
   // per soil particle (n_soil)
   std::vector<double> solid_volume;    // Vs_i [m³]
   std::vector<double> volume0;         // V0_i, equivalent continuum volume, Σ = sample volume [m³]

@@ -70,7 +70,7 @@ Status BuildDryingScene(const CaseSpec& c, Model* m, State* s) {
   m->n_soil = p.n_soil;
   m->position0 = p.position;
   m->radius0 = p.radius;
-  m->prescribed_velocity.assign(m->n_particles, Vec3::Zero());
+  m->prescribed_velocity.clear();  // the mould is fixed: the integration skips its particles
   m->box_lo = p.box_lo;
   m->box_hi = p.box_hi;
 

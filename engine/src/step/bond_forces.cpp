@@ -34,34 +34,54 @@ void ComputeBondForces(const Model& m, State& s) {
   const double dt = s.dt_mech;
   const double inv_ratio = 1.0 / m.bond.stiffness_ratio;
   const double tan_phi = m.bond.tan_friction, tol = m.bond.yield_tolerance;
+  // raw pointers, so that the compiler keeps them in registers instead of reloading every vector's data
+  // pointer after each store (it cannot prove a store into one array leaves the others' headers alone)
+  const int32_t* __restrict bond_i = m.bond_i.data();
+  const int32_t* __restrict bond_j = m.bond_j.data();
+  const Vec3* __restrict x = p.x.data();
+  const Vec3* __restrict v = p.v.data();
+  const Vec3* __restrict omega = p.omega.data();
+  const double* __restrict radius = p.radius.data();
+  uint8_t* __restrict broken = b.broken.data();
+  const double* __restrict gap0 = b.gap0.data();
+  const double* __restrict kn_of = b.kn.data();
+  const double* __restrict strength = b.strength.data();
+  const double* __restrict area = b.area.data();
+  double* __restrict damage_of = b.damage.data();
+  double* __restrict un_plastic = b.un_plastic.data();
+  double* __restrict normal_stress = b.normal_stress.data();
+  Vec3* __restrict us_of = b.us.data();
+  Vec3* __restrict us_plastic = b.us_plastic.data();
+  Vec3* __restrict normal = b.normal.data();
+  Vec3* __restrict force = b.force.data();
   int64_t newly_broken = 0;
 #pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nb)) reduction(+ : newly_broken)
   for (int32_t k = 0; k < nb; ++k) {
-    if (b.broken[k]) continue;
-    const int32_t i = m.bond_i[k], j = m.bond_j[k];
-    const Vec3 d = p.x[j] - p.x[i];
+    if (broken[k]) continue;
+    const int32_t i = bond_i[k], j = bond_j[k];
+    const Vec3 d = x[j] - x[i];
     const double dist = d.norm();
-    const Vec3 n = dist > 0.0 ? Vec3(d / dist) : b.normal[k];
-    const double ri = p.radius[i], rj = p.radius[j];
+    const Vec3 n = dist > 0.0 ? Vec3(d / dist) : normal[k];
+    const double ri = radius[i], rj = radius[j];
     // relative velocity of j's contact point with respect to i's, tangential part over the step
-    const Vec3 vr = (p.v[j] - p.omega[j].cross(rj * n)) - (p.v[i] + p.omega[i].cross(ri * n));
+    const Vec3 vr = (v[j] - omega[j].cross(rj * n)) - (v[i] + omega[i].cross(ri * n));
     const Vec3 dus = (vr - vr.dot(n) * n) * dt;
-    const double un = dist - ri - rj - b.gap0[k];
-    const Vec3 us = IntoPlane(b.us[k], n) + dus;
-    const Vec3& usp_old = b.us_plastic[k];
+    const double un = dist - ri - rj - gap0[k];
+    const Vec3 us = IntoPlane(us_of[k], n) + dus;
+    const Vec3& usp_old = us_plastic[k];
     const bool plastic_shear = usp_old.x() != 0.0 || usp_old.y() != 0.0 || usp_old.z() != 0.0;
     if (fast) {
       const Vec3 usp = plastic_shear ? IntoPlane(usp_old, n) : usp_old;
       const Vec3 es = us - usp;
-      const double kn = b.kn[k], ks = kn * inv_ratio, damage = b.damage[k];
+      const double kn = kn_of[k], ks = kn * inv_ratio, damage = damage_of[k];
       double sigma_n;
-      if (CohesiveFrictionalLaw::ElasticTrial(kn, ks, b.strength[k], tan_phi, tol, damage, un - b.un_plastic[k],
+      if (CohesiveFrictionalLaw::ElasticTrial(kn, ks, strength[k], tan_phi, tol, damage, un - un_plastic[k],
                                               es.squaredNorm(), &sigma_n)) {
-        b.us[k] = us;
-        if (plastic_shear) b.us_plastic[k] = usp;
-        b.normal[k] = n;
-        b.normal_stress[k] = sigma_n;
-        b.force[k] = b.area[k] * (sigma_n * n + ((1.0 - damage) * ks) * es);
+        us_of[k] = us;
+        if (plastic_shear) us_plastic[k] = usp;
+        normal[k] = n;
+        normal_stress[k] = sigma_n;
+        force[k] = area[k] * (sigma_n * n + ((1.0 - damage) * ks) * es);
         continue;
       }
     }
@@ -69,36 +89,36 @@ void ComputeBondForces(const Model& m, State& s) {
     in.un = un;
     in.dus = dus;
     in.normal = n;
-    in.pair.kn = b.kn[k];
-    in.pair.area = b.area[k];
-    in.pair.strength = b.strength[k];
+    in.pair.kn = kn_of[k];
+    in.pair.area = area[k];
+    in.pair.strength = strength[k];
     in.pair.softening = b.softening[k];
     in.bond = &m.bond;
     in.friction = &m.friction;
     ContactHistory h;
-    h.un_plastic = b.un_plastic[k];
+    h.un_plastic = un_plastic[k];
     h.us = us - dus;  // the law adds this step's increment
     h.us_plastic = plastic_shear ? IntoPlane(usp_old, n) : usp_old;
     h.plastic_n = b.plastic_n[k];
     h.plastic_s = b.plastic_s[k];
-    h.damage = b.damage[k];
+    h.damage = damage_of[k];
     h.mode_angle = b.mode_angle[k];
     const ContactForce f = law->Compute(in, h);
-    b.un_plastic[k] = h.un_plastic;
-    b.us[k] = h.us;
-    b.us_plastic[k] = h.us_plastic;
+    un_plastic[k] = h.un_plastic;
+    us_of[k] = h.us;
+    us_plastic[k] = h.us_plastic;
     b.plastic_n[k] = h.plastic_n;
     b.plastic_s[k] = h.plastic_s;
-    b.damage[k] = h.damage;
+    damage_of[k] = h.damage;
     b.mode_angle[k] = h.mode_angle;
-    b.normal[k] = n;
-    b.normal_stress[k] = f.sigma_n;
+    normal[k] = n;
+    normal_stress[k] = f.sigma_n;
     if (f.broken) {
-      b.broken[k] = 2;  // recorded below, then 1
-      b.force[k].setZero();
+      broken[k] = 2;  // recorded below, then 1
+      force[k].setZero();
       ++newly_broken;
     } else {
-      b.force[k] = f.force;
+      force[k] = f.force;
     }
   }
   if (newly_broken == 0) return;

@@ -180,9 +180,12 @@ Status IntegrateMotion(const Model& m, State& s) {
   const Vec3 g = m.motion.gravity;
   const bool two_d = m.dimension == 2;
   const bool has_presc = static_cast<int32_t>(m.prescribed_velocity.size()) == n;
+  // fixed boundary particles never move and nothing reads their forces: only a prescribed motion (whose
+  // reaction the loading driver measures) needs them gathered and moved
+  const int32_t n_moved = has_presc ? n : std::min(n, m.n_soil);
   if (static_cast<int32_t>(w.bond_stiffness.size()) != n) RefreshBondStiffness(m, s, nullptr);
   const bool scaled = static_cast<int32_t>(w.inertial_mass.size()) == n;  // density scaling
-  const int32_t nblocks = (n + kBlock - 1) / kBlock;
+  const int32_t nblocks = (n_moved + kBlock - 1) / kBlock;  // over the moved particles: static shares of real work
   // reused storage (no allocation per step), bound here on the calling thread: a thread_local named
   // inside the parallel region would be each worker's own
   thread_local std::vector<BlockResult> res_storage;
@@ -204,7 +207,7 @@ Status IntegrateMotion(const Model& m, State& s) {
 #pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, n))
     for (int32_t blk = 0; blk < nblocks; ++blk) {
       std::array<double, 5> a{0, 0, 0, 0, 0};
-      const int32_t q_end = std::min(n, (blk + 1) * kBlock);
+      const int32_t q_end = std::min(n_moved, (blk + 1) * kBlock);
       for (int32_t q = blk * kBlock; q < q_end; ++q) {
         Vec3 f, t;
         double k, ks;
@@ -248,7 +251,7 @@ Status IntegrateMotion(const Model& m, State& s) {
 #pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, n))
   for (int32_t blk = 0; blk < nblocks; ++blk) {
     BlockResult r;
-    const int32_t q_end = std::min(n, (blk + 1) * kBlock);
+    const int32_t q_end = std::min(n_moved, (blk + 1) * kBlock);
     for (int32_t q = blk * kBlock; q < q_end; ++q) {
       Vec3 f, t;
       double k, ks;

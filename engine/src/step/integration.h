@@ -8,7 +8,9 @@
 //
 // Leap-frog (velocities at half steps): F* = F_contacts + m g (physical mass), damped per component
 // F_d = F* − α |F*| sign(v), v += F_d / m_inertial Δt, x += v Δt (and the same for ω with torques).
-// 2D (x–z plane): v_y = 0 and only ω_y. Boundary particles move only by their prescribed velocity.
+// 2D (x–z plane): v_y = 0 and only ω_y. Boundary particles move only by their prescribed velocity;
+// without one (a fixed mould) they are skipped altogether: their force, torque and stiffness are not
+// gathered (nothing reads them; the loading driver's reaction needs the prescribed case).
 // With motion.relaxation == "fire" the local damping is replaced by FIRE (Bitzek et al. 2006): from the
 // global power P = Σ F*·v + T·ω, P > 0 mixes v ← (1−α) v + α |v|/|F*| F* (ω likewise) and, after 5 such
 // steps, grows the step ×1.1 (up to motion.fire_max_step critical steps) and α × 0.99; P ≤ 0 stops
