@@ -158,6 +158,9 @@ void DryingRun::StampNewBreaks(size_t first, int64_t start_step, int64_t ramp_st
 }
 
 Status DryingRun::Relax(bool ramp) {
+  const bool ramped = ramp && HasWater() && m_.coupling.radius_ramp_steps > 0;
+  BondParameterSet bonds_then;  // a ramp moves the bond parameters from those of the last update
+  if (ramped) bonds_then = {s_.bonds.kn, s_.bonds.strength, s_.bonds.softening, s_.bonds.area};
   {
     StageTimer t(ctx_.profile, StageType::kApplyShrinkage);
     UpdateMassProperties(m_, s_);
@@ -166,9 +169,8 @@ Status DryingRun::Relax(bool ramp) {
   const size_t first = s_.breaks.size();
   const int64_t start_step = s_.counters.mechanical_steps;
   RelaxReport report;
-  // masses and bond parameters are those of the new radii and water from the first step on
-  const RadiusRamp from_last_update{&s_.shrink.radius_at_update, m_.coupling.radius_ramp_steps};
-  const bool ramped = ramp && HasWater() && m_.coupling.radius_ramp_steps > 0;
+  // masses are those of the new radii and water from the first step on
+  const RadiusRamp from_last_update{&s_.shrink.radius_at_update, m_.coupling.radius_ramp_steps, &bonds_then};
   Status st = RelaxToEquilibrium(m_, s_, ctx_.profile, &report, ctx_.cancel, ramped ? &from_last_update : nullptr);
   StampNewBreaks(first, start_step, ramped ? std::min(m_.coupling.radius_ramp_steps, m_.motion.relax_max_steps) : 0);
   return st;

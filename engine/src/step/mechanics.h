@@ -37,15 +37,26 @@ struct RelaxReport {
   bool converged = false;     // ratio fell below Model::motion.relax_tolerance within the cap
 };
 
+// The water-dependent bond parameters of BondState (UpdateBondParameters), as a set that a ramp can
+// start from.
+struct BondParameterSet {
+  std::vector<double> kn, strength, softening, area;
+};
+
 // A radius change applied gradually (coupling.radius_ramp_steps): over the relaxation's first `steps`
 // DEM steps the soil radii move linearly from `from` to the values they had when the relaxation began,
 // which they reach exactly at step `steps`. Applied at once, a drying increment is a step load: the
 // dynamic response overshoots the static strains and breaks bonds that a quasi-static drying would
-// not, more the larger the increment (docs/speed-vs-error.md, "Radius ramps").
+// not, more the larger the increment (docs/speed-vs-error.md, "Radius ramps"). With `bonds_from` (the
+// parameters of the last update) the bond parameters follow the same path, in kBondRampLevels steps of
+// the fraction (exact at the end), so that along the ramp the bonds are as strong as the water their
+// radii stand for, not already as strong as at its end.
 struct RadiusRamp {
   const std::vector<double>* from = nullptr;  // soil radii at the last mechanical update (n_soil) [m]
   int64_t steps = 0;
+  const BondParameterSet* bonds_from = nullptr;  // may be null: the bond parameters stay the new ones
 };
+inline constexpr int64_t kBondRampLevels = 16;
 
 // Runs DEM steps until the unbalanced-force ratio (against s's fixed force scale) is below the case's
 // tolerance, or the step cap. `cancel` (may be null) is polled every few hundred steps. With a ramp

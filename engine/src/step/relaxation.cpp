@@ -29,6 +29,31 @@ void SetRampRadii(const Model& m, State& s, const std::vector<double>& from, con
   for (int32_t i = 0; i < m.n_soil; ++i) r[i] = from[i] + (to[i] - from[i]) * f;
 }
 
+// Bond parameters a fraction f ∈ (0, 1] of the way from `from` to `to` (exactly `to` at f = 1).
+void SetRampBondParameters(const Model& m, State& s, const BondParameterSet& from, const BondParameterSet& to,
+                           double f) {
+  BondState& b = s.bonds;
+  if (f >= 1.0) {
+    b.kn = to.kn;
+    b.strength = to.strength;
+    b.softening = to.softening;
+    b.area = to.area;
+    return;
+  }
+  const int32_t nb = m.n_bonds0();
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nb))
+  for (int32_t k = 0; k < nb; ++k) {
+    b.kn[k] = from.kn[k] + (to.kn[k] - from.kn[k]) * f;
+    b.strength[k] = from.strength[k] + (to.strength[k] - from.strength[k]) * f;
+    b.softening[k] = from.softening[k] + (to.softening[k] - from.softening[k]) * f;
+    b.area[k] = from.area[k] + (to.area[k] - from.area[k]) * f;
+  }
+}
+
+bool SameSize(const BondParameterSet& p, size_t nb) {
+  return p.kn.size() == nb && p.strength.size() == nb && p.softening.size() == nb && p.area.size() == nb;
+}
+
 }  // namespace
 
 Status StepMechanics(const Model& m, State& s, StageProfile* profile) {
@@ -67,13 +92,27 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
                                  : 0;
   std::vector<double> target;
   if (ramp_steps > 0) target.assign(s.particles.radius.begin(), s.particles.radius.begin() + m.n_soil);
+  // the bond parameters' end point likewise, when the ramp carries their start
+  const size_t nb = static_cast<size_t>(m.n_bonds0());
+  const BondParameterSet* bonds_from = ramp_steps > 0 && ramp->bonds_from != nullptr &&
+                                               SameSize(*ramp->bonds_from, nb) && s.bonds.kn.size() == nb
+                                           ? ramp->bonds_from
+                                           : nullptr;
+  BondParameterSet bonds_to;
+  if (bonds_from != nullptr) bonds_to = {s.bonds.kn, s.bonds.strength, s.bonds.softening, s.bonds.area};
+  const int64_t level_steps = std::max<int64_t>(1, ramp_steps / kBondRampLevels);
   Status st;
   while (rep.steps < cap) {
     if (cancel != nullptr && (rep.steps & 255) == 0 && cancel->load(std::memory_order_relaxed)) {
       st = Status::Cancelled("relaxation cancelled");
       break;
     }
-    if (rep.steps < ramp_steps) SetRampRadii(m, s, *ramp->from, target, static_cast<double>(rep.steps + 1) / ramp_steps);
+    if (rep.steps < ramp_steps) {
+      const double f = static_cast<double>(rep.steps + 1) / ramp_steps;
+      SetRampRadii(m, s, *ramp->from, target, f);
+      if (bonds_from != nullptr && (rep.steps % level_steps == 0 || rep.steps + 1 == ramp_steps))
+        SetRampBondParameters(m, s, *bonds_from, bonds_to, f);
+    }
     st = StepMechanics(m, s, profile);
     ++rep.steps;
     if (!st.ok()) break;
@@ -83,7 +122,10 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
       break;
     }
   }
-  if (rep.steps < ramp_steps) SetRampRadii(m, s, *ramp->from, target, 1.0);  // stopped early
+  if (rep.steps < ramp_steps) {  // stopped early
+    SetRampRadii(m, s, *ramp->from, target, 1.0);
+    if (bonds_from != nullptr) SetRampBondParameters(m, s, *bonds_from, bonds_to, 1.0);
+  }
   ++s.counters.relaxations;
   if (st.ok() && !rep.converged) ++s.counters.unconverged_relaxations;
   if (report != nullptr) *report = rep;

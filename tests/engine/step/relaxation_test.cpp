@@ -100,6 +100,47 @@ TEST_F(RelaxationTest, ARampMovesTheRadiiToTheirNewValuesAndTheRelaxationEndsOnl
   EXPECT_LT(gap, 0.02 * settle) << "largest difference " << gap << " m, largest settlement " << settle << " m";
 }
 
+TEST_F(RelaxationTest, ARampWithTheLastBondParametersMovesThemAlongAndEndsOnTheNewOnes) {
+  RelaxReport rep;
+  ASSERT_TRUE(RelaxToEquilibrium(m_, s_, nullptr, &rep).ok());
+  const std::vector<double> from(s_.particles.radius.begin(), s_.particles.radius.begin() + m_.n_soil);
+  const BondParameterSet then{s_.bonds.kn, s_.bonds.strength, s_.bonds.softening, s_.bonds.area};
+  // the new state: 0.1 % smaller, bonds 10 % stiffer and 20 % stronger
+  for (int32_t i = 0; i < m_.n_soil; ++i) s_.particles.radius[i] *= 0.999;
+  for (auto& k : s_.bonds.kn) k *= 1.1;
+  for (auto& c : s_.bonds.strength) c *= 1.2;
+  const BondParameterSet now{s_.bonds.kn, s_.bonds.strength, s_.bonds.softening, s_.bonds.area};
+  const RadiusRamp ramp{&from, 160, &then};
+  // a relaxation stopped by its cap in the middle of the ramp still ends on the new parameters
+  State half = s_;
+  m_.motion.relax_max_steps = 80;
+  ASSERT_TRUE(RelaxToEquilibrium(m_, half, nullptr, &rep, nullptr, &ramp).ok());
+  for (size_t k = 0; k < now.kn.size(); ++k) {
+    ASSERT_EQ(half.bonds.kn[k], now.kn[k]) << k;
+    ASSERT_EQ(half.bonds.strength[k], now.strength[k]) << k;
+  }
+  // the full ramp ends exactly on the new parameters, and a relaxation with it reaches about the same
+  // equilibrium as one that had the new parameters throughout
+  m_.motion.relax_max_steps = 20000;
+  State free_ = s_;
+  ASSERT_TRUE(RelaxToEquilibrium(m_, free_, nullptr, &rep, nullptr, &ramp).ok() && rep.converged);
+  const RadiusRamp radii_only{&from, 160};
+  ASSERT_TRUE(RelaxToEquilibrium(m_, s_, nullptr, &rep, nullptr, &radii_only).ok() && rep.converged);
+  for (size_t k = 0; k < now.kn.size(); ++k) {
+    ASSERT_EQ(free_.bonds.kn[k], now.kn[k]) << k;
+    ASSERT_EQ(free_.bonds.strength[k], now.strength[k]) << k;
+    ASSERT_EQ(free_.bonds.softening[k], now.softening[k]) << k;
+    ASSERT_EQ(free_.bonds.area[k], now.area[k]) << k;
+  }
+  double gap = 0.0, settle = 0.0;
+  for (int32_t i = 0; i < m_.n_soil; ++i) {
+    gap = std::max(gap, (s_.particles.x[i] - free_.particles.x[i]).norm());
+    settle = std::max(settle, std::abs(m_.position0[i].z() - free_.particles.x[i].z()));
+  }
+  EXPECT_GT(gap, 0.0) << "the softer path of the parameters' ramp leaves its mark on the positions";
+  EXPECT_LT(gap, 0.02 * settle) << "largest difference " << gap << " m, largest settlement " << settle << " m";
+}
+
 // A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
 // relaxation method; returns the steps used and the mean settlement of the soil.
 void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3,
