@@ -50,7 +50,8 @@ struct BondParameterSet {
 // not, more the larger the increment (docs/speed-vs-error.md, "Radius ramps"). With `bonds_from` (the
 // parameters of the last update) the bond parameters follow the same path, in kBondRampLevels steps of
 // the fraction (exact at the end), so that along the ramp the bonds are as strong as the water their
-// radii stand for, not already as strong as at its end.
+// radii stand for, not already as strong as at its end. The particles' cached bond stiffness, which sets
+// the critical step, stays that of the new parameters (the stiffer end while the soil dries).
 struct RadiusRamp {
   const std::vector<double>* from = nullptr;  // soil radii at the last mechanical update (n_soil) [m]
   int64_t steps = 0;
