@@ -172,7 +172,7 @@ Status DryingRun::Relax(bool ramp) {
   // masses are those of the new radii and water from the first step on
   const RadiusRamp from_last_update{&s_.shrink.radius_at_update, m_.coupling.radius_ramp_steps, &bonds_then};
   Status st = RelaxToEquilibrium(m_, s_, ctx_.profile, &report, ctx_.cancel, ramped ? &from_last_update : nullptr);
-  StampNewBreaks(first, start_step, ramped ? std::min(m_.coupling.radius_ramp_steps, m_.motion.relax_max_steps) : 0);
+  StampNewBreaks(first, start_step, report.ramp_steps);
   return st;
 }
 

@@ -95,11 +95,11 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   // "quick" moves the radii 4× faster (a quarter of the ramp's steps), "reference" updates the mechanics
   // 4× more often with the ramp's rate kept (a quarter of the threshold and of the ramp), to a 10×
   // tighter tolerance and with the explicit hydraulic step of Eq. 40; "default" takes the case's values
-  // as they are. In the sr1/sc1 studies a coarser threshold is what costs accuracy: every break of an
-  // update carries that update's w, so the update's step in w bounds the first macro-crack's error
-  // (1.5× and 2× the presets' threshold moved sc1's by 3.2–3.4 pp). The quick ramp kept micro-cracks
-  // and the first macro-crack at the default's errors but suppressed sr1's late curling (0.04 mm at
-  // 40 h against 1.5–2.4 mm with the default's rate, resolution 0.35)
+  // as they are. In the sr1/sc1 studies a coarser threshold is what costs accuracy, even with the breaks
+  // stamped along the ramp: between updates the mechanical state lags the water (2× the presets'
+  // threshold split sr1's upper half 12–16 pp early, docs/speed-vs-error.md "Along the ramp"). The
+  // quick ramp kept micro-cracks and the first macro-crack at the default's errors but suppressed sr1's
+  // late curling (0.04 mm at 40 h against 1.5–2.4 mm with the default's rate, resolution 0.35)
   const bool quick = c.fidelity == "quick", reference = c.fidelity == "reference";
   const double radius_knob = reference ? 0.25 : 1.0;
   const double ramp_knob = quick || reference ? 0.25 : 1.0;

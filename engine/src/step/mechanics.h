@@ -35,6 +35,7 @@ struct RelaxReport {
   int64_t steps = 0;          // DEM steps taken
   double unbalanced = 0.0;    // final unbalanced-force ratio
   bool converged = false;     // ratio fell below Model::motion.relax_tolerance within the cap
+  int64_t ramp_steps = 0;     // length of the radius ramp applied (0: none), the cap included
 };
 
 // The water-dependent bond parameters of BondState (UpdateBondParameters), as a set that a ramp can

@@ -17,37 +17,30 @@
 namespace mudcrack {
 namespace {
 
-// Soil radii a fraction f ∈ (0, 1] of the way from `from` to `to` (exactly `to` at f = 1).
-void SetRampRadii(const Model& m, State& s, const std::vector<double>& from, const std::vector<double>& to,
-                  double f) {
-  double* r = s.particles.radius.data();
+// out[0, to.size()) a fraction f ∈ (0, 1] of the way from `from` to `to` (exactly `to` at f = 1).
+void MoveToward(const Model& m, const std::vector<double>& from, const std::vector<double>& to, double f,
+                double* out) {
+  const int32_t n = static_cast<int32_t>(to.size());
   if (f >= 1.0) {
-    std::copy(to.begin(), to.end(), r);
+    std::copy(to.begin(), to.end(), out);
     return;
   }
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, m.n_soil))
-  for (int32_t i = 0; i < m.n_soil; ++i) r[i] = from[i] + (to[i] - from[i]) * f;
+#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, n))
+  for (int32_t i = 0; i < n; ++i) out[i] = from[i] + (to[i] - from[i]) * f;
 }
 
-// Bond parameters a fraction f ∈ (0, 1] of the way from `from` to `to` (exactly `to` at f = 1).
+void SetRampRadii(const Model& m, State& s, const std::vector<double>& from, const std::vector<double>& to,
+                  double f) {
+  MoveToward(m, from, to, f, s.particles.radius.data());
+}
+
 void SetRampBondParameters(const Model& m, State& s, const BondParameterSet& from, const BondParameterSet& to,
                            double f) {
   BondState& b = s.bonds;
-  if (f >= 1.0) {
-    b.kn = to.kn;
-    b.strength = to.strength;
-    b.softening = to.softening;
-    b.area = to.area;
-    return;
-  }
-  const int32_t nb = m.n_bonds0();
-#pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nb))
-  for (int32_t k = 0; k < nb; ++k) {
-    b.kn[k] = from.kn[k] + (to.kn[k] - from.kn[k]) * f;
-    b.strength[k] = from.strength[k] + (to.strength[k] - from.strength[k]) * f;
-    b.softening[k] = from.softening[k] + (to.softening[k] - from.softening[k]) * f;
-    b.area[k] = from.area[k] + (to.area[k] - from.area[k]) * f;
-  }
+  MoveToward(m, from.kn, to.kn, f, b.kn.data());
+  MoveToward(m, from.strength, to.strength, f, b.strength.data());
+  MoveToward(m, from.softening, to.softening, f, b.softening.data());
+  MoveToward(m, from.area, to.area, f, b.area.data());
 }
 
 bool SameSize(const BondParameterSet& p, size_t nb) {
@@ -101,6 +94,7 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
   BondParameterSet bonds_to;
   if (bonds_from != nullptr) bonds_to = {s.bonds.kn, s.bonds.strength, s.bonds.softening, s.bonds.area};
   const int64_t level_steps = std::max<int64_t>(1, ramp_steps / kBondRampLevels);
+  rep.ramp_steps = ramp_steps;
   Status st;
   while (rep.steps < cap) {
     if (cancel != nullptr && (rep.steps & 255) == 0 && cancel->load(std::memory_order_relaxed)) {
