@@ -12,6 +12,7 @@ target_compile_definitions(mudcrack_engine PRIVATE H5_USE_110_API)
 add_library(mudcrack_engine_internal INTERFACE)
 target_include_directories(mudcrack_engine_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mudcrack_engine_internal INTERFACE mudcrack_engine OpenMP::OpenMP_CXX)
-# the bond stage is compiled for several instruction sets, picked at load time (target_clones); without
-# contraction into FMA every clone gives the same bits as the baseline build
-set_source_files_properties(src/step/bond_forces.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# the bond stage is compiled for AVX2 and the baseline, picked at load time (target_clones): without
+# contraction into FMA both give the same bits; without errno (which a square root of a distance never
+# sets) the lanes' four roots are one vector instruction
+set_source_files_properties(src/step/bond_forces.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")

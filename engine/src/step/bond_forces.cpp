@@ -242,7 +242,7 @@ __attribute__((always_inline)) inline unsigned ElasticLanes(const BondStep& a, i
 // Bonds [k0, k1): in lanes of four while the paper's law applies, the rest (and the lanes that may
 // yield) one by one. Compiled for AVX2 and for the baseline, picked at load time; both give the same
 // bits. Returns the number of bonds that broke.
-__attribute__((target_clones("arch=skylake-avx512", "avx2", "default"))) int64_t ComputeBondRange(const BondStep& a, int32_t k0,
+__attribute__((target_clones("avx2", "default"))) int64_t ComputeBondRange(const BondStep& a, int32_t k0,
                                                                          int32_t k1) {
   int64_t newly_broken = 0;
   int32_t k = k0;

@@ -171,21 +171,31 @@ void BuildNeighborList(const Model& m, State& s) {
     std::vector<int32_t> fill(start.begin(), start.end() - 1);
     for (int32_t i = 0; i < n; ++i) list[fill[cid[i]]++] = i;
   }
+  // positions and radii in cell order, so that the scan below reads each cell's particles contiguously
+  std::vector<Vec3> x_cell(n);
+  std::vector<double> r_cell(n);
+  for (int32_t k = 0; k < n; ++k) {
+    x_cell[k] = x[list[k]];
+    r_cell[k] = r[list[k]];
+  }
 
   // candidates of each i (j > i), in one pass: each chunk of particles (one thread) appends its pairs,
-  // sorted per i, to its own buffer; the buffers are then joined in chunk order (deterministic)
+  // sorted per i, to its own buffer; the buffers are then joined in chunk order (deterministic). A
+  // boundary particle has none: every j > i is boundary too (soil comes first), and boundary pairs never
+  // interact
   auto visit = [&](int32_t i, auto&& emit) {
+    if (i >= m.n_soil) return;
     const int cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
-    const bool bi = i >= m.n_soil;
+    const Vec3 xi = x[i];
     for (int z = std::max(0, cz - 1); z <= std::min(nc[2] - 1, cz + 1); ++z)
       for (int y = std::max(0, cy - 1); y <= std::min(nc[1] - 1, cy + 1); ++y)
         for (int xx = std::max(0, cx - 1); xx <= std::min(nc[0] - 1, cx + 1); ++xx) {
           const int cc = (z * nc[1] + y) * nc[0] + xx;
           for (int32_t k = start[cc]; k < start[cc + 1]; ++k) {
             const int32_t j = list[k];
-            if (j <= i || (bi && j >= m.n_soil)) continue;
-            const double cut = r[i] + r[j] + skin;
-            if ((x[j] - x[i]).squaredNorm() >= cut * cut) continue;
+            if (j <= i) continue;
+            const double cut = r[i] + r_cell[k] + skin;
+            if ((x_cell[k] - xi).squaredNorm() >= cut * cut) continue;
             if (IntactBond(m, s, i, j)) continue;
             emit(j);
           }
