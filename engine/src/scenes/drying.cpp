@@ -127,7 +127,11 @@ namespace {
 // ramps"). With the ramp FIRE's larger step is free too (12–17 % fewer steps, errors unchanged; without
 // it the overshoot moved sc1's first macro-crack by 2 pp). The water takes implicit steps of max_step_s
 // (60 s) instead of the explicit Eq. 40 step (≈ 0.4 s near saturation at the paper's particle size):
-// 13× cheaper hydraulics, w_top within 0.1 pp after 2 h (sr1 study).
+// 13× cheaper hydraulics, w_top within 0.1 pp after 2 h (sr1 study). Each relaxation gets at most 1000
+// DEM steps: what a relaxation has not settled by then carries into the next update's, and the late
+// tails (contacts closing and sliding, up to ~3000 steps) cost most of a run without moving its results
+// (sr1 at resolution 0.5 to 47 h: 2.4× fewer steps, first macro-crack 84.7 % against 85.1 % uncapped and
+// 84.0 % for the finest updates, the same block count; docs/speed-vs-error.md, "Capped relaxations").
 void SetRecommendedSpeedKnobs(CaseSpec* c) {
   c->hydraulics.scheme = "implicit";
   c->motion.relaxation = "fire-scaled";
@@ -135,6 +139,7 @@ void SetRecommendedSpeedKnobs(CaseSpec* c) {
   c->coupling.radius_threshold = 1.6e-2;
   c->coupling.radius_ramp_steps = 400;
   c->motion.relax_tolerance = 1e-2;
+  c->motion.relax_max_steps = 1000;
 }
 
 CaseSpec Rectangular(const char* name, double w0_pct) {

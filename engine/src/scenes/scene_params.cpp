@@ -99,11 +99,14 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   // stamped along the ramp: between updates the mechanical state lags the water (2× the presets'
   // threshold split sr1's upper half 12–16 pp early, docs/speed-vs-error.md "Along the ramp"). The
   // quick ramp kept micro-cracks and the first macro-crack at the default's errors but suppressed sr1's
-  // late curling (0.04 mm at 40 h against 1.5–2.4 mm with the default's rate, resolution 0.35)
+  // late curling (0.04 mm at 40 h against 1.5–2.4 mm with the default's rate, resolution 0.35).
+  // "reference" also lifts the step cap 20× (the presets' 1000 steps to 20 000), so that its
+  // relaxations end on the tolerance, not the cap
   const bool quick = c.fidelity == "quick", reference = c.fidelity == "reference";
   const double radius_knob = reference ? 0.25 : 1.0;
   const double ramp_knob = quick || reference ? 0.25 : 1.0;
   mp.relax_tolerance *= reference ? 0.1 : 1.0;
+  if (reference) mp.relax_max_steps *= 20;
   if (reference) m->hydraulics.scheme = "explicit";
 
   CouplingParams& cp = m->coupling;

@@ -95,7 +95,7 @@ TEST_F(DryingSceneTest, EveryPresetIsValidAndUnknownNamesAreListed) {
   EXPECT_NE(st.message().find("demo"), std::string::npos);
 }
 
-TEST_F(DryingSceneTest, FidelityQuickensTheRampOrRefinesTheUpdatesTheToleranceAndTheWaterStep) {
+TEST_F(DryingSceneTest, FidelityQuickensTheRampOrRefinesTheUpdatesTheToleranceTheStepCapAndTheWaterStep) {
   CaseSpec c = Preset("sr1");
   Model base, quick, reference;
   ASSERT_TRUE(ModelParamsFromCase(c, &base).ok());
@@ -117,6 +117,10 @@ TEST_F(DryingSceneTest, FidelityQuickensTheRampOrRefinesTheUpdatesTheToleranceAn
   EXPECT_EQ(base.hydraulics.scheme, "implicit");
   EXPECT_EQ(quick.hydraulics.scheme, "implicit");
   EXPECT_EQ(reference.hydraulics.scheme, "explicit");
+  // the presets cap a relaxation at 1000 DEM steps; reference lets it run to the tolerance
+  EXPECT_EQ(base.motion.relax_max_steps, 1000);
+  EXPECT_EQ(quick.motion.relax_max_steps, 1000);
+  EXPECT_EQ(reference.motion.relax_max_steps, 20000);
 }
 
 TEST_F(DryingSceneTest, SceneVolumesSolidsAndBondsFollowTheCase) {
