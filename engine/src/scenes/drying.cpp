@@ -129,9 +129,10 @@ namespace {
 // (60 s) instead of the explicit Eq. 40 step (≈ 0.4 s near saturation at the paper's particle size):
 // 13× cheaper hydraulics, w_top within 0.1 pp after 2 h (sr1 study). Each relaxation gets at most 1000
 // DEM steps: what a relaxation has not settled by then carries into the next update's, and the late
-// tails (contacts closing and sliding, up to ~3000 steps) cost most of a run without moving its results
-// (sr1 at resolution 0.5 to 47 h: 2.4× fewer steps, first macro-crack 84.7 % against 85.1 % uncapped and
-// 84.0 % for the finest updates, the same block count; docs/speed-vs-error.md, "Capped relaxations").
+// tails (contacts closing and sliding, up to ~3000 steps) cost most of a run but hardly move its counts
+// (sr1 at resolution 0.5 to 47 h, two packings: 2.4× fewer steps, micro-cracks within 5 %, the same
+// block count at 47 h; at the paper's size the first macro-crack 111.5 % against 111.4 % uncapped;
+// docs/speed-vs-error.md, "Capped relaxations", also for where that quantity is fragile).
 void SetRecommendedSpeedKnobs(CaseSpec* c) {
   c->hydraulics.scheme = "implicit";
   c->motion.relaxation = "fire-scaled";

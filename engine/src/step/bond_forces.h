@@ -6,7 +6,9 @@
 // rotated into the current plane (projected, length kept). Then the model's bond law. A bond whose
 // damage reaches D_break is marked broken, its force is zero from this step on, an event is appended
 // to s.breaks (in bond order, so deterministically) with the mode ClassifyBreakMode gives for the bond's
-// mode_angle (crack_analysis.h), and its pair joins the contact list.
+// mode_angle (crack_analysis.h), and its pair joins the contact list. With the paper's law the elastic
+// steps run four bonds at a time in vector lanes (AVX2 where the CPU has it), the same to the bit as bond
+// by bond; a lane whose trial may yield takes the law's return mapping on its own.
 #ifndef MUDCRACK_STEP_BOND_FORCES_H_
 #define MUDCRACK_STEP_BOND_FORCES_H_
 
