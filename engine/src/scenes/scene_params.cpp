@@ -106,8 +106,10 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   const double radius_knob = reference ? 0.25 : 1.0;
   const double ramp_knob = quick || reference ? 0.25 : 1.0;
   mp.relax_tolerance *= reference ? 0.1 : 1.0;
-  if (reference) mp.relax_max_steps *= 20;
-  if (reference) m->hydraulics.scheme = "explicit";
+  if (reference) {
+    mp.relax_max_steps *= 20;
+    m->hydraulics.scheme = "explicit";
+  }
 
   CouplingParams& cp = m->coupling;
   cp.radius_threshold = c.coupling.radius_threshold * radius_knob;

@@ -202,7 +202,8 @@ __attribute__((always_inline)) inline unsigned ElasticLanes(const BondStep& a, i
               uspz = plastic ? pz - pn * nz : pz;
   const Lanes esx = usx - uspx, esy = usy - uspy, esz = usz - uspz;
   const Lanes es2 = esx * esx + esy * esy + esz * esz;
-  // CohesiveFrictionalLaw::ElasticTrial, both branches
+  // CohesiveFrictionalLaw::ElasticTrial, both branches (a lane-wise copy of it: BondForcesTest fails if the
+  // two drift apart)
   const Lanes kn = MUDCRACK_BOND_LANES(a.kn), ks = kn * a.inv_ratio, damage = MUDCRACK_BOND_LANES(a.damage);
   const Lanes en = un - MUDCRACK_BOND_LANES(a.un_plastic);
   const Lanes c = MUDCRACK_BOND_LANES(a.strength);
