@@ -461,7 +461,12 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   j["steps"] = {{"hydraulic", s.counters.hydraulic_steps},
                 {"mechanical", s.counters.mechanical_steps},
                 {"relaxations", s.counters.relaxations},
-                {"unconverged_relaxations", s.counters.unconverged_relaxations}};
+                {"unconverged_relaxations", s.counters.unconverged_relaxations},
+                // a relaxation that reaches the cap is unconverged by design in the capped presets: what
+                // it left unsettled carries into the next one; the end state's ratio says what is left
+                {"relax_max_steps", m.motion.relax_max_steps},
+                {"relax_tolerance", m.motion.relax_tolerance},
+                {"final_unbalanced_ratio", s.mech.unbalanced}};
   j["wall_seconds"] = wall;
   Json stages = Json::object(), calls = Json::object();
   if (profile_ != nullptr)

@@ -168,6 +168,9 @@ class RunWriterTest : public ::testing::Test {
 };
 
 TEST_F(RunWriterTest, SummaryTimeseriesAndEventsAgree) {
+  m_.motion.relax_max_steps = 777;  // values no default has
+  m_.motion.relax_tolerance = 3e-3;
+  s_.mech.unbalanced = 0.0125;
   auto w = MakeWriter(Options());
   ScriptedRun(w.get());
   ASSERT_TRUE(w->status().ok()) << w->status().ToString();
@@ -209,6 +212,10 @@ TEST_F(RunWriterTest, SummaryTimeseriesAndEventsAgree) {
   EXPECT_NEAR(sum["water"]["balance_error_g"].get<double>(), 0.0, 1e-9);
   EXPECT_EQ(sum["steps"]["hydraulic"], ts.Num(last, "hydraulic_steps"));
   EXPECT_EQ(sum["steps"]["mechanical"], ts.Num(last, "mechanical_steps"));
+  // what a reader needs to tell a relaxation capped by design from the end state being unsettled
+  EXPECT_EQ(sum["steps"]["relax_max_steps"], 777);
+  EXPECT_EQ(sum["steps"]["relax_tolerance"], 3e-3);
+  EXPECT_EQ(sum["steps"]["final_unbalanced_ratio"], 0.0125);
 
   // the first macro-crack is the break that completed the first cut (the last bond broken at step 6)
   const Json& first = sum["first_macro_crack"];
