@@ -31,6 +31,7 @@ struct BlockResult {
   int32_t bad = std::numeric_limits<int32_t>::max();
   int fault = kNoFault;
   double fault_value = 0.0;
+  double fault_mass = 0.0, fault_k = 0.0;  // the faulty particle's inertial mass and stiffness this step
 };
 
 inline double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
@@ -185,6 +186,26 @@ Status IntegrateMotion(const Model& m, State& s) {
   const int32_t n_moved = has_presc ? n : std::min(n, m.n_soil);
   if (static_cast<int32_t>(w.bond_stiffness.size()) != n) RefreshBondStiffness(m, s, nullptr);
   const bool scaled = static_cast<int32_t>(w.inertial_mass.size()) == n;  // density scaling
+  // Scaled masses are fictitious, set once per relaxation from the stiffness each particle had then (the
+  // inertial masses of fire-scaled may sit far below the physical ones). A particle that meets so stiff
+  // a contact or bond within the relaxation that this step would exceed the method's largest step
+  // (motion.fire_max_step critical steps for FIRE, the safety factor otherwise) gets its inertial mass
+  // and inertia raised to just allow it, m/k ≥ (Δt / largest)². Without that, Δt follows only after
+  // the step, and a weakly held particle (m scaled down 500×) meeting a stiff contact moved 3.6
+  // critical steps at once (sc1, resolution 0.5, 23 h). The equilibrium does not depend on the
+  // inertial masses.
+  const double largest = m.motion.UsesFire() ? std::max(m.motion.safety_factor, m.motion.fire_max_step)
+                                             : m.motion.safety_factor;
+  const double base2 = scaled && largest > 0.0 ? (dt / largest) * (dt / largest) : 0.0;
+  auto raise_inertia = [&](int32_t q, double k, double ks) {
+    if (!scaled || q >= m.n_soil) return;
+    const double r = p.radius[q];
+    const double f = std::max(k * base2 / w.inertial_mass[q], ks * r * r * base2 / w.inertial_inertia[q]);
+    if (f > 1.0) {
+      w.inertial_mass[q] *= f;
+      w.inertial_inertia[q] *= f;
+    }
+  };
   const int32_t nblocks = (n_moved + kBlock - 1) / kBlock;  // over the moved particles: static shares of real work
   // reused storage (no allocation per step), bound here on the calling thread: a thread_local named
   // inside the parallel region would be each worker's own
@@ -216,6 +237,7 @@ Status IntegrateMotion(const Model& m, State& s) {
         p.torque[q] = t;
         p.stiffness[q] = k;
         if (q >= m.n_soil) continue;
+        raise_inertia(q, k, ks);
         const Vec3 fstar = f + p.mass[q] * g;
         a[0] += fstar.dot(p.v[q]) + t.dot(p.omega[q]);
         a[1] += scaled ? (fstar / w.inertial_mass[q]).squaredNorm() : fstar.squaredNorm();
@@ -265,6 +287,7 @@ Status IntegrateMotion(const Model& m, State& s) {
         p.force[q] = f;
         p.torque[q] = t;
         p.stiffness[q] = k;
+        raise_inertia(q, k, ks);
       }
       const double rq = p.radius[q];
       if (q >= m.n_soil) {  // boundary: fixed or prescribed velocity
@@ -316,7 +339,13 @@ Status IntegrateMotion(const Model& m, State& s) {
         }
         // |v| Δt > r/2, tested exactly only past a looser bound on |v|² Δt², so no root per particle
         if (v2 * (dt * dt) > 0.2 * (rq * rq) && std::sqrt(v2) * dt > 0.5 * rq) {
-          if (q < r.bad) { r.bad = q; r.fault = kMovedTooFar; r.fault_value = std::sqrt(v2) * dt; }
+          if (q < r.bad) {
+            r.bad = q;
+            r.fault = kMovedTooFar;
+            r.fault_value = std::sqrt(v2) * dt;
+            r.fault_mass = mi;
+            r.fault_k = k;
+          }
           continue;
         }
         p.v[q] = v;
@@ -341,17 +370,26 @@ Status IntegrateMotion(const Model& m, State& s) {
       total.bad = r.bad;
       total.fault = r.fault;
       total.fault_value = r.fault_value;
+      total.fault_mass = r.fault_mass;
+      total.fault_k = r.fault_k;
     }
   }
   w.kinetic_energy = total.kinetic;
   w.unbalanced = total.n_free > 0 && s.force_scale > 0.0 ? total.unbalanced / (total.n_free * s.force_scale) : 0.0;
   if (total.fault != kNoFault) {
-    char buf[320];
+    char buf[480];
+    std::string stiffness;  // a step too large for the particle shows as √(m/k) below Δt
+    if (total.fault == kMovedTooFar && total.fault_k > 0.0) {
+      char kb[160];
+      std::snprintf(kb, sizeof(kb), "; its inertial mass %.3g kg and stiffness %.3g N/m this step, √(m/k) = %.3g s",
+                    total.fault_mass, total.fault_k, std::sqrt(total.fault_mass / total.fault_k));
+      stiffness = kb;
+    }
     std::snprintf(buf, sizeof(buf),
-                  "mechanical step %lld: particle %d (radius %.3g m): %s (value %.3g, dt = %.3g s); "
+                  "mechanical step %lld: particle %d (radius %.3g m): %s (value %.3g, dt = %.3g s%s); "
                   "the time step is too large for the stiffness or the model blew up",
                   static_cast<long long>(s.counters.mechanical_steps), total.bad, p.radius[total.bad],
-                  FaultName(total.fault), total.fault_value, dt);
+                  FaultName(total.fault), total.fault_value, dt, stiffness.c_str());
     return Status::Unstable(buf);
   }
   if (std::isfinite(total.min_dt2))

@@ -10,6 +10,7 @@
 #include "sample/packing.h"
 #include "step/integration.h"
 #include "step/mechanics.h"
+#include "step/mechanics_init.h"
 
 namespace mudcrack {
 namespace {
@@ -227,6 +228,52 @@ TEST_F(RelaxationTest, ScaledFireReachesTheSameEquilibriumInFewerStepsThanFire) 
   // step is set by the small ones while the scaled masses let every particle take its own (968 steps
   // against 1862 when written)
   ExpectSameSettlementInFewerSteps("fire", "fire-scaled", 1e-4, 0.01);
+}
+
+TEST_F(RelaxationTest, AWeaklyHeldParticlePressedIntoAStiffContactStaysStableUnderScaledFire) {
+  // a top particle whose bonds are all broken but one lateral bond 10⁴× softer than the rest: its
+  // scaled inertial mass is 10⁴× below its neighbours', and it is pressed 5 % of its radius into the
+  // particle below, a contact as stiff as a bond (sc1 at resolution 0.5 failed so at 23 h)
+  m_.motion.relaxation = "fire-scaled";
+  s_ = State();
+  InitMechanics(m_, s_);
+  const double r = 0.5e-3;
+  int32_t q = -1;
+  for (int32_t i = 0; i < m_.n_soil; ++i)
+    if (std::abs(m_.position0[i].x() - 4 * r) < 1e-9 && std::abs(m_.position0[i].y() - 4 * r) < 1e-9 &&
+        std::abs(m_.position0[i].z() - 10 * r) < 1e-9)
+      q = i;
+  ASSERT_GE(q, 0);
+  int32_t kept = -1;
+  for (int32_t b = 0; b < m_.n_bonds0(); ++b) {
+    if (m_.bond_i[b] != q && m_.bond_j[b] != q) continue;
+    const int32_t other = m_.bond_i[b] == q ? m_.bond_j[b] : m_.bond_i[b];
+    if (kept < 0 && std::abs(m_.position0[other].z() - m_.position0[q].z()) < 1e-9) {
+      kept = b;
+      s_.bonds.kn[b] *= 1e-4;
+    } else {
+      s_.bonds.broken[b] = 1;
+      s_.bonds.damage[b] = 1.0;
+    }
+  }
+  ASSERT_GE(kept, 0);
+  s_.particles.x[q].z() -= 0.05 * r;
+  s_.particles.stiffness.clear();  // the adjacency, stiffness and scaled masses follow the new bonds
+  s_.mech.valid = false;
+  EnsureMechanicsWork(m_, s_);
+  const double mass_before = s_.mech.inertial_mass[q];
+  ASSERT_LT(mass_before, 1e-3 * s_.particles.mass[q]) << "scaled down far below the physical mass";
+
+  RelaxReport rep;
+  const Status st = RelaxToEquilibrium(m_, s_, nullptr, &rep);
+  ASSERT_TRUE(st.ok()) << st.ToString();
+  EXPECT_TRUE(rep.converged) << "unbalanced " << rep.unbalanced << " after " << rep.steps;
+  EXPECT_GT(s_.mech.inertial_mass[q], 100.0 * mass_before) << "raised when the contact met it";
+  // it ends resting on the particle below: no longer pressed 5 % into it, nor flung away
+  const double above = s_.particles.x[q].z() - (m_.position0[q].z() - 2 * r);
+  EXPECT_GT(s_.particles.x[q].z(), m_.position0[q].z() - 0.05 * r);
+  EXPECT_LT(std::abs(s_.particles.x[q].x() - m_.position0[q].x()), 0.1 * r);
+  EXPECT_GT(above, 1.9 * r);
 }
 
 TEST_F(RelaxationTest, FireStepsNeverExceedTheirCapAndALargerCapConvergesInFewerSteps) {
