@@ -18,7 +18,9 @@ TEST_F(PackingSlowTest, PackingIsBitIdenticalOnOneAndTwoThreads) {
   s.threads = 1;
   Packing a, b;
   ASSERT_TRUE(GeneratePacking(s, &a).ok());
-  ASSERT_GT(a.size(), 20000);
+  // ~14 500 spheres (15 000 mm³ of mean sphere volume 0.83 mm³ at a packing fraction ≈ 0.6, plus the
+  // boundary layer): far past the 1024 items above which the loops run on 2 threads
+  ASSERT_GT(a.size(), 10000);
   s.threads = 2;
   ASSERT_TRUE(GeneratePacking(s, &b).ok());
   ASSERT_EQ(a.size(), b.size());
