@@ -318,12 +318,21 @@ void CheckMotion(const CaseSpec& c, Checker& k) {
 
 void CheckCoupling(const CaseSpec& c, Checker& k) {
   k.Range("coupling.radius_threshold", c.coupling.radius_threshold, Positive(0.1));
-  // a relaxation cannot end before its ramp does, so the ramp must fit under the step cap
-  if (k.Integer("coupling.radius_ramp_steps", c.coupling.radius_ramp_steps, 0, 1'000'000) &&
-      c.coupling.radius_ramp_steps >= c.motion.relax_max_steps && c.motion.relax_max_steps >= 1)
-    k.Add("coupling.radius_ramp_steps", "must be below motion.relax_max_steps (" +
-                                            std::to_string(c.motion.relax_max_steps) + "), got " +
-                                            std::to_string(c.coupling.radius_ramp_steps));
+  // a relaxation cannot end before its ramp does, so the ramp must fit under the step cap, both as the
+  // fidelity makes them (quick shortens the ramp 4×, reference also lifts the cap 20×)
+  const FidelityKnobs fk = FidelityKnobsOf(c.fidelity);
+  const int64_t ramp = std::llround(static_cast<double>(c.coupling.radius_ramp_steps) * fk.radius_ramp_steps);
+  const int64_t cap = c.motion.relax_max_steps * fk.relax_max_steps;
+  if (k.Integer("coupling.radius_ramp_steps", c.coupling.radius_ramp_steps, 0, 1'000'000) && ramp >= cap &&
+      c.motion.relax_max_steps >= 1) {
+    const bool scaled = fk.radius_ramp_steps != 1.0 || fk.relax_max_steps != 1;
+    k.Add("coupling.radius_ramp_steps",
+          "must be below motion.relax_max_steps (" + std::to_string(c.motion.relax_max_steps) + "), got " +
+              std::to_string(c.coupling.radius_ramp_steps) +
+              (scaled ? " (with fidelity " + c.fidelity + ": a ramp of " + std::to_string(ramp) + " steps under a cap of " +
+                            std::to_string(cap) + ")"
+                      : ""));
+  }
   if (!c.coupling.hydraulics && !c.coupling.mechanics)
     k.Add("coupling.mechanics", "coupling.hydraulics and coupling.mechanics are both false: at least one must run");
 }

@@ -348,7 +348,7 @@ TEST_F(CaseValidationTest, ADryingRunWithoutAStopCriterionIsRefused) {
   ExpectProblem(c, "stop.end_w_pct", {"159.6"});
 }
 
-TEST_F(CaseValidationTest, ARadiusRampMustBeNonNegativeAndShorterThanTheRelaxationStepCap) {
+TEST_F(CaseValidationTest, ARadiusRampMustBeNonNegativeAndShorterThanTheRelaxationStepCapAsTheFidelityMakesThem) {
   CaseSpec c = Valid();
   c.coupling.radius_ramp_steps = -1;
   ExpectProblem(c, "coupling.radius_ramp_steps", {"[0, 1000000]", "-1"});
@@ -356,6 +356,15 @@ TEST_F(CaseValidationTest, ARadiusRampMustBeNonNegativeAndShorterThanTheRelaxati
   c.coupling.radius_ramp_steps = 500;  // the relaxation could never end after its ramp
   ExpectProblem(c, "coupling.radius_ramp_steps", {"motion.relax_max_steps", "500"});
   c.coupling.radius_ramp_steps = 100;
+  EXPECT_TRUE(ValidateCase(c).empty());
+  // both as the fidelity makes them: quick's ramp is a quarter, reference's cap 20×
+  c.motion.relax_max_steps = 300;
+  c.coupling.radius_ramp_steps = 400;
+  c.fidelity = "quick";  // a ramp of 100 under 300
+  EXPECT_TRUE(ValidateCase(c).empty());
+  c.coupling.radius_ramp_steps = 1400;  // 350 under 300
+  ExpectProblem(c, "coupling.radius_ramp_steps", {"fidelity quick", "350", "300"});
+  c.fidelity = "reference";  // 350 under 6000
   EXPECT_TRUE(ValidateCase(c).empty());
 }
 

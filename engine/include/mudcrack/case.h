@@ -148,6 +148,21 @@ struct CaseSpec {
   StopSpec stop;
 };
 
+// What a case's fidelity does to its speed knobs (docs/speed-vs-error.md): multipliers on
+// coupling.radius_threshold, coupling.radius_ramp_steps, motion.relax_tolerance and
+// motion.relax_max_steps, and whether it takes the explicit hydraulic step. "quick" moves the radii 4×
+// faster; "reference" updates 4× more often at the same ramp rate, to a 10× tighter tolerance, with the
+// step cap lifted 20× and the explicit step; "default" (and any other name) changes nothing.
+struct FidelityKnobs {
+  double radius_threshold = 1.0;
+  double radius_ramp_steps = 1.0;
+  double relax_tolerance = 1.0;
+  int64_t relax_max_steps = 1;
+  bool explicit_hydraulics = false;
+};
+FidelityKnobs FidelityKnobsOf(const std::string& fidelity);
+
+
 // One problem found in a case: the proto JSON field path, what is wrong and what is allowed.
 struct FieldViolation {
   std::string field;        // e.g. "hydraulics.n"

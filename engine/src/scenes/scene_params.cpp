@@ -23,6 +23,26 @@ Table ToTable(const CaseTable& t, double x_scale, double y_scale) {
 
 }  // namespace
 
+// In the sr1/sc1 studies a coarser threshold is what costs accuracy, even with the breaks stamped along
+// the ramp: between updates the mechanical state lags the water (2× the presets' threshold split sr1's
+// upper half 12–16 pp early, docs/speed-vs-error.md "Along the ramp"). The quick ramp kept micro-cracks
+// and the first macro-crack at the default's errors but suppressed sr1's late curling (0.04 mm at 40 h
+// against 1.5–2.4 mm with the default's rate, resolution 0.35). "reference" lifts the step cap 20× (the
+// presets' 1000 steps to 20 000), so that its relaxations end on the tolerance, not the cap.
+FidelityKnobs FidelityKnobsOf(const std::string& fidelity) {
+  FidelityKnobs k;
+  if (fidelity == "quick") {
+    k.radius_ramp_steps = 0.25;
+  } else if (fidelity == "reference") {
+    k.radius_threshold = 0.25;
+    k.radius_ramp_steps = 0.25;
+    k.relax_tolerance = 0.1;
+    k.relax_max_steps = 20;
+    k.explicit_hydraulics = true;
+  }
+  return k;
+}
+
 Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   m->scene = c.scene;
   m->dimension = c.geometry.dimension;
@@ -91,29 +111,15 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   mp.relax_max_steps = c.motion.relax_max_steps;
   m->particle_density = c.motion.density;
 
-  // fidelity bundles the coupling knobs as multipliers on the case's values (docs/speed-vs-error.md):
-  // "quick" moves the radii 4× faster (a quarter of the ramp's steps), "reference" updates the mechanics
-  // 4× more often with the ramp's rate kept (a quarter of the threshold and of the ramp), to a 10×
-  // tighter tolerance and with the explicit hydraulic step of Eq. 40; "default" takes the case's values
-  // as they are. In the sr1/sc1 studies a coarser threshold is what costs accuracy, even with the breaks
-  // stamped along the ramp: between updates the mechanical state lags the water (2× the presets'
-  // threshold split sr1's upper half 12–16 pp early, docs/speed-vs-error.md "Along the ramp"). The
-  // quick ramp kept micro-cracks and the first macro-crack at the default's errors but suppressed sr1's
-  // late curling (0.04 mm at 40 h against 1.5–2.4 mm with the default's rate, resolution 0.35).
-  // "reference" also lifts the step cap 20× (the presets' 1000 steps to 20 000), so that its
-  // relaxations end on the tolerance, not the cap
-  const bool quick = c.fidelity == "quick", reference = c.fidelity == "reference";
-  const double radius_knob = reference ? 0.25 : 1.0;
-  const double ramp_knob = quick || reference ? 0.25 : 1.0;
-  mp.relax_tolerance *= reference ? 0.1 : 1.0;
-  if (reference) {
-    mp.relax_max_steps *= 20;
-    m->hydraulics.scheme = "explicit";
-  }
+  // fidelity bundles the coupling knobs as multipliers on the case's values (FidelityKnobsOf below)
+  const FidelityKnobs fk = FidelityKnobsOf(c.fidelity);
+  mp.relax_tolerance *= fk.relax_tolerance;
+  mp.relax_max_steps *= fk.relax_max_steps;
+  if (fk.explicit_hydraulics) m->hydraulics.scheme = "explicit";
 
   CouplingParams& cp = m->coupling;
-  cp.radius_threshold = c.coupling.radius_threshold * radius_knob;
-  cp.radius_ramp_steps = std::llround(static_cast<double>(c.coupling.radius_ramp_steps) * ramp_knob);
+  cp.radius_threshold = c.coupling.radius_threshold * fk.radius_threshold;
+  cp.radius_ramp_steps = std::llround(static_cast<double>(c.coupling.radius_ramp_steps) * fk.radius_ramp_steps);
   cp.end_time = c.stop.end_time_h * kSecondsPerHour;
   cp.end_w = c.stop.end_w_pct / 100.0;
   cp.max_wall = c.stop.max_wall_s;

@@ -20,9 +20,8 @@ Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s);   // b
 // soil, hydraulics (law from the registry, α to 1/m), evaporation table (h, mm/h → s, m/s; the
 // crack-opening gap in metres from the mean radius at the case's resolution), bond tables (w % →
 // fraction, kPa → Pa, µm → m), friction, motion, coupling and stop criteria, run flags, and the source
-// case. fidelity "quick" multiplies coupling.radius_ramp_steps by 0.25; "reference" multiplies
-// coupling.radius_threshold and coupling.radius_ramp_steps by 0.25 and motion.relax_tolerance by 0.1 and
-// takes the explicit hydraulic step ("default": as given). Leaves geometry, particles, bonds and
+// case, with the multipliers of FidelityKnobsOf(c.fidelity) (mudcrack/case.h) on the coupling and
+// relaxation knobs. Leaves geometry, particles, bonds and
 // top_area0 to the scene. InvalidArgument naming the field for an unknown hydraulic law or α unit.
 Status ModelParamsFromCase(const CaseSpec& c, Model* m);
 // Particle radius scale of a case: radii are the geometry's r_min/r_max divided by c.resolution, so
