@@ -463,10 +463,14 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
                 {"relaxations", s.counters.relaxations},
                 {"unconverged_relaxations", s.counters.unconverged_relaxations},
                 // a relaxation that reaches the cap is unconverged by design in the capped presets: what
-                // it left unsettled carries into the next one; the end state's ratio says what is left
+                // it left unsettled carries into the next one; the end state's ratio says what is left,
+                // against the fixed force scale (the mean soil particle weight, or without gravity the mean
+                // bond capacity; physics.md §6), which the bond forces of a dried sample exceed by orders
+                // of magnitude
                 {"relax_max_steps", m.motion.relax_max_steps},
                 {"relax_tolerance", m.motion.relax_tolerance},
-                {"final_unbalanced_ratio", s.mech.unbalanced}};
+                {"final_unbalanced_ratio", s.mech.unbalanced},
+                {"force_scale_n", s.force_scale}};
   j["wall_seconds"] = wall;
   Json stages = Json::object(), calls = Json::object();
   if (profile_ != nullptr)

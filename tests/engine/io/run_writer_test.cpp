@@ -171,6 +171,7 @@ TEST_F(RunWriterTest, SummaryTimeseriesAndEventsAgree) {
   m_.motion.relax_max_steps = 777;  // values no default has
   m_.motion.relax_tolerance = 3e-3;
   s_.mech.unbalanced = 0.0125;
+  s_.force_scale = 2.5e-4;
   auto w = MakeWriter(Options());
   ScriptedRun(w.get());
   ASSERT_TRUE(w->status().ok()) << w->status().ToString();
@@ -216,6 +217,7 @@ TEST_F(RunWriterTest, SummaryTimeseriesAndEventsAgree) {
   EXPECT_EQ(sum["steps"]["relax_max_steps"], 777);
   EXPECT_EQ(sum["steps"]["relax_tolerance"], 3e-3);
   EXPECT_EQ(sum["steps"]["final_unbalanced_ratio"], 0.0125);
+  EXPECT_EQ(sum["steps"]["force_scale_n"], 2.5e-4);
 
   // the first macro-crack is the break that completed the first cut (the last bond broken at step 6)
   const Json& first = sum["first_macro_crack"];
