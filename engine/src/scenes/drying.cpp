@@ -153,11 +153,17 @@ CaseSpec Rectangular(const char* name, double w0_pct) {
   c.geometry.height_mm = 12.4;
   c.soil.w0_pct = w0_pct;
   SetWerribeeClayBonds(&c);
-  // fitted to the paper's rectangular (t, w) pairs (data §2), ending at the late-stage 18.9 %
-  c.evaporation.rate_mm_per_h = {{0, 5.8, 10, 20, 30, 46.1, 87.3}, {0.17314, 0.17379, 0.195, 0.18964, 0.17, 0.06906, 0.0}};
+  // fitted to the paper's rectangular (t, w) pairs (data §2) to 46.1 h; then down to 0.05 mm/h at
+  // 60 h and held there (data §2's proposed late rate), until the mean w reaches the paper's late-stage
+  // 18.9 %. The held rate is a demand: once the top has dried to residual the soil delivers less
+  // (recorded as the shortfall). A table that fell to zero at 87.3 h, its integral ending at 18.9 %,
+  // left the paper's size at 24.95 % (2.4 g short); with the held demand resolution 0.5 reaches 20 %
+  // at 88.5 h and 18.9 % at 94.1 h, with w(t) unchanged to 46.1 h (docs/validation.md)
+  c.evaporation.rate_mm_per_h = {{0, 5.8, 10, 20, 30, 46.1, 60}, {0.17314, 0.17379, 0.195, 0.18964, 0.17, 0.06906, 0.05}};
   c.output.snapshot_w_pct = {149.4, 143.6, 124.2, 117.6, 100.7, 96.5, 41.5};
   c.output.crack_map_w_pct = {124.2, 117.6, 100.7, 41.5};
-  c.stop.end_time_h = 90.0;
+  c.stop.end_w_pct = 18.9;
+  c.stop.end_time_h = 150.0;  // a bound, should the delivered flux stall
   return c;
 }
 

@@ -42,7 +42,12 @@ TEST_F(DryingSceneTest, RectangularEvaporationReproducesThePapersWaterContents) 
   EXPECT_NEAR(PrescribedW(c, 5.8), 143.6, 0.05);
   EXPECT_NEAR(PrescribedW(c, 20.0), 100.7, 0.05);
   EXPECT_NEAR(PrescribedW(c, 46.1), 41.5, 0.05);
-  EXPECT_NEAR(PrescribedW(c, 90.0), 18.9, 0.1);  // the late-stage value
+  // then a held late demand: the run ends where the delivered water reaches the late-stage 18.9 %, and
+  // the demand alone would go well past it by 90 h (room for the dried top's shortfall)
+  EXPECT_EQ(c.stop.end_w_pct, 18.9);
+  EXPECT_GT(c.stop.end_time_h, 90.0);
+  EXPECT_LT(PrescribedW(c, 90.0), 18.9 - 10.0);
+  EXPECT_GT(c.evaporation.rate_mm_per_h.y.back(), 0.0) << "the late demand is held, not ended";
   // SR2 starts 1.1 % wetter on the same table
   EXPECT_NEAR(PrescribedW(Preset("sr2"), 20.0), 101.5, 0.1);
 }
