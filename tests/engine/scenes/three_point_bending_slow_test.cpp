@@ -26,7 +26,9 @@ TEST_F(ThreePointBendingSlowTest, SphereBeamCracksFromTheNotchTipUpward) {
   // the 3D beam at resolution 0.3 (radii 1.5–2.3 mm, ~3k spheres)
   CaseSpec c = ThreePointBendingPreset();
   c.resolution = 0.3;
-  c.loading.max_displacement_mm = 1.2;
+  // past the peak (10.2 N at 1.57 mm with the build of 0b3c12e; the 1.2 mm this test once used no longer
+  // reach it, and the beam then had 2 breaks)
+  c.loading.max_displacement_mm = 2.4;
   c.loading.rate_mm_per_s = 25.0;
   Model m;
   State s;
@@ -39,11 +41,16 @@ TEST_F(ThreePointBendingSlowTest, SphereBeamCracksFromTheNotchTipUpward) {
   ASSERT_GE(col.breaks.size(), 10u);
   double peak = 0.0;
   for (const Sample& smp : col.samples) peak = std::max(peak, smp.load);
-  // the first tenth of the breaks sit at the notch tip, and the crack then climbs
-  const size_t early = std::max<size_t>(1, col.breaks.size() / 10);
+  // the first tenth of the tensile breaks sit at the notch tip, and the crack then climbs (the plate
+  // may crush a bond under it first: a mixed-mode break at the top, not the flexural crack)
+  std::vector<const BreakEvent*> tensile;
+  for (const BreakEvent& e : col.breaks)
+    if (e.mode == BreakMode::kTensile) tensile.push_back(&e);
+  ASSERT_GE(tensile.size(), 10u);
+  const size_t early = std::max<size_t>(1, tensile.size() / 10);
   for (size_t k = 0; k < early; ++k) {
-    EXPECT_LT(std::abs(col.breaks[k].position.x() - xc), 3.0 * rmax) << k;
-    EXPECT_LT(col.breaks[k].position.z(), notch + 3.0 * rmax) << k;
+    EXPECT_LT(std::abs(tensile[k]->position.x() - xc), 3.0 * rmax) << k;
+    EXPECT_LT(tensile[k]->position.z(), notch + 3.0 * rmax) << k;
   }
   double zmax = 0.0;
   int central = 0;
