@@ -162,7 +162,6 @@ struct FidelityKnobs {
 };
 FidelityKnobs FidelityKnobsOf(const std::string& fidelity);
 
-
 // One problem found in a case: the proto JSON field path, what is wrong and what is allowed.
 struct FieldViolation {
   std::string field;        // e.g. "hydraulics.n"

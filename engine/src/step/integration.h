@@ -17,7 +17,10 @@
 // every particle, halves the step and resets α = 0.1. The sums are block-wise, so still deterministic.
 // "fire-scaled" is FIRE on density-scaled masses (mechanics_init.h): every particle has the same critical
 // step, and the mixing turns v towards the scaled acceleration F*/m_i (Jacobi-preconditioned FIRE), so
-// soft (wet) particles no longer creep at the step the stiffest (dry) particle allows.
+// soft (wet) particles no longer creep at the step the stiffest (dry) particle allows. Scaled masses
+// follow a particle that stiffens within a relaxation: when this step's Δt would exceed the method's
+// largest step for it (fire_max_step critical steps with FIRE, the safety factor otherwise), its
+// inertial mass and inertia are raised to just allow it, before its velocity is updated.
 //
 // Critical step (Eq. 41): Δt = safety · min_i min(√(m_i/k_i), √(I_i/(r_i² k_s,i))), k_i = Σ (K_n + K_s)
 // over the particle's intact bonds and touching contacts (undamaged stiffness, a bound on the damaged
@@ -25,7 +28,8 @@
 //
 // Instability: any non-finite force, velocity or position, or a particle moving more than half its
 // radius in one step, stops the run with Status::Unstable naming the step, the particle (lowest index)
-// and the quantity; positions are not updated past that point, so outputs never see NaN.
+// and the quantity (for a move too far also its inertial mass, stiffness and critical step); positions
+// are not updated past that point, so outputs never see NaN.
 #ifndef MUDCRACK_STEP_INTEGRATION_H_
 #define MUDCRACK_STEP_INTEGRATION_H_
 
