@@ -23,11 +23,12 @@ Table ToTable(const CaseTable& t, double x_scale, double y_scale) {
 
 }  // namespace
 
-// In the sr1/sc1 studies a coarser threshold is what costs accuracy, even with the breaks stamped along
-// the ramp: between updates the mechanical state lags the water (2× the presets' threshold split sr1's
-// upper half 12–16 pp early, docs/speed-vs-error.md "Along the ramp"). The quick ramp kept micro-cracks
-// and the first macro-crack at the default's errors but suppressed sr1's late curling (0.04 mm at 40 h
-// against 1.5–2.4 mm with the default's rate, resolution 0.35). "reference" lifts the step cap 20× (the
+// FidelityKnobsOf (declared in mudcrack/case.h), and why its multipliers. In the sr1/sc1 studies a
+// coarser threshold is what costs accuracy, even with the breaks stamped along the ramp: between
+// updates the mechanical state lags the water (2× the presets' threshold split sr1's upper half
+// 12–16 pp early, docs/speed-vs-error.md "Along the ramp"). The quick ramp kept micro-cracks and the
+// first macro-crack at the default's errors but suppressed sr1's late curling (0.04 mm at 40 h against
+// 1.5–2.4 mm with the default's rate, resolution 0.35). "reference" lifts the step cap 20× (the
 // presets' 1000 steps to 20 000), so that its relaxations end on the tolerance, not the cap.
 FidelityKnobs FidelityKnobsOf(const std::string& fidelity) {
   FidelityKnobs k;
