@@ -72,7 +72,7 @@ echo
 "$BIN/mudcrack" download "$JOB" --out "$DATA/downloads/$JOB" >/dev/null && \
   echo "quickstart: outputs (summary.json, timeseries.csv, events.csv, result.h5 + result.xmf for ParaView, crack maps) in $DATA/downloads/$JOB"
 echo
-echo "quickstart: the paper's cases:      $BIN/mudcrack presets; SR1 at half the paper's particle size (w = 95 % in under a minute of one core, the paper's last state at 47 h in about 2; the paper's size dried to 20 % in about 27 minutes on 2 cores, README \"Performance\"):"
+echo "quickstart: the paper's cases:      $BIN/mudcrack presets; SR1 at half the paper's particle size (w = 95 % in under a minute of one core; the whole preset, to the paper's late-stage 18.9 % at 94 h, in under 3; the paper's size dried to 20 % in about 27 minutes on 2 cores, README \"Performance\"):"
 echo "                                      $BIN/mudcrack submit sr1 --set resolution=0.5 --watch"
 echo "quickstart: results beside the paper: docs/validation.md; what each speed knob costs: docs/speed-vs-error.md"
 echo "quickstart: to use the CLI yourself:  export MUDCRACK_SERVER=$MUDCRACK_SERVER MUDCRACK_TOKEN=\$(cat $DATA/quickstart.token)"
