@@ -321,8 +321,9 @@ void ExpectSignalCancelsTheRun(const std::string& dir, int sig) {
 
 TEST_F(RunCommandsTest, ARunCutShortByItsWallTimeLimitSaysSoNotDone) {
   const std::string out = dir_ + "/walled";
+  // no end time or end w: on a fast box the small demo reached its preset's end w within 0.5 s
   const Result r = Run(std::string("run ") + kSmallDrying + " --out " + out +
-                       " --set stop.end_time_h=0 --set stop.max_wall_s=0.5 -q");
+                       " --set stop.end_time_h=0 --set stop.end_w_pct=0 --set stop.max_wall_s=0.5 -q");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("stopped by the wall-time limit (stop.max_wall_s = 0.5 s)"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("done;"), std::string::npos) << r.output;

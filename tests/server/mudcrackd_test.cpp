@@ -503,7 +503,9 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   std::string alice = AddUser("alice");
   std::string bob = AddUser("bob");
   StartDaemon();
-  const std::vector<std::string> long_case = {"stop.end_time_h=400", "output.checkpoint_every_s=0.3"};
+  // 2000 h: long enough to be running at the kill (on the box of 2026-12-19 the column ran 400 h in 0.4 s,
+  // done before its first checkpoint was recorded; 2000 h take ≈ 2 s)
+  const std::vector<std::string> long_case = {"stop.end_time_h=2000", "output.checkpoint_every_s=0.3"};
   v1::Job run1 = Submit(alice, long_case);
   v1::Job run2 = Submit(bob, long_case);
   std::vector<v1::Job> queued = {Submit(alice, {"stop.end_time_h=2"}), Submit(bob, {"stop.end_time_h=2"}),
@@ -552,7 +554,7 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   EXPECT_GT(before, 0.0);
   ASSERT_GE(r.series_size(), 2);
   for (int k = 1; k < r.series_size(); ++k) EXPECT_GT(r.series(k).time_h(), r.series(k - 1).time_h());
-  EXPECT_NEAR(r.series(r.series_size() - 1).time_h(), 400.0, 1e-6);
+  EXPECT_NEAR(r.series(r.series_size() - 1).time_h(), 2000.0, 1e-6);
   EXPECT_EQ(Get(alice, run1.id()).attempts(), 2);
   // and it ends where an uninterrupted run of the same case ends
   v1::Job ref = Submit(alice, long_case);
