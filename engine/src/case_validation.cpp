@@ -314,6 +314,7 @@ void CheckMotion(const CaseSpec& c, Checker& k) {
   // above √2 critical steps the explicit step may exceed the stability limit 2/ω_max that the
   // Gershgorin bound ω_max² ≤ 2 k/m guarantees
   k.Range("motion.fire_max_step", m.fire_max_step, Interval{0.0, 1.41, true, false}, "critical steps");
+  k.Integer("motion.fire_restart_steps", m.fire_restart_steps, 0, 1'000'000);
 }
 
 void CheckCoupling(const CaseSpec& c, Checker& k) {
@@ -322,10 +323,10 @@ void CheckCoupling(const CaseSpec& c, Checker& k) {
   // fidelity makes them (quick shortens the ramp 4×, reference also lifts the cap 20×)
   const FidelityKnobs fk = FidelityKnobsOf(c.fidelity);
   const int64_t ramp = std::llround(static_cast<double>(c.coupling.radius_ramp_steps) * fk.radius_ramp_steps);
-  const int64_t cap = c.motion.relax_max_steps * fk.relax_max_steps;
+  const int64_t cap = ScaledRelaxMaxSteps(c.motion.relax_max_steps, fk);
   if (k.Integer("coupling.radius_ramp_steps", c.coupling.radius_ramp_steps, 0, 1'000'000) && ramp >= cap &&
       c.motion.relax_max_steps >= 1) {
-    const bool scaled = fk.radius_ramp_steps != 1.0 || fk.relax_max_steps != 1;
+    const bool scaled = fk.radius_ramp_steps != 1.0 || fk.relax_max_steps != 1.0;
     k.Add("coupling.radius_ramp_steps",
           "must be below motion.relax_max_steps (" + std::to_string(c.motion.relax_max_steps) + "), got " +
               std::to_string(c.coupling.radius_ramp_steps) +

@@ -100,6 +100,7 @@ void CaseToProto(const CaseSpec& c, v1::Case* out) {
   m->set_relax_max_steps(c.motion.relax_max_steps);
   m->set_density(c.motion.density);
   m->set_fire_max_step(c.motion.fire_max_step);
+  m->set_fire_restart_steps(c.motion.fire_restart_steps);
 
   v1::Coupling* cp = out->mutable_coupling();
   cp->set_radius_threshold(c.coupling.radius_threshold);
@@ -206,6 +207,7 @@ void CaseFromProto(const v1::Case& p, CaseSpec* out) {
   c.motion.relax_max_steps = m.relax_max_steps();
   c.motion.density = m.density();
   c.motion.fire_max_step = m.fire_max_step();
+  c.motion.fire_restart_steps = m.fire_restart_steps();
 
   const v1::Coupling& cp = p.coupling();
   c.coupling.radius_threshold = cp.radius_threshold();

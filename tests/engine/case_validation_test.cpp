@@ -357,14 +357,22 @@ TEST_F(CaseValidationTest, ARadiusRampMustBeNonNegativeAndShorterThanTheRelaxati
   ExpectProblem(c, "coupling.radius_ramp_steps", {"motion.relax_max_steps", "500"});
   c.coupling.radius_ramp_steps = 100;
   EXPECT_TRUE(ValidateCase(c).empty());
-  // both as the fidelity makes them: quick's ramp is a quarter, reference's cap 20×
-  c.motion.relax_max_steps = 300;
-  c.coupling.radius_ramp_steps = 400;
-  c.fidelity = "quick";  // a ramp of 100 under 300
+  // both as the fidelity makes them: quick's ramp is a quarter under half the cap, reference's cap 20×
+  c.motion.relax_max_steps = 600;
+  c.coupling.radius_ramp_steps = 800;
+  c.fidelity = "quick";  // a ramp of 200 under 300
   EXPECT_TRUE(ValidateCase(c).empty());
   c.coupling.radius_ramp_steps = 1400;  // 350 under 300
   ExpectProblem(c, "coupling.radius_ramp_steps", {"fidelity quick", "350", "300"});
-  c.fidelity = "reference";  // 350 under 6000
+  c.fidelity = "reference";  // 350 under 12000
+  EXPECT_TRUE(ValidateCase(c).empty());
+}
+
+TEST_F(CaseValidationTest, AFireRestartIsANonNegativeStepCount) {
+  CaseSpec c = Valid();
+  c.motion.fire_restart_steps = -3;
+  ExpectProblem(c, "motion.fire_restart_steps", {"[0, 1000000]", "-3"});
+  c.motion.fire_restart_steps = 20;
   EXPECT_TRUE(ValidateCase(c).empty());
 }
 

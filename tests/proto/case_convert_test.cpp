@@ -66,6 +66,7 @@ CaseSpec EveryFieldSet(bool flags) {
   c.motion.relax_max_steps = 123456789012;
   c.motion.density = 1400.0;
   c.motion.fire_max_step = 0.8;
+  c.motion.fire_restart_steps = 35;
   c.coupling = {2e-4, 150, flags, flags};
   c.loading = {0.02, 1.5, 22.0, 11.0, 101.0};
   c.output.sample_every_h = 0.5;
@@ -160,6 +161,7 @@ TEST_F(CaseConvertTest, ProtoRoundTripKeepsEveryFieldWithFlagsFalse) {
   EXPECT_EQ(back.bond.tensile_strength_kpa.x, original.bond.tensile_strength_kpa.x);
   EXPECT_DOUBLE_EQ(back.contact.mould_friction, 0.05);
   EXPECT_EQ(back.motion.relax_max_steps, 123456789012);
+  EXPECT_EQ(back.motion.fire_restart_steps, 35);
   EXPECT_FALSE(back.coupling.mechanics);
   EXPECT_EQ(back.coupling.radius_ramp_steps, 150);
   EXPECT_DOUBLE_EQ(back.loading.span_mm, 101.0);

@@ -94,6 +94,8 @@ struct MotionSpec {
   double fire_max_step = 1.0;          // FIRE's largest step, in critical steps √(m/k) of Eq. 41 [-]
   double relax_tolerance = 1e-3;       // unbalanced-force ratio against the fixed force scale [-]
   int64_t relax_max_steps = 20000;     // step cap per relaxation [-]
+  int64_t fire_restart_steps = 0;      // FIRE: stop and restart when the unbalanced ratio has made no new
+                                       // minimum for this many steps after the ramp (0: only on P ≤ 0) [-]
   double density = 1316.0;             // bulk density of the slurry for inertia when not derived [kg/m³]
 };
 
@@ -149,17 +151,24 @@ struct CaseSpec {
 };
 
 // What a case's fidelity does to its speed knobs (docs/speed-vs-error.md): multipliers on
-// coupling.radius_threshold, coupling.radius_ramp_steps, motion.relax_tolerance and
-// motion.relax_max_steps, and whether it takes the explicit hydraulic step. "quick" moves the radii 4×
-// faster; "reference" updates 4× more often at the same ramp rate, to a 10× tighter tolerance, with the
-// step cap lifted 20× and the explicit step; "default" (and any other name) changes nothing.
+// coupling.radius_threshold, coupling.radius_ramp_steps, motion.relax_tolerance, motion.relax_max_steps
+// and hydraulics.max_step_s, whether it takes the explicit hydraulic step, and the FIRE restart it
+// turns on where the case has none. "quick" updates at 1.5× the radius change, moves the radii 4× faster,
+// to a 3× looser tolerance under half the step cap, with 2× the hydraulic step and a restart after 20
+// steps without progress; "reference" updates 4× more often at the same ramp rate, to a 10× tighter
+// tolerance, with the step cap lifted 20× and the explicit step; "default" (and any other name) changes
+// nothing.
 struct FidelityKnobs {
   double radius_threshold = 1.0;
   double radius_ramp_steps = 1.0;
   double relax_tolerance = 1.0;
-  int64_t relax_max_steps = 1;
+  double relax_max_steps = 1.0;
+  double hydraulic_max_step = 1.0;
   bool explicit_hydraulics = false;
+  int64_t fire_restart_steps = 0;  // used when the case's motion.fire_restart_steps is 0
 };
+// The step cap as the fidelity makes it (≥ 1).
+int64_t ScaledRelaxMaxSteps(int64_t case_cap, const FidelityKnobs& k);
 FidelityKnobs FidelityKnobsOf(const std::string& fidelity);
 
 // One problem found in a case: the proto JSON field path, what is wrong and what is allowed.

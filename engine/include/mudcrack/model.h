@@ -80,6 +80,7 @@ struct MotionParams {
   double fire_max_step = 1.0;      // FIRE's largest step / the critical step √(m/k) [-]
   double relax_tolerance = 1e-3;
   int64_t relax_max_steps = 20000;
+  int64_t fire_restart_steps = 0;  // FIRE restart after this many steps without a new minimum ratio (0: off)
 
   bool UsesFire() const { return relaxation == "fire" || relaxation == "fire-scaled"; }
 };

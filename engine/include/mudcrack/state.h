@@ -151,6 +151,7 @@ struct Counters {
   int64_t mechanical_steps = 0;
   int64_t relaxations = 0;
   int64_t unconverged_relaxations = 0;  // relaxations stopped by motion.relax_max_steps, not the tolerance
+  int64_t fire_restarts = 0;            // FIRE restarts on a stalled ratio (motion.fire_restart_steps)
   int64_t broken_soil_soil = 0;
   int64_t broken_soil_boundary = 0;
 };

@@ -68,7 +68,8 @@ nlohmann::ordered_json CaseToJsonObject(const CaseSpec& c) {
   j["motion"] = {{"local_damping", mo.local_damping},     {"gravity_m_per_s2", mo.gravity_m_per_s2},
                  {"safety_factor", mo.safety_factor},     {"relaxation", mo.relaxation},
                  {"relax_tolerance", mo.relax_tolerance}, {"relax_max_steps", mo.relax_max_steps},
-                 {"density", mo.density},                 {"fire_max_step", mo.fire_max_step}};
+                 {"density", mo.density},                 {"fire_max_step", mo.fire_max_step},
+                 {"fire_restart_steps", mo.fire_restart_steps}};
   const CouplingSpec& cp = c.coupling;
   j["coupling"] = {
       {"radius_threshold", cp.radius_threshold}, {"radius_ramp_steps", cp.radius_ramp_steps},

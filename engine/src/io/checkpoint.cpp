@@ -22,11 +22,12 @@ constexpr int64_t kVersion = 1;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
 
 // Fields added to version 1 after its first files: a checkpoint without one reads it as empty or 0
-// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation count; the water
-// and time of the last mechanical update, without which the next update's breaks are stamped at its end).
+// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation and FIRE-restart
+// counts; the water and time of the last mechanical update, without which the next update's breaks are
+// stamped at its end).
 bool AddedLater(const char* name) {
-  for (const char* later : {"bonds/mode_angle", "counters/unconverged_relaxations", "shrink/water_at_update",
-                            "shrink/time_at_update"})
+  for (const char* later : {"bonds/mode_angle", "counters/unconverged_relaxations", "counters/fire_restarts",
+                            "shrink/water_at_update", "shrink/time_at_update"})
     if (std::strcmp(name, later) == 0) return true;
   return false;
 }
@@ -100,6 +101,7 @@ void VisitState(S& s, V&& v) {
   v("counters/mechanical_steps", k.mechanical_steps, Len::kAny);
   v("counters/relaxations", k.relaxations, Len::kAny);
   v("counters/unconverged_relaxations", k.unconverged_relaxations, Len::kAny);
+  v("counters/fire_restarts", k.fire_restarts, Len::kAny);
   v("counters/broken_soil_soil", k.broken_soil_soil, Len::kAny);
   v("counters/broken_soil_boundary", k.broken_soil_boundary, Len::kAny);
   // the mechanics work arrays are derived, but saving them too makes the restored state the saved one

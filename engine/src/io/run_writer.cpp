@@ -462,6 +462,7 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
                 {"mechanical", s.counters.mechanical_steps},
                 {"relaxations", s.counters.relaxations},
                 {"unconverged_relaxations", s.counters.unconverged_relaxations},
+                {"fire_restarts", s.counters.fire_restarts},
                 // a relaxation that reaches the cap is unconverged by design in the capped presets: what
                 // it left unsettled carries into the next one; the end state's ratio says what is left,
                 // against the fixed force scale (the mean soil particle weight, or without gravity the mean

@@ -1,5 +1,6 @@
 // ModelParamsFromCase: the one place where a case's lab units (mm, h, %, kPa, µm) become the Model's
 // SI parameters shared by every scene.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -33,15 +34,24 @@ Table ToTable(const CaseTable& t, double x_scale, double y_scale) {
 FidelityKnobs FidelityKnobsOf(const std::string& fidelity) {
   FidelityKnobs k;
   if (fidelity == "quick") {
+    k.radius_threshold = 1.5;
     k.radius_ramp_steps = 0.25;
+    k.relax_tolerance = 3.0;
+    k.relax_max_steps = 0.5;
+    k.hydraulic_max_step = 2.0;
+    k.fire_restart_steps = 20;
   } else if (fidelity == "reference") {
     k.radius_threshold = 0.25;
     k.radius_ramp_steps = 0.25;
     k.relax_tolerance = 0.1;
-    k.relax_max_steps = 20;
+    k.relax_max_steps = 20.0;
     k.explicit_hydraulics = true;
   }
   return k;
+}
+
+int64_t ScaledRelaxMaxSteps(int64_t case_cap, const FidelityKnobs& k) {
+  return std::max<int64_t>(1, std::llround(static_cast<double>(case_cap) * k.relax_max_steps));
 }
 
 Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
@@ -110,12 +120,15 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   mp.fire_max_step = c.motion.fire_max_step;
   mp.relax_tolerance = c.motion.relax_tolerance;
   mp.relax_max_steps = c.motion.relax_max_steps;
+  mp.fire_restart_steps = c.motion.fire_restart_steps;
   m->particle_density = c.motion.density;
 
   // fidelity bundles the coupling knobs as multipliers on the case's values (FidelityKnobsOf below)
   const FidelityKnobs fk = FidelityKnobsOf(c.fidelity);
   mp.relax_tolerance *= fk.relax_tolerance;
-  mp.relax_max_steps *= fk.relax_max_steps;
+  mp.relax_max_steps = ScaledRelaxMaxSteps(c.motion.relax_max_steps, fk);
+  if (mp.fire_restart_steps == 0) mp.fire_restart_steps = fk.fire_restart_steps;
+  m->hydraulics.max_step *= fk.hydraulic_max_step;
   if (fk.explicit_hydraulics) m->hydraulics.scheme = "explicit";
 
   CouplingParams& cp = m->coupling;

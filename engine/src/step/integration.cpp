@@ -83,6 +83,13 @@ inline void Gather(const Model& m, const State& s, int32_t q, Vec3* f, Vec3* t, 
   *ks = kssum;
 }
 
+// FIRE's state after P ≤ 0 or a restart: half the step, α back to its start.
+inline void ResetFire(MechanicsWork& w) {
+  w.fire_scale *= 0.5;
+  w.fire_alpha = 0.1;
+  w.fire_positive = 0;
+}
+
 inline double ParticleDt2(double mass, double inertia, double r, double k, double ks) {
   double dt2 = std::numeric_limits<double>::infinity();
   if (k > 0.0) dt2 = mass / k;
@@ -163,6 +170,17 @@ double CriticalTimeStep(const Model& m, const State& s) {
   }
   if (!std::isfinite(dt2)) return 0.0;
   return m.motion.safety_factor * std::sqrt(dt2);
+}
+
+void RestartFire(const Model& m, State& s) {
+  ParticleState& p = s.particles;
+  const int32_t n = std::min<int32_t>(m.n_soil, static_cast<int32_t>(p.v.size()));
+  for (int32_t q = 0; q < n; ++q) {
+    p.v[q].setZero();
+    p.omega[q].setZero();
+  }
+  ResetFire(s.mech);
+  s.dt_mech *= 0.5;  // already set from the old scale at the end of the last step
 }
 
 double KineticEnergy(const Model& m, const State& s, const std::vector<Vec3>& v, const std::vector<Vec3>& omega) {
@@ -264,9 +282,7 @@ Status IntegrateMotion(const Model& m, State& s) {
       }
     } else {
       fire_stop = true;
-      w.fire_scale *= 0.5;
-      w.fire_alpha = 0.1;
-      w.fire_positive = 0;
+      ResetFire(w);
     }
   }
 

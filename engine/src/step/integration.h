@@ -56,6 +56,11 @@ void ComputeParticleStiffness(const Model& m, State& s);
 // only the two ends of the listed bonds (after they broke).
 void RefreshBondStiffness(const Model& m, State& s, const std::vector<int32_t>* only);
 
+// Stops every soil particle (v = ω = 0) and restarts FIRE as a step with P ≤ 0 does: the step halved (the
+// next one's too), α = 0.1, the count of positive steps reset. RelaxToEquilibrium calls it when the
+// unbalanced ratio has stalled (motion.fire_restart_steps).
+void RestartFire(const Model& m, State& s);
+
 // Kinetic energy Σ ½ m v² + ½ I ω² with the given velocities and physical masses [J].
 double KineticEnergy(const Model& m, const State& s, const std::vector<Vec3>& v, const std::vector<Vec3>& omega);
 

@@ -36,6 +36,7 @@ struct RelaxReport {
   double unbalanced = 0.0;    // final unbalanced-force ratio
   bool converged = false;     // ratio fell below Model::motion.relax_tolerance within the cap
   int64_t ramp_steps = 0;     // length of the radius ramp applied (0: none), the cap included
+  int64_t fire_restarts = 0;  // FIRE restarts on a stalled ratio (motion.fire_restart_steps)
 };
 
 // The water-dependent bond parameters of BondState (UpdateBondParameters), as a set that a ramp can

@@ -2,8 +2,10 @@
 // steps until the unbalanced-force ratio against the FIXED force scale s.force_scale is below the
 // tolerance, physics.md §6, optionally moving the radii to their new values over its first steps); a
 // relaxation that reaches motion.relax_max_steps first is counted in s.counters.unconverged_relaxations,
-// so a run's summary says how many equilibria were not reached).
+// so a run's summary says how many equilibria were not reached; with motion.fire_restart_steps, FIRE is
+// restarted where the ratio stalls, counted in s.counters.fire_restarts).
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "step/bond_forces.h"
@@ -95,6 +97,13 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
   if (bonds_from != nullptr) bonds_to = {s.bonds.kn, s.bonds.strength, s.bonds.softening, s.bonds.area};
   const int64_t level_steps = std::max<int64_t>(1, ramp_steps / kBondRampLevels);
   rep.ramp_steps = ramp_steps;
+  // FIRE restart on a stalled ratio: after the ramp, motion.fire_restart_steps steps without a new
+  // minimum stop everything and restart FIRE. Why: past its minimum the ratio of a late sr1 relaxation
+  // (paper size) drifted up again for 100–200 steps while α decayed towards 0 and the kinetic energy
+  // grew, until the power turned negative; from a stop it fell below the tolerance within ~30 steps.
+  const int64_t restart_after = m.motion.UsesFire() ? m.motion.fire_restart_steps : 0;
+  double best = std::numeric_limits<double>::infinity();
+  int64_t since_best = 0;
   Status st;
   while (rep.steps < cap) {
     if (cancel != nullptr && (rep.steps & 255) == 0 && cancel->load(std::memory_order_relaxed)) {
@@ -115,6 +124,17 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
       rep.converged = true;
       break;
     }
+    if (restart_after > 0 && rep.steps >= ramp_steps) {
+      if (rep.unbalanced < best) {
+        best = rep.unbalanced;
+        since_best = 0;
+      } else if (++since_best >= restart_after) {
+        RestartFire(m, s);
+        ++rep.fire_restarts;
+        best = rep.unbalanced;
+        since_best = 0;
+      }
+    }
   }
   if (rep.steps < ramp_steps) {  // stopped early
     SetRampRadii(m, s, *ramp->from, target, 1.0);
@@ -122,6 +142,7 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
   }
   ++s.counters.relaxations;
   if (st.ok() && !rep.converged) ++s.counters.unconverged_relaxations;
+  s.counters.fire_restarts += rep.fire_restarts;
   if (report != nullptr) *report = rep;
   return st;
 }

@@ -96,7 +96,7 @@ class CheckpointTest : public ::testing::Test {
     fill(s->shrink.radius_at_update);
     fill(s->shrink.water_at_update);
     s->shrink.time_at_update = 1234.5;
-    s->counters = {11, 22, 33, 4, 0, 0};
+    s->counters = {11, 22, 33, 4, 5, 0, 0};
     s->mech.valid = true;
     s->mech.rebuild_contacts = false;
     s->mech.bond_offset.assign(s->particles.x.size() + 1, 2);
@@ -190,6 +190,7 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
   EXPECT_EQ(r.counters.mechanical_steps, s_.counters.mechanical_steps);
   EXPECT_EQ(r.counters.relaxations, s_.counters.relaxations);
   EXPECT_EQ(r.counters.unconverged_relaxations, s_.counters.unconverged_relaxations);
+  EXPECT_EQ(r.counters.fire_restarts, s_.counters.fire_restarts);
   EXPECT_EQ(r.counters.broken_soil_soil, s_.counters.broken_soil_soil);
   EXPECT_EQ(r.counters.broken_soil_boundary, s_.counters.broken_soil_boundary);
   EXPECT_EQ(r.mech.valid, s_.mech.valid);
@@ -238,7 +239,7 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   EXPECT_EQ(sizeof(HydraulicSolverWork), 10 * sizeof(std::vector<double>) + sizeof(int64_t) + sizeof(double));
   EXPECT_EQ(sizeof(HydraulicState), 9 * sizeof(std::vector<double>) + 4 * sizeof(double) + sizeof(HydraulicSolverWork));
   EXPECT_EQ(sizeof(ShrinkState), 3 * sizeof(std::vector<double>) + sizeof(double));
-  EXPECT_EQ(sizeof(Counters), 6 * sizeof(int64_t));
+  EXPECT_EQ(sizeof(Counters), 7 * sizeof(int64_t));
   EXPECT_EQ(sizeof(MechanicsWork), 8 + 12 * sizeof(std::vector<double>) + 7 * sizeof(double));
   EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
                                sizeof(HydraulicState) + sizeof(ShrinkState) + sizeof(Counters) +
@@ -327,6 +328,7 @@ TEST_F(CheckpointTest, OlderCheckpointWithoutTheLaterFieldsReadsThemAsEmptyAndZe
     ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
     ASSERT_TRUE(f->Remove("/state/bonds/mode_angle").ok());
     ASSERT_TRUE(f->Remove("/state/counters/unconverged_relaxations").ok());
+    ASSERT_TRUE(f->Remove("/state/counters/fire_restarts").ok());
     ASSERT_TRUE(f->Remove("/state/shrink/water_at_update").ok());
     ASSERT_TRUE(f->Remove("/state/shrink/time_at_update").ok());
     ASSERT_TRUE(f->Close().ok());
@@ -336,6 +338,7 @@ TEST_F(CheckpointTest, OlderCheckpointWithoutTheLaterFieldsReadsThemAsEmptyAndZe
   ASSERT_TRUE(st.ok()) << st.ToString();
   EXPECT_TRUE(r.bonds.mode_angle.empty());
   EXPECT_EQ(r.counters.unconverged_relaxations, 0);
+  EXPECT_EQ(r.counters.fire_restarts, 0);
   EXPECT_TRUE(r.shrink.water_at_update.empty());
   EXPECT_EQ(r.shrink.time_at_update, 0.0);
   EXPECT_TRUE(SameBits(r.bonds.damage, s_.bonds.damage));

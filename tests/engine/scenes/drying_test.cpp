@@ -100,7 +100,7 @@ TEST_F(DryingSceneTest, EveryPresetIsValidAndUnknownNamesAreListed) {
   EXPECT_NE(st.message().find("demo"), std::string::npos);
 }
 
-TEST_F(DryingSceneTest, FidelityQuickensTheRampOrRefinesTheUpdatesTheToleranceTheStepCapAndTheWaterStep) {
+TEST_F(DryingSceneTest, FidelityQuickensOrRefinesTheUpdatesTheRampTheToleranceTheStepCapAndTheWaterStep) {
   CaseSpec c = Preset("sr1");
   Model base, quick, reference;
   ASSERT_TRUE(ModelParamsFromCase(c, &base).ok());
@@ -111,21 +111,32 @@ TEST_F(DryingSceneTest, FidelityQuickensTheRampOrRefinesTheUpdatesTheToleranceTh
   EXPECT_DOUBLE_EQ(base.coupling.radius_threshold, 1.6e-2);
   EXPECT_EQ(base.motion.relaxation, "fire-scaled");
   EXPECT_DOUBLE_EQ(base.motion.fire_max_step, 1.3);
-  EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 1.6e-2);
+  EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 2.4e-2);
   EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 4e-3);
   // quick: 4× the radius change per DEM step; reference: the default's rate over a quarter of the change
   EXPECT_EQ(base.coupling.radius_ramp_steps, 400);
   EXPECT_EQ(quick.coupling.radius_ramp_steps, 100);
   EXPECT_EQ(reference.coupling.radius_ramp_steps, 100);
-  EXPECT_DOUBLE_EQ(quick.motion.relax_tolerance, base.motion.relax_tolerance);
+  EXPECT_DOUBLE_EQ(quick.motion.relax_tolerance, 3.0 * base.motion.relax_tolerance);
   EXPECT_DOUBLE_EQ(reference.motion.relax_tolerance, 0.1 * base.motion.relax_tolerance);
   EXPECT_EQ(base.hydraulics.scheme, "implicit");
   EXPECT_EQ(quick.hydraulics.scheme, "implicit");
   EXPECT_EQ(reference.hydraulics.scheme, "explicit");
-  // the presets cap a relaxation at 1000 DEM steps; reference lets it run to the tolerance
+  // quick doubles the implicit water step
+  EXPECT_DOUBLE_EQ(quick.hydraulics.max_step, 2.0 * base.hydraulics.max_step);
+  EXPECT_DOUBLE_EQ(reference.hydraulics.max_step, base.hydraulics.max_step);
+  // the presets cap a relaxation at 1000 DEM steps; quick at 500; reference lets it run to the tolerance
   EXPECT_EQ(base.motion.relax_max_steps, 1000);
-  EXPECT_EQ(quick.motion.relax_max_steps, 1000);
+  EXPECT_EQ(quick.motion.relax_max_steps, 500);
   EXPECT_EQ(reference.motion.relax_max_steps, 20000);
+  // only quick restarts a stalled FIRE, and a case's own setting wins over it
+  EXPECT_EQ(base.motion.fire_restart_steps, 0);
+  EXPECT_EQ(quick.motion.fire_restart_steps, 20);
+  EXPECT_EQ(reference.motion.fire_restart_steps, 0);
+  c.fidelity = "quick";
+  c.motion.fire_restart_steps = 50;
+  ASSERT_TRUE(ModelParamsFromCase(c, &quick).ok());
+  EXPECT_EQ(quick.motion.fire_restart_steps, 50);
 }
 
 TEST_F(DryingSceneTest, SceneVolumesSolidsAndBondsFollowTheCase) {

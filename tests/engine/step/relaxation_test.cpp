@@ -145,7 +145,7 @@ TEST_F(RelaxationTest, ARampWithTheLastBondParametersMovesThemAlongAndEndsOnTheN
 // A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
 // relaxation method; returns the steps used and the mean settlement of the soil.
 void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3,
-                 double fire_max_step = 1.0, double* largest_step_ratio = nullptr) {
+                 double fire_max_step = 1.0, double* largest_step_ratio = nullptr, int64_t fire_restart_steps = 0) {
   PackingSpec spec;
   spec.length = 10e-3;
   spec.width = 6e-3;
@@ -176,6 +176,7 @@ void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settle
   m.motion.relax_tolerance = tol;
   m.motion.relax_max_steps = 200000;
   m.motion.fire_max_step = fire_max_step;
+  m.motion.fire_restart_steps = fire_restart_steps;
   m.source.threads = 1;
   State s;
   InitMechanics(m, s);
@@ -288,6 +289,39 @@ TEST_F(RelaxationTest, FireStepsNeverExceedTheirCapAndALargerCapConvergesInFewer
   EXPECT_GT(ratio_large, 0.6);  // FIRE did grow its step past the smaller cap
   EXPECT_LT(large.steps, small.steps);
   EXPECT_NEAR(d_large, d_small, 0.03 * d_small);
+}
+
+TEST_F(RelaxationTest, AStalledFireRelaxationIsRestartedAndReachesTheSameEquilibrium) {
+  RelaxReport plain, restarted;
+  double d_plain = 0.0, d_restarted = 0.0;
+  SettleLayer("fire-scaled", &plain, &d_plain, 1e-4);
+  // a restart after 10 steps without a new minimum of the ratio (quick's 20 never fires in this small
+  // layer, whose ratio falls steadily)
+  SettleLayer("fire-scaled", &restarted, &d_restarted, 1e-4, 1.0, nullptr, 10);
+  ASSERT_TRUE(plain.converged);
+  ASSERT_TRUE(restarted.converged) << "unbalanced " << restarted.unbalanced << " after " << restarted.steps;
+  EXPECT_EQ(plain.fire_restarts, 0);
+  EXPECT_GT(restarted.fire_restarts, 0);
+  EXPECT_NEAR(d_restarted, d_plain, 0.01 * d_plain);
+}
+
+TEST_F(RelaxationTest, AFireRestartStopsTheSoilAndHalvesTheStep) {
+  m_.motion.relaxation = "fire";
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(StepMechanics(m_, s_, nullptr).ok());
+  const double dt = s_.dt_mech, scale = s_.mech.fire_scale;
+  double moving = 0.0;
+  for (int32_t i = 0; i < m_.n_soil; ++i) moving = std::max(moving, s_.particles.v[i].norm());
+  ASSERT_GT(moving, 0.0);
+  s_.mech.fire_alpha = 0.05;
+  RestartFire(m_, s_);
+  for (int32_t i = 0; i < m_.n_soil; ++i) {
+    EXPECT_EQ(s_.particles.v[i], Vec3::Zero());
+    EXPECT_EQ(s_.particles.omega[i], Vec3::Zero());
+  }
+  EXPECT_DOUBLE_EQ(s_.dt_mech, 0.5 * dt);
+  EXPECT_DOUBLE_EQ(s_.mech.fire_scale, 0.5 * scale);
+  EXPECT_DOUBLE_EQ(s_.mech.fire_alpha, 0.1);
+  EXPECT_EQ(s_.mech.fire_positive, 0);
 }
 
 // A packed layer on a fixed base with weak bonds and a strong pseudo-gravity: bonds break, particles
