@@ -29,8 +29,12 @@ Table ToTable(const CaseTable& t, double x_scale, double y_scale) {
 // updates the mechanical state lags the water (2× the presets' threshold split sr1's upper half
 // 12–16 pp early, docs/speed-vs-error.md "Along the ramp"). The quick ramp kept micro-cracks and the
 // first macro-crack at the default's errors but suppressed sr1's late curling (0.04 mm at 40 h against
-// 1.5–2.4 mm with the default's rate, resolution 0.35). "reference" lifts the step cap 20× (the
-// presets' 1000 steps to 20 000), so that its relaxations end on the tolerance, not the cap.
+// 1.5–2.4 mm with the default's rate, resolution 0.35). With the FIRE restart (relaxation.cpp) quick's
+// threshold, tolerance, cap and water step could move further: at the paper's size sr1's first
+// macro-crack came 0.5 pp from the reference's after 13 325 DEM steps (about 2 minutes on 2 threads),
+// where the ramp alone took 28 490 steps and was 1.7 pp off ("A `quick` of about 2 minutes").
+// "reference" lifts the step cap 20× (the presets' 1000 steps to 20 000), so that its relaxations end
+// on the tolerance, not the cap.
 FidelityKnobs FidelityKnobsOf(const std::string& fidelity) {
   FidelityKnobs k;
   if (fidelity == "quick") {
