@@ -122,16 +122,14 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   mp.safety_factor = c.motion.safety_factor;
   mp.relaxation = c.motion.relaxation;
   mp.fire_max_step = c.motion.fire_max_step;
-  mp.relax_tolerance = c.motion.relax_tolerance;
-  mp.relax_max_steps = c.motion.relax_max_steps;
-  mp.fire_restart_steps = c.motion.fire_restart_steps;
   m->particle_density = c.motion.density;
 
-  // fidelity bundles the coupling knobs as multipliers on the case's values (FidelityKnobsOf below)
+  // fidelity bundles the coupling knobs as multipliers on the case's values, and the FIRE restart where
+  // the case sets none (FidelityKnobsOf above)
   const FidelityKnobs fk = FidelityKnobsOf(c.fidelity);
-  mp.relax_tolerance *= fk.relax_tolerance;
+  mp.relax_tolerance = c.motion.relax_tolerance * fk.relax_tolerance;
   mp.relax_max_steps = ScaledRelaxMaxSteps(c.motion.relax_max_steps, fk);
-  if (mp.fire_restart_steps == 0) mp.fire_restart_steps = fk.fire_restart_steps;
+  mp.fire_restart_steps = c.motion.fire_restart_steps > 0 ? c.motion.fire_restart_steps : fk.fire_restart_steps;
   m->hydraulics.max_step *= fk.hydraulic_max_step;
   if (fk.explicit_hydraulics) m->hydraulics.scheme = "explicit";
 
