@@ -74,6 +74,8 @@ echo
 echo
 echo "quickstart: the paper's cases:      $BIN/mudcrack presets; SR1 at half the paper's particle size (w = 95 % in under a minute of one core; the whole preset, to the paper's late-stage 18.9 % at 94 h, in under 3; the paper's size dried to 20 % in about 27 minutes on 2 cores, README \"Performance\"):"
 echo "                                      $BIN/mudcrack submit sr1 --set resolution=0.5 --watch"
+echo "quickstart: the paper's size to its first macro-crack in about 2 minutes on 2 cores (fidelity=quick, 0.5 pp from the reference):"
+echo "                                      $BIN/mudcrack submit sr1 --set fidelity=quick --set stop.end_time_h=16.2 --set threads=2 --watch"
 echo "quickstart: results beside the paper: docs/validation.md; what each speed knob costs: docs/speed-vs-error.md"
 echo "quickstart: to use the CLI yourself:  export MUDCRACK_SERVER=$MUDCRACK_SERVER MUDCRACK_TOKEN=\$(cat $DATA/quickstart.token)"
 echo "quickstart: to stop the daemon:       kill \$(cat $DATA/mudcrackd.pid)     (SIGTERM: running jobs checkpoint and requeue)"
