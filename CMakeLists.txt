@@ -14,6 +14,13 @@ option(MUDCRACK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitiz
 option(MUDCRACK_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
 option(MUDCRACK_NATIVE "Tune for the build machine (-march=native)" OFF)
 
+# ccache, when installed, makes rebuilds after a branch switch or a clean build directory cheap.
+find_program(MUDCRACK_CCACHE ccache)
+if(MUDCRACK_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${MUDCRACK_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${MUDCRACK_CCACHE})
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(MudcrackCompilerOptions)

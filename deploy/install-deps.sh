@@ -22,6 +22,7 @@ PACKAGES=(
   libpng-dev zlib1g-dev             # crack-map PNGs
   libssl-dev                        # token hashing (SHA-256), optional TLS
   python3-numpy python3-matplotlib  # report and study plots
+  ccache                            # compiler cache (CMake uses it as the launcher when present)
 )
 
 missing=()
