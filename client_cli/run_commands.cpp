@@ -21,6 +21,7 @@
 
 #include "case_convert.h"
 #include "mudcrack/case.h"
+#include "mudcrack/case_fields.h"
 #include "mudcrack/outputs.h"
 #include "mudcrack/scene.h"
 #include "mudcrack/simulation.h"
@@ -255,6 +256,10 @@ const char* ExitCodesHelp() {
 void AddRunCommands(CLI::App& app) {
   CLI::App* presets = app.add_subcommand("presets", "List the presets (named, complete cases) with a description");
   presets->callback([] { RunPresets(); });
+
+  CLI::App* reference = app.add_subcommand(
+      "case-reference", "Print the case-file reference (docs/case-file.md): every field, its unit, range and default");
+  reference->callback([] { std::fputs(CaseReferenceMarkdown().c_str(), stdout); });
 
   auto preset_name = std::make_shared<std::string>();
   auto preset_sets = std::make_shared<std::vector<std::string>>();

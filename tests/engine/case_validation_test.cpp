@@ -1,6 +1,7 @@
 // Tests for engine/src/case_validation.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "mudcrack/case.h"
+#include "mudcrack/case_fields.h"
 #include "mudcrack/scene.h"
 
 namespace mudcrack {
@@ -46,75 +48,33 @@ class CaseValidationTest : public ::testing::Test {
     for (const std::string& w : words) EXPECT_NE(v->description.find(w), std::string::npos) << v->description;
   }
 
-  // Every double field of a case, by its proto JSON path.
+  // Every number of a valid case, by its proto JSON path: each number field of the field table, and the
+  // second x and the first y of each table (Valid() gives every table three points).
   static std::vector<std::pair<std::string, std::function<double&(CaseSpec&)>>> DoubleFields() {
-    return {
-        {"resolution", [](CaseSpec& c) -> double& { return c.resolution; }},
-        {"geometry.length_mm", [](CaseSpec& c) -> double& { return c.geometry.length_mm; }},
-        {"geometry.width_mm", [](CaseSpec& c) -> double& { return c.geometry.width_mm; }},
-        {"geometry.diameter_mm", [](CaseSpec& c) -> double& { return c.geometry.diameter_mm; }},
-        {"geometry.height_mm", [](CaseSpec& c) -> double& { return c.geometry.height_mm; }},
-        {"geometry.r_min_mm", [](CaseSpec& c) -> double& { return c.geometry.r_min_mm; }},
-        {"geometry.r_max_mm", [](CaseSpec& c) -> double& { return c.geometry.r_max_mm; }},
-        {"geometry.boundary_layers", [](CaseSpec& c) -> double& { return c.geometry.boundary_layers; }},
-        {"soil.w0_pct", [](CaseSpec& c) -> double& { return c.soil.w0_pct; }},
-        {"soil.specific_gravity", [](CaseSpec& c) -> double& { return c.soil.specific_gravity; }},
-        {"soil.water_density", [](CaseSpec& c) -> double& { return c.soil.water_density; }},
-        {"soil.shrinkage_coefficient", [](CaseSpec& c) -> double& { return c.soil.shrinkage_coefficient; }},
-        {"soil.shrinkage_limit_pct", [](CaseSpec& c) -> double& { return c.soil.shrinkage_limit_pct; }},
-        {"hydraulics.theta_s", [](CaseSpec& c) -> double& { return c.hydraulics.theta_s; }},
-        {"hydraulics.theta_r", [](CaseSpec& c) -> double& { return c.hydraulics.theta_r; }},
-        {"hydraulics.alpha", [](CaseSpec& c) -> double& { return c.hydraulics.alpha; }},
-        {"hydraulics.n", [](CaseSpec& c) -> double& { return c.hydraulics.n; }},
-        {"hydraulics.ks_m_per_h", [](CaseSpec& c) -> double& { return c.hydraulics.ks_m_per_h; }},
-        {"hydraulics.constant_diffusivity_mm2_per_h",
-         [](CaseSpec& c) -> double& { return c.hydraulics.constant_diffusivity_mm2_per_h; }},
-        {"hydraulics.saturation_guard", [](CaseSpec& c) -> double& { return c.hydraulics.saturation_guard; }},
-        {"hydraulics.fourier_number", [](CaseSpec& c) -> double& { return c.hydraulics.fourier_number; }},
-        {"hydraulics.max_step_s", [](CaseSpec& c) -> double& { return c.hydraulics.max_step_s; }},
-        {"evaporation.rate_mm_per_h.x[1]", [](CaseSpec& c) -> double& { return c.evaporation.rate_mm_per_h.x[1]; }},
-        {"evaporation.rate_mm_per_h.y[2]", [](CaseSpec& c) -> double& { return c.evaporation.rate_mm_per_h.y[2]; }},
-        {"evaporation.crack_flux_factor", [](CaseSpec& c) -> double& { return c.evaporation.crack_flux_factor; }},
-        {"evaporation.crack_open_gap", [](CaseSpec& c) -> double& { return c.evaporation.crack_open_gap; }},
-        {"bond.young_modulus_kpa.x[0]", [](CaseSpec& c) -> double& { return c.bond.young_modulus_kpa.x[0]; }},
-        {"bond.young_modulus_kpa.y[1]", [](CaseSpec& c) -> double& { return c.bond.young_modulus_kpa.y[1]; }},
-        {"bond.tensile_strength_kpa.x[2]", [](CaseSpec& c) -> double& { return c.bond.tensile_strength_kpa.x[2]; }},
-        {"bond.tensile_strength_kpa.y[0]", [](CaseSpec& c) -> double& { return c.bond.tensile_strength_kpa.y[0]; }},
-        {"bond.softening_um.x[1]", [](CaseSpec& c) -> double& { return c.bond.softening_um.x[1]; }},
-        {"bond.softening_um.y[2]", [](CaseSpec& c) -> double& { return c.bond.softening_um.y[2]; }},
-        {"bond.stiffness_ratio", [](CaseSpec& c) -> double& { return c.bond.stiffness_ratio; }},
-        {"bond.tan_friction", [](CaseSpec& c) -> double& { return c.bond.tan_friction; }},
-        {"bond.tan_dilatancy", [](CaseSpec& c) -> double& { return c.bond.tan_dilatancy; }},
-        {"bond.break_damage", [](CaseSpec& c) -> double& { return c.bond.break_damage; }},
-        {"bond.mould_stiffness_factor", [](CaseSpec& c) -> double& { return c.bond.mould_stiffness_factor; }},
-        {"bond.mould_strength_factor", [](CaseSpec& c) -> double& { return c.bond.mould_strength_factor; }},
-        {"bond.mould_softening_factor", [](CaseSpec& c) -> double& { return c.bond.mould_softening_factor; }},
-        {"bond.bond_gap_tolerance", [](CaseSpec& c) -> double& { return c.bond.bond_gap_tolerance; }},
-        {"bond.yield_tolerance", [](CaseSpec& c) -> double& { return c.bond.yield_tolerance; }},
-        {"contact.normal_stiffness_factor", [](CaseSpec& c) -> double& { return c.contact.normal_stiffness_factor; }},
-        {"contact.stiffness_ratio", [](CaseSpec& c) -> double& { return c.contact.stiffness_ratio; }},
-        {"contact.friction", [](CaseSpec& c) -> double& { return c.contact.friction; }},
-        {"contact.mould_friction", [](CaseSpec& c) -> double& { return c.contact.mould_friction; }},
-        {"motion.local_damping", [](CaseSpec& c) -> double& { return c.motion.local_damping; }},
-        {"motion.gravity_m_per_s2", [](CaseSpec& c) -> double& { return c.motion.gravity_m_per_s2; }},
-        {"motion.safety_factor", [](CaseSpec& c) -> double& { return c.motion.safety_factor; }},
-        {"motion.relax_tolerance", [](CaseSpec& c) -> double& { return c.motion.relax_tolerance; }},
-        {"motion.density", [](CaseSpec& c) -> double& { return c.motion.density; }},
-        {"motion.fire_max_step", [](CaseSpec& c) -> double& { return c.motion.fire_max_step; }},
-        {"coupling.radius_threshold", [](CaseSpec& c) -> double& { return c.coupling.radius_threshold; }},
-        {"loading.rate_mm_per_s", [](CaseSpec& c) -> double& { return c.loading.rate_mm_per_s; }},
-        {"loading.max_displacement_mm", [](CaseSpec& c) -> double& { return c.loading.max_displacement_mm; }},
-        {"loading.water_content_pct", [](CaseSpec& c) -> double& { return c.loading.water_content_pct; }},
-        {"loading.notch_mm", [](CaseSpec& c) -> double& { return c.loading.notch_mm; }},
-        {"loading.span_mm", [](CaseSpec& c) -> double& { return c.loading.span_mm; }},
-        {"output.sample_every_h", [](CaseSpec& c) -> double& { return c.output.sample_every_h; }},
-        {"output.checkpoint_every_s", [](CaseSpec& c) -> double& { return c.output.checkpoint_every_s; }},
-        {"stop.end_time_h", [](CaseSpec& c) -> double& { return c.stop.end_time_h; }},
-        {"stop.end_w_pct", [](CaseSpec& c) -> double& { return c.stop.end_w_pct; }},
-        {"stop.max_wall_s", [](CaseSpec& c) -> double& { return c.stop.max_wall_s; }},
-    };
+    std::vector<std::pair<std::string, std::function<double&(CaseSpec&)>>> out;
+    for (const CaseField& f : CaseFields()) {
+      const std::string path(f.path);
+      CaseSpec probe;
+      const FieldRef ref = FieldOf(probe, f);
+      if (std::holds_alternative<double*>(ref)) {
+        out.emplace_back(path, [&f](CaseSpec& c) -> double& { return *std::get<double*>(FieldOf(c, f)); });
+      } else if (std::holds_alternative<CaseTable*>(ref)) {
+        out.emplace_back(path + ".x[1]", [&f](CaseSpec& c) -> double& { return std::get<CaseTable*>(FieldOf(c, f))->x[1]; });
+        out.emplace_back(path + ".y[0]", [&f](CaseSpec& c) -> double& { return std::get<CaseTable*>(FieldOf(c, f))->y[0]; });
+      }
+    }
+    return out;
   }
 };
+
+TEST_F(CaseValidationTest, TheNumberFieldsUnderTestIncludeEveryKind) {
+  std::vector<std::string> paths;
+  for (const auto& [path, field] : DoubleFields()) paths.push_back(path);
+  for (const char* p : {"resolution", "hydraulics.n", "bond.softening_um.x[1]", "evaporation.rate_mm_per_h.y[0]",
+                        "stop.max_wall_s"})
+    EXPECT_NE(std::find(paths.begin(), paths.end(), p), paths.end()) << p;
+  EXPECT_GT(paths.size(), 60u);
+}
 
 TEST_F(CaseValidationTest, AValidCaseHasNoProblems) {
   const auto problems = ValidateCase(Valid());

@@ -7,6 +7,11 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "mudcrack/case_fields.h"
 
 namespace mudcrack {
 namespace {
@@ -16,67 +21,43 @@ using google::protobuf::FieldDescriptor;
 using google::protobuf::Message;
 using google::protobuf::Reflection;
 
-// Every field of CaseSpec set away from its default (each to a different value); the booleans all to
-// `flags` (proto3 cannot tell false from unset, so both settings are tested).
+// Every field of CaseSpec set away from its default, row by row of the field table, each to a different
+// value; the booleans all to `flags` (proto3 cannot tell false from unset, so both settings are tested).
 CaseSpec EveryFieldSet(bool flags) {
   CaseSpec c;
-  c.preset = "some-preset";
-  c.scene = "column";
-  c.fidelity = "quick";
-  c.resolution = 1.75;
-  c.seed = 18446744073709551557ull;
-  c.threads = 7;
-  c.geometry = {"circular", 201.0, 21.0, 131.0, 5.5, 0.41, 0.77, 2, 1.5};
-  c.soil = {150.5, 2.71, 998.0, 0.0051, 14.5};
-  c.hydraulics.law = "constant";
-  c.hydraulics.theta_s = 0.79;
-  c.hydraulics.theta_r = 0.07;
-  c.hydraulics.alpha = 0.0792;
-  c.hydraulics.alpha_unit = "1/kPa";
-  c.hydraulics.n = 1.31;
-  c.hydraulics.ks_m_per_h = 8.1e-7;
-  c.hydraulics.constant_diffusivity_mm2_per_h = 0.37;
-  c.hydraulics.saturation_guard = 2e-3;
-  c.hydraulics.fourier_number = 0.45;
-  c.hydraulics.max_step_s = 33.0;
-  c.hydraulics.scheme = "implicit";
-  c.evaporation.rate_mm_per_h = {{0.0, 30.0, 60.0}, {0.18, 0.18, 0.05}};
-  c.evaporation.crack_flux_factor = 0.15;
-  c.evaporation.crack_open_gap = 0.07;
-  c.evaporation.enabled = flags;
-  c.bond.law = "other-law";
-  c.bond.young_modulus_kpa = {{13.0, 160.0}, {36200.0, 45.0}};
-  c.bond.tensile_strength_kpa = {{13.0, 100.0, 160.0}, {217.0, 4.13, 0.27}};
-  c.bond.softening_um = {{20.0, 160.0}, {10.0, 80.0}};
-  c.bond.stiffness_ratio = 2.5;
-  c.bond.tan_friction = 0.45;
-  c.bond.tan_dilatancy = 0.12;
-  c.bond.break_damage = 0.98;
-  c.bond.mould_stiffness_factor = 0.3;
-  c.bond.mould_strength_factor = 0.6;
-  c.bond.mould_softening_factor = 0.4;
-  c.bond.bond_gap_tolerance = 0.06;
-  c.bond.yield_tolerance = 2e-9;
-  c.contact = {"other-contact", 1.1, 2.2, 0.55, 0.05};
-  c.motion.local_damping = 0.65;
-  c.motion.gravity_m_per_s2 = 9.5;
-  c.motion.safety_factor = 0.25;
-  c.motion.relaxation = "fire";
-  c.motion.relax_tolerance = 2e-3;
-  c.motion.relax_max_steps = 123456789012;
-  c.motion.density = 1400.0;
-  c.motion.fire_max_step = 0.8;
-  c.motion.fire_restart_steps = 35;
-  c.coupling = {2e-4, 150, flags, flags};
-  c.loading = {0.02, 1.5, 22.0, 11.0, 101.0};
-  c.output.sample_every_h = 0.5;
-  c.output.snapshot_w_pct = {120.0, 96.5};
-  c.output.crack_map_w_pct = {100.0, 71.6, 40.0};
-  c.output.hdf5 = flags;
-  c.output.png = flags;
-  c.output.checkpoint_every_s = 30.0;
-  c.stop = {48.0, 15.0, 3600.0};
+  int k = 0;
+  for (const CaseField& f : CaseFields()) {
+    ++k;
+    std::visit(
+        [&](auto* v) {
+          using T = std::remove_cvref_t<decltype(*v)>;
+          if constexpr (std::is_same_v<T, double>) *v = 1.5 + 0.25 * k;
+          else if constexpr (std::is_same_v<T, int32_t>) *v = k + 2;
+          else if constexpr (std::is_same_v<T, int64_t>) *v = 123456789012 + k;
+          else if constexpr (std::is_same_v<T, uint64_t>) *v = 18446744073709551557ull - k;
+          else if constexpr (std::is_same_v<T, bool>) *v = flags;
+          else if constexpr (std::is_same_v<T, std::string>) *v = "name-" + std::string(f.path);
+          else if constexpr (std::is_same_v<T, CaseTable>) *v = {{1.0 * k, k + 1.5}, {2.0 * k + 1, 3.25}};
+          else *v = {k + 0.5, k + 1.0, 0.1 * k};
+        },
+        FieldOf(c, f));
+  }
   return c;
+}
+
+// The paths of the rows whose values differ between a and b.
+std::vector<std::string> DifferingFields(const CaseSpec& a, const CaseSpec& b) {
+  std::vector<std::string> out;
+  for (const CaseField& f : CaseFields()) {
+    const bool same = std::visit(
+        [&](const auto* x) {
+          using P = std::remove_reference_t<decltype(x)>;
+          return *x == *std::get<P>(FieldOf(b, f));
+        },
+        FieldOf(a, f));
+    if (!same) out.emplace_back(f.path);
+  }
+  return out;
 }
 
 // Appends the path of every leaf field of `m` that is unset (default, or an empty list).
@@ -137,6 +118,7 @@ TEST_F(CaseConvertTest, ProtoRoundTripKeepsEveryFieldWithFlagsTrue) {
   CaseFromProto(first, &back);
   CaseToProto(back, &second);
   EXPECT_EQ(Diff(first, second), "");
+  EXPECT_TRUE(DifferingFields(EveryFieldSet(true), back).empty());
   EXPECT_TRUE(back.output.png);
 }
 
@@ -149,24 +131,8 @@ TEST_F(CaseConvertTest, ProtoRoundTripKeepsEveryFieldWithFlagsFalse) {
   v1::Case second;
   CaseToProto(back, &second);
   EXPECT_EQ(Diff(first, second), "");
-  // spot checks on the struct side, one per section and each kind of field
-  EXPECT_EQ(back.seed, original.seed);
-  EXPECT_EQ(back.geometry.mould, "circular");
-  EXPECT_EQ(back.geometry.dimension, 2);
-  EXPECT_DOUBLE_EQ(back.soil.shrinkage_limit_pct, 14.5);
-  EXPECT_EQ(back.hydraulics.alpha_unit, "1/kPa");
-  EXPECT_EQ(back.hydraulics.scheme, "implicit");
-  EXPECT_EQ(back.evaporation.rate_mm_per_h.y, original.evaporation.rate_mm_per_h.y);
+  EXPECT_TRUE(DifferingFields(original, back).empty()) << testing::PrintToString(DifferingFields(original, back));
   EXPECT_FALSE(back.evaporation.enabled);
-  EXPECT_EQ(back.bond.tensile_strength_kpa.x, original.bond.tensile_strength_kpa.x);
-  EXPECT_DOUBLE_EQ(back.contact.mould_friction, 0.05);
-  EXPECT_EQ(back.motion.relax_max_steps, 123456789012);
-  EXPECT_EQ(back.motion.fire_restart_steps, 35);
-  EXPECT_FALSE(back.coupling.mechanics);
-  EXPECT_EQ(back.coupling.radius_ramp_steps, 150);
-  EXPECT_DOUBLE_EQ(back.loading.span_mm, 101.0);
-  EXPECT_EQ(back.output.crack_map_w_pct, original.output.crack_map_w_pct);
-  EXPECT_DOUBLE_EQ(back.stop.max_wall_s, 3600.0);
 }
 
 TEST_F(CaseConvertTest, DefaultsSurviveTheProtoRoundTrip) {
@@ -211,6 +177,7 @@ TEST_F(CaseConvertTest, JsonRoundTripThroughResolveCaseKeepsEveryField) {
   CaseToProto(original, &a);
   CaseToProto(back, &b);
   EXPECT_EQ(Diff(a, b), "");
+  EXPECT_TRUE(DifferingFields(original, back).empty()) << testing::PrintToString(DifferingFields(original, back));
 }
 
 TEST_F(CaseConvertTest, DoublesSurviveJsonBitForBit) {

@@ -11,12 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "mudcrack/case_options.h"
+
 namespace mudcrack {
 
 // A piecewise-linear table as it appears in a case file: parallel arrays, x strictly increasing.
 struct CaseTable {
   std::vector<double> x;
   std::vector<double> y;
+  bool operator==(const CaseTable&) const = default;
 };
 
 struct GeometrySpec {
@@ -169,7 +172,8 @@ struct FidelityKnobs {
 };
 // The step cap as the fidelity makes it (≥ 1).
 int64_t ScaledRelaxMaxSteps(int64_t case_cap, const FidelityKnobs& k);
-FidelityKnobs FidelityKnobsOf(const std::string& fidelity);
+FidelityKnobs FidelityKnobsOf(Fidelity fidelity);
+FidelityKnobs FidelityKnobsOf(const std::string& fidelity);  // by name; an unknown name changes nothing
 
 // One problem found in a case: the proto JSON field path, what is wrong and what is allowed.
 struct FieldViolation {

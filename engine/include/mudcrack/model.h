@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mudcrack/case.h"
+#include "mudcrack/case_options.h"
 #include "mudcrack/table.h"
 #include "mudcrack/vec3.h"
 
@@ -53,7 +54,7 @@ struct HydraulicParams {
   double saturation_guard = 1e-3;
   double fourier_number = 0.5;
   double max_step = 60.0;          // [s]
-  std::string scheme = "explicit"; // "explicit" | "implicit" (hydraulics.scheme)
+  HydraulicScheme scheme = HydraulicScheme::kExplicit;  // hydraulics.scheme
 };
 
 struct SoilParams {
@@ -97,6 +98,8 @@ struct CouplingParams {
 struct Model {
   std::string scene;               // registered scene name that built it
   int dimension = 3;               // 3: spheres, 2: discs in x–z
+  Mould mould = Mould::kRectangular;  // the mould's shape (geometry.mould)
+  Fidelity fidelity = Fidelity::kDefault;  // the knob bundle already applied to the parameters below
   bool run_hydraulics = true;      // stages this scene needs
   bool run_mechanics = true;
 

@@ -3,7 +3,9 @@
 
 #include "hydraulics/constant_diffusivity.h"
 #include "hydraulics/van_genuchten.h"
+#include "mudcrack/case_options.h"
 #include "mudcrack/hydraulic_law.h"
+#include "util/text.h"
 
 namespace mudcrack {
 
@@ -28,16 +30,16 @@ double EffectiveSaturation(double theta, const HydraulicParams& p) {
 }
 
 Status AlphaPerMetre(double alpha, const std::string& unit, double* alpha_per_m) {
+  AlphaUnit u{};
+  if (!ParseOption(kAlphaUnitNames, unit, &u)) {
+    return Status::InvalidArgument("hydraulics.alpha_unit: must be one of " + QuotedList(OptionNames(kAlphaUnitNames)) +
+                                   " (got \"" + unit + "\")");
+  }
   // α|h| is dimensionless, so α per metre = α per unit × (units per metre of head).
-  if (unit == "1/m") {
-    *alpha_per_m = alpha;
-  } else if (unit == "1/kPa") {
-    *alpha_per_m = alpha / kMetresOfWaterPerKpa;
-  } else if (unit == "1/cm") {
-    *alpha_per_m = alpha * 100.0;
-  } else {
-    return Status::InvalidArgument("hydraulics.alpha_unit: must be \"1/m\", \"1/kPa\" or \"1/cm\" (got \"" + unit +
-                                   "\")");
+  switch (u) {
+    case AlphaUnit::kPerMetre: *alpha_per_m = alpha; break;
+    case AlphaUnit::kPerKilopascal: *alpha_per_m = alpha / kMetresOfWaterPerKpa; break;
+    case AlphaUnit::kPerCentimetre: *alpha_per_m = alpha * 100.0; break;
   }
   return Status::Ok();
 }

@@ -47,7 +47,7 @@ Status BuildDryingScene(const CaseSpec& c, Model* m, State* s) {
     return Status::InvalidArgument("contact.law: unknown contact law \"" + c.contact.law + "\"");
 
   const GeometrySpec& g = c.geometry;
-  const bool circular = g.mould == "circular";
+  const bool circular = m->mould == Mould::kCircular;
   const bool flat = g.dimension == 2;
   PackingSpec spec;
   spec.shape = circular ? MouldShape::kCylinder : MouldShape::kBox;

@@ -35,16 +35,16 @@ Table ToTable(const CaseTable& t, double x_scale, double y_scale) {
 // where the ramp alone took 28 490 steps and was 1.7 pp off ("A `quick` of about 2 minutes").
 // "reference" lifts the step cap 20× (the presets' 1000 steps to 20 000), so that its relaxations end
 // on the tolerance, not the cap.
-FidelityKnobs FidelityKnobsOf(const std::string& fidelity) {
+FidelityKnobs FidelityKnobsOf(Fidelity fidelity) {
   FidelityKnobs k;
-  if (fidelity == "quick") {
+  if (fidelity == Fidelity::kQuick) {
     k.radius_threshold = 1.5;
     k.radius_ramp_steps = 0.25;
     k.relax_tolerance = 3.0;
     k.relax_max_steps = 0.5;
     k.hydraulic_max_step = 2.0;
     k.fire_restart_steps = 20;
-  } else if (fidelity == "reference") {
+  } else if (fidelity == Fidelity::kReference) {
     k.radius_threshold = 0.25;
     k.radius_ramp_steps = 0.25;
     k.relax_tolerance = 0.1;
@@ -54,6 +54,12 @@ FidelityKnobs FidelityKnobsOf(const std::string& fidelity) {
   return k;
 }
 
+FidelityKnobs FidelityKnobsOf(const std::string& fidelity) {
+  Fidelity f = Fidelity::kDefault;
+  ParseOption(kFidelityNames, fidelity, &f);  // an unknown name changes nothing (validation refuses it)
+  return FidelityKnobsOf(f);
+}
+
 int64_t ScaledRelaxMaxSteps(int64_t case_cap, const FidelityKnobs& k) {
   return std::max<int64_t>(1, std::llround(static_cast<double>(case_cap) * k.relax_max_steps));
 }
@@ -61,6 +67,10 @@ int64_t ScaledRelaxMaxSteps(int64_t case_cap, const FidelityKnobs& k) {
 Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   m->scene = c.scene;
   m->dimension = c.geometry.dimension;
+  if (!ParseOption(kMouldNames, c.geometry.mould, &m->mould))
+    return Status::InvalidArgument("geometry.mould: unknown mould \"" + c.geometry.mould + "\"");
+  if (!ParseOption(kFidelityNames, c.fidelity, &m->fidelity))
+    return Status::InvalidArgument("fidelity: unknown fidelity \"" + c.fidelity + "\"");
   m->run_hydraulics = c.coupling.hydraulics;
   m->run_mechanics = c.coupling.mechanics;
   m->source = c;
@@ -88,7 +98,8 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   hp.saturation_guard = c.hydraulics.saturation_guard;
   hp.fourier_number = c.hydraulics.fourier_number;
   hp.max_step = c.hydraulics.max_step_s;
-  hp.scheme = c.hydraulics.scheme;
+  if (!ParseOption(kHydraulicSchemeNames, c.hydraulics.scheme, &hp.scheme))
+    return Status::InvalidArgument("hydraulics.scheme: unknown scheme \"" + c.hydraulics.scheme + "\"");
 
   const double mean_radius = 0.5 * (c.geometry.r_min_mm + c.geometry.r_max_mm) * 1e-3 * RadiusScale(c);
   EvaporationParams& ev = m->evaporation;
@@ -126,12 +137,12 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
 
   // fidelity bundles the coupling knobs as multipliers on the case's values, and the FIRE restart where
   // the case sets none (FidelityKnobsOf above)
-  const FidelityKnobs fk = FidelityKnobsOf(c.fidelity);
+  const FidelityKnobs fk = FidelityKnobsOf(m->fidelity);
   mp.relax_tolerance = c.motion.relax_tolerance * fk.relax_tolerance;
   mp.relax_max_steps = ScaledRelaxMaxSteps(c.motion.relax_max_steps, fk);
   mp.fire_restart_steps = c.motion.fire_restart_steps > 0 ? c.motion.fire_restart_steps : fk.fire_restart_steps;
   m->hydraulics.max_step *= fk.hydraulic_max_step;
-  if (fk.explicit_hydraulics) m->hydraulics.scheme = "explicit";
+  if (fk.explicit_hydraulics) m->hydraulics.scheme = HydraulicScheme::kExplicit;
 
   CouplingParams& cp = m->coupling;
   cp.radius_threshold = c.coupling.radius_threshold * fk.radius_threshold;

@@ -43,7 +43,7 @@ MouldShape FindMould(const Model& m) {
     if (n == 0) g.lo_x = g.lo_y = g.hi_x = g.hi_y = 0.0;
   }
   if (two_d) g.lo_y = g.hi_y = 0.0;
-  g.circular = !two_d && m.source.geometry.mould == "circular";
+  g.circular = !two_d && m.mould == Mould::kCircular;
   g.cx = 0.5 * (g.lo_x + g.hi_x);
   g.cy = 0.5 * (g.lo_y + g.hi_y);
   g.radius = 0.5 * std::min(g.hi_x - g.lo_x, g.hi_y - g.lo_y);

@@ -104,8 +104,8 @@ Status UpdateHydraulicsImplicit(const Model& m, State& s, double dt);
 // evap_rate turned into a rate, last_dt, and the step counted.
 void FinishHydraulicStep(const Model& m, State& s, double dt);
 
-// True when the model asks for the implicit scheme (hydraulics.scheme == "implicit").
-inline bool ImplicitHydraulics(const Model& m) { return m.hydraulics.scheme == "implicit"; }
+// True when the model asks for the implicit scheme (hydraulics.scheme "implicit").
+inline bool ImplicitHydraulics(const Model& m) { return m.hydraulics.scheme == HydraulicScheme::kImplicit; }
 
 }  // namespace mudcrack
 

@@ -119,9 +119,9 @@ TEST_F(DryingSceneTest, FidelityQuickensOrRefinesTheUpdatesTheRampTheToleranceTh
   EXPECT_EQ(reference.coupling.radius_ramp_steps, 100);
   EXPECT_DOUBLE_EQ(quick.motion.relax_tolerance, 3.0 * base.motion.relax_tolerance);
   EXPECT_DOUBLE_EQ(reference.motion.relax_tolerance, 0.1 * base.motion.relax_tolerance);
-  EXPECT_EQ(base.hydraulics.scheme, "implicit");
-  EXPECT_EQ(quick.hydraulics.scheme, "implicit");
-  EXPECT_EQ(reference.hydraulics.scheme, "explicit");
+  EXPECT_EQ(base.hydraulics.scheme, HydraulicScheme::kImplicit);
+  EXPECT_EQ(quick.hydraulics.scheme, HydraulicScheme::kImplicit);
+  EXPECT_EQ(reference.hydraulics.scheme, HydraulicScheme::kExplicit);
   // quick doubles the implicit water step
   EXPECT_DOUBLE_EQ(quick.hydraulics.max_step, 2.0 * base.hydraulics.max_step);
   EXPECT_DOUBLE_EQ(reference.hydraulics.max_step, base.hydraulics.max_step);
