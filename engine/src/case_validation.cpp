@@ -282,7 +282,7 @@ void CheckBond(const CaseSpec& c, Checker& k) {
   k.Table("bond.tensile_strength_kpa", b.tensile_strength_kpa, required, w, "%", Positive(1e7), "kPa");
   k.Table("bond.softening_um", b.softening_um, required, w, "%", Positive(1e5), "µm");
   k.Range("bond.stiffness_ratio", b.stiffness_ratio, Positive(100.0));
-  // the yield surface needs tanφ ≤ σs0/σt0 = 1 and the potential tanψ ≤ 1 (physics.md §4)
+  // the yield surface needs tanφ ≤ σs0/σt0 = 1 and the potential tanψ ≤ 1 (docs/model.md §4)
   k.Range("bond.tan_friction", b.tan_friction, Closed(0.0, 1.0), "(the yield surface needs tanφ ≤ σs0/σt0 = 1)");
   k.Range("bond.tan_dilatancy", b.tan_dilatancy, Closed(0.0, 1.0));
   k.Range("bond.break_damage", b.break_damage, Interval{0.0, 1.0, true, true});

@@ -4,7 +4,7 @@
 docs/validation.md with plots in docs/figures/ and the numbers in docs/data/validation_summary.csv.
 
 Each measured quantity stands beside the paper's number (Tran, Bui & Nguyen; the numbers are collected in
-shared/data/werribee-clay-parameters.md §1.2 and §2): w(t) at the paper's (time, w) points, the first
+docs/parameters.md §1.2 and §2): w(t) at the paper's (time, w) points, the first
 soil–boundary and soil–soil micro-crack, w at the first macro-crack, the number of macro-cracks, micro-crack
 counts by type at 20 h, top/bottom water contents, the delivered evaporation against the prescribed E(t),
 and the crack maps.
@@ -29,7 +29,7 @@ import study_runs as sr  # noqa: E402
 
 UNITS = [("1/m", "alpha-1m"), ("1/kPa", "alpha-1kPa")]
 
-# The paper's numbers (data §1.2 and §2). "sim" = the paper's simulation, "exp" = its experiment.
+# The paper's numbers (docs/parameters.md §1.2 and §2). "sim" = the paper's simulation, "exp" = its experiment.
 PAPER = {
     "sr1": {
         "title": "SR1: rectangular mould 251 × 25 × 12.4 mm, w0 = 159.6 %",
@@ -432,7 +432,7 @@ def main():
              "--set hydraulics.alpha_unit=UNIT ...`; the commands are listed at the end). "
              f"Resolution {args.resolution:g}: particle radii are the paper's ÷ {args.resolution:g}"
              + (" — **coarser than the paper**, which used radii 0.45–0.70 mm" if args.resolution < 1 else "")
-             + ". Paper numbers: Tran, Bui & Nguyen, as collected in `shared/data/werribee-clay-parameters.md` "
+             + ". Paper numbers: Tran, Bui & Nguyen, as collected in `docs/parameters.md` "
              "§1.2 and §2 ('sim' = the paper's simulation, 'exp' = its experiment). Micro-crack counts scale with "
              "the number of bonds, so at another resolution only their ratios and timing compare directly.")
     L.append("")

@@ -1,4 +1,4 @@
-// HydraulicLaw: the unsaturated-flow constitutive relations of the soil (physics.md §3) behind one
+// HydraulicLaw: the unsaturated-flow constitutive relations of the soil (docs/model.md §3) behind one
 // interface, chosen by name from a registry (engine/src/hydraulics/hydraulic_law_registry.cpp), the way
 // contact laws are. A law is stateless: it reads its parameters from Model::hydraulics on every call, so
 // one registered instance serves every model and every thread.

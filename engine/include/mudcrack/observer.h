@@ -12,7 +12,7 @@
 
 namespace mudcrack {
 
-// One row of the time series (physics.md §8). SI units; the writers convert to the lab's units.
+// One row of the time series (docs/model.md §8). SI units; the writers convert to the lab's units.
 struct Sample {
   double time = 0.0;                 // physical time [s]
   double w_mean = 0.0;               // mean gravimetric water content of the soil (by solids) [-]

@@ -159,7 +159,7 @@ struct Counters {
 struct State {
   double time = 0.0;       // physical time [s]
   double dt_mech = 0.0;    // current mechanical (pseudo-)time step [s]
-  double force_scale = 0.0;// fixed force scale of the relaxation criterion [N] (physics.md §6)
+  double force_scale = 0.0;// fixed force scale of the relaxation criterion [N] (docs/model.md §6)
   ParticleState particles;
   BondState bonds;
   ContactState contacts;

@@ -1,4 +1,4 @@
-// The paper's cohesive-frictional damage-plasticity bond (physics.md §4; Nguyen et al. 2017), with an
+// The paper's cohesive-frictional damage-plasticity bond (docs/model.md §4; Nguyen et al. 2017), with an
 // implicit (backward-Euler) return mapping that leaves F ≤ tol·c² after every step.
 //
 // Stresses (tension +), ξ = 1 − D, k_s = k_n / k*:

@@ -8,7 +8,7 @@ namespace mudcrack {
 
 const std::vector<ContactLawInfo>& ContactLaws() {
   static const std::vector<ContactLawInfo> kLaws = {
-      {"cohesive-frictional", "damage-plasticity bond of Nguyen et al. 2017 (physics.md §4), implicit return mapping",
+      {"cohesive-frictional", "damage-plasticity bond of Nguyen et al. 2017 (docs/model.md §4), implicit return mapping",
        &CohesiveFrictionalLaw::Instance},
       {"linear-coulomb", "linear normal spring in compression with a Coulomb-capped tangential spring",
        &LinearCoulombLaw::Instance},

@@ -1,4 +1,4 @@
-// RunDrying: the coupled drying driver (physics.md §6). Physical time advances by hydraulic steps;
+// RunDrying: the coupled drying driver (docs/model.md §6). Physical time advances by hydraulic steps;
 // the mechanics relax to equilibrium only when the particles' radii have changed enough.
 //
 // One pass of the loop, the only place where the stages are ordered:

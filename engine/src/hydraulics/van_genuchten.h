@@ -1,4 +1,4 @@
-// VanGenuchtenLaw: the van Genuchten–Mualem retention, conductivity and diffusivity of physics.md §3
+// VanGenuchtenLaw: the van Genuchten–Mualem retention, conductivity and diffusivity of docs/model.md §3
 // (the paper's Eqs. 24–25), with the Se → 1 guard on the diffusivity.
 #ifndef MUDCRACK_HYDRAULICS_VAN_GENUCHTEN_H_
 #define MUDCRACK_HYDRAULICS_VAN_GENUCHTEN_H_

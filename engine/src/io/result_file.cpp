@@ -241,7 +241,7 @@ Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string
                           m.solid_volume.size() >= static_cast<size_t>(n_soil) &&
                           m.volume0.size() >= static_cast<size_t>(n_soil);
   for (int32_t i = 0; i < n_soil && have_water; ++i) {
-    // θ = W/V, V = V0 (1 − εsk), n = 1 − Vs/V, S = θ/n (physics.md §2), unclamped
+    // θ = W/V, V = V0 (1 − εsk), n = 1 − Vs/V, S = θ/n (docs/model.md §2), unclamped
     const double strain = i < static_cast<int32_t>(s.shrink.strain.size()) ? s.shrink.strain[i] : 0.0;
     const double v = m.volume0[i] * (1.0 - strain), vs = m.solid_volume[i], wv = s.hydraulics.water[i];
     w_pct[i] = 100.0 * wv / (m.soil.specific_gravity * vs);

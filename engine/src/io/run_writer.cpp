@@ -466,7 +466,7 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
                 // a relaxation that reaches the cap is unconverged by design in the capped presets: what
                 // it left unsettled carries into the next one; the end state's ratio says what is left,
                 // against the fixed force scale (the mean soil particle weight, or without gravity the mean
-                // bond capacity; physics.md §6), which the bond forces of a dried sample exceed by orders
+                // bond capacity; docs/model.md §6), which the bond forces of a dried sample exceed by orders
                 // of magnitude
                 {"relax_max_steps", m.motion.relax_max_steps},
                 {"relax_tolerance", m.motion.relax_tolerance},

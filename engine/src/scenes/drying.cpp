@@ -6,16 +6,16 @@
 // closer than bond.bond_gap_tolerance mean radii is bonded (soil–soil and soil–boundary); when
 // bond.mould_strength_factor is 0 (a greased mould) the soil–boundary pairs get no bond at all, and with
 // contact.mould_friction = 0 the soil then slides freely on the mould. Equivalent continuum volumes are
-// the spheres' volumes scaled so that they sum to the mould interior's volume (physics.md §2), solids
+// the spheres' volumes scaled so that they sum to the mould interior's volume (docs/model.md §2), solids
 // those of a saturated slurry at w0, A_ss0 the mould's plan area. 2D scenes (x–z discs) are slices of
 // unit thickness (1 m) through the same mould.
 //
-// Presets (parameters: ../shared/data/werribee-clay-parameters.md):
-//  * sr1, sr2: rectangular 251 × 25 × 12.4 mm, w0 159.6 / 160.7 %, the rectangular E(t) (data §2).
+// Presets (parameters: docs/parameters.md):
+//  * sr1, sr2: rectangular 251 × 25 × 12.4 mm, w0 159.6 / 160.7 %, the rectangular E(t) (docs/parameters.md §2).
 //  * sc1, sc2: circular Ø140 × 5 mm, w0 156.7 / 158.3 %, the circular E(t).
 //  * free-shrink: the greased circular mould (no soil–mould bond, no mould friction), w0 155.3 %.
 //  * demo: a small, coarse, fast-drying rectangular strip that cracks within a minute on 2 cores.
-// Bond tables E*(w), σt(w), u0(w): data §3.3 (estimates, the paper's Fig. 9 is not published).
+// Bond tables E*(w), σt(w), u0(w): docs/parameters.md §3.3 (estimates, the paper's Fig. 9 is not published).
 // E(t) tables: fitted so that the integrated mean w passes exactly through the paper's (t, w) pairs
 // (rectangular, SR1: 149.4 % at 3.7 h, 143.6 % at 5.8 h, 100.7 % at 20 h, 41.5 % at 46.1 h, 18.9 % at
 // the end; circular, SC1: 135 % at 3.4 h, 47 % at 20 h, 15.1 % final), checked by
@@ -153,8 +153,8 @@ CaseSpec Rectangular(const char* name, double w0_pct) {
   c.geometry.height_mm = 12.4;
   c.soil.w0_pct = w0_pct;
   SetWerribeeClayBonds(&c);
-  // fitted to the paper's rectangular (t, w) pairs (data §2) to 46.1 h; then down to 0.05 mm/h at
-  // 60 h and held there (data §2's proposed late rate), until the mean w reaches the paper's late-stage
+  // fitted to the paper's rectangular (t, w) pairs (docs/parameters.md §2) to 46.1 h; then down to 0.05 mm/h at
+  // 60 h and held there (docs/parameters.md §2's proposed late rate), until the mean w reaches the paper's late-stage
   // 18.9 %. The held rate is a demand: once the top has dried to residual the soil delivers less
   // (recorded as the shortfall). A table that fell to zero at 87.3 h, its integral ending at 18.9 %,
   // left the paper's size at 24.95 % (2.4 g short); with the held demand resolution 0.5 reaches 20 %
@@ -178,7 +178,7 @@ CaseSpec Circular(const char* name, double w0_pct) {
   c.geometry.height_mm = 5.0;
   c.soil.w0_pct = w0_pct;
   SetWerribeeClayBonds(&c);
-  // fitted to the paper's circular (t, w) pairs (data §2): 135 % at 3.4 h, 47 % at 20 h, 15.1 % final
+  // fitted to the paper's circular (t, w) pairs (docs/parameters.md §2): 135 % at 3.4 h, 47 % at 20 h, 15.1 % final
   c.evaporation.rate_mm_per_h = {{0, 8, 20, 38.8}, {0.16424, 0.16424, 0.08727, 0.0}};
   c.output.snapshot_w_pct = {135.0, 126.8, 124.0, 115.3, 71.6, 47.0};
   c.output.crack_map_w_pct = {126.8, 115.3, 71.6, 47.0};

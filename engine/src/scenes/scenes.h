@@ -34,7 +34,7 @@ CaseSpec ColumnPreset();             // column.cpp: "column"
 bool DryingPreset(const std::string& name, CaseSpec* c);
 CaseSpec ThreePointBendingPreset();  // three_point_bending.cpp: "three-point-bending"
 CaseSpec BondedBarTensionPreset();   // bonded_bar_tension.cpp: "bonded-bar-tension"
-// werribee_clay.cpp: the Werribee clay bond tables (data §3.3) into c->bond
+// werribee_clay.cpp: the Werribee clay bond tables (docs/parameters.md §3.3) into c->bond
 void SetWerribeeClayBonds(CaseSpec* c);
 
 }  // namespace mudcrack

@@ -1,5 +1,5 @@
 // SetWerribeeClayBonds: the Werribee clay bond tables every preset starts from
-// (../shared/data/werribee-clay-parameters.md §3.3): w [%] → E* [kPa], σt0 = σs0 [kPa], u0 [µm].
+// (docs/parameters.md §3.3): w [%] → E* [kPa], σt0 = σs0 [kPa], u0 [µm].
 #include "scenes/scenes.h"
 
 namespace mudcrack {

@@ -1,4 +1,4 @@
-// AnalyzeCracks: crack statistics of the current state (physics.md §8) that fill a time-series Sample.
+// AnalyzeCracks: crack statistics of the current state (docs/model.md §8) that fill a time-series Sample.
 //
 // Everything here reads the State's arrays only (positions, radii, water, bond flags and forces, the
 // break list), so it works for any scene. Definitions, each a choice a researcher can check:

@@ -1,4 +1,4 @@
-// UpdateHydraulics / UpdateHydraulicsImplicit: unsaturated flow between soil particles (physics.md §2,
+// UpdateHydraulics / UpdateHydraulicsImplicit: unsaturated flow between soil particles (docs/model.md §2,
 // the paper's Eqs. 34–40), on the conserved water volume W_i of each particle, with evaporation under
 // the residual limiter; two time schemes chosen by hydraulics.scheme ("explicit", the default, or
 // "implicit"), both below.

@@ -23,7 +23,7 @@ void InitMechanics(const Model& m, State& s);
 void UpdateMassProperties(const Model& m, State& s);
 
 // Refreshes each intact bond's cached stiffness, strength and softening from its current mean water
-// content and radii (physics.md §4). Called when w or radii changed, not every step.
+// content and radii (docs/model.md §4). Called when w or radii changed, not every step.
 void UpdateBondParameters(const Model& m, State& s);
 
 // One leap-frog DEM step of pseudo-time s.dt_mech: neighbour list (if needed), bond forces (with

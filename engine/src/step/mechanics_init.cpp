@@ -237,7 +237,7 @@ void InitMechanics(const Model& m, State& s) {
   RefreshInertialMasses(m, s);
   s.dt_mech = CriticalTimeStep(m, s);
 
-  // fixed force scale of the relaxation criterion (physics.md §6): the mean soil particle weight, or
+  // fixed force scale of the relaxation criterion (docs/model.md §6): the mean soil particle weight, or
   // without gravity the mean tensile capacity σt·A_c of the bonds
   if (s.force_scale <= 0.0) {
     double weight = 0.0, capacity = 0.0;

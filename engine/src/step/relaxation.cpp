@@ -1,6 +1,6 @@
 // StepMechanics (the ordered script of one DEM step) and RelaxToEquilibrium (quasi-static relaxation:
 // steps until the unbalanced-force ratio against the FIXED force scale s.force_scale is below the
-// tolerance, physics.md §6, optionally moving the radii to their new values over its first steps); a
+// tolerance, docs/model.md §6, optionally moving the radii to their new values over its first steps); a
 // relaxation that reaches motion.relax_max_steps first is counted in s.counters.unconverged_relaxations,
 // so a run's summary says how many equilibria were not reached; with motion.fire_restart_steps, FIRE is
 // restarted where the ratio stalls, counted in s.counters.fire_restarts).

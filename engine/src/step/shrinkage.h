@@ -1,4 +1,4 @@
-// ApplyShrinkage: particle shrinkage from water loss (physics.md §3, the paper's Eqs. 42 and 23).
+// ApplyShrinkage: particle shrinkage from water loss (docs/model.md §3, the paper's Eqs. 42 and 23).
 //
 //   εsk_i = min(α_sh (w0 − max(w_i, w_SL)), ε_SL,i),   r_i = r0_i (1 − εsk_i)^(1/3)
 //

@@ -1,4 +1,4 @@
-// FindSurfaces and ComputeEvaporationDemand: the evaporation boundary (physics.md §7, the paper's
+// FindSurfaces and ComputeEvaporationDemand: the evaporation boundary (docs/model.md §7, the paper's
 // Eqs. 43–44), found from the geometry as it evolves.
 //
 // Top surface: a soil particle is on the top surface when a ray straight up (+z) from its centre meets

@@ -11,7 +11,7 @@ namespace {
 
 class VanGenuchtenTest : public ::testing::Test {
  protected:
-  // Werribee clay (physics.md §3), α in 1/m of water head, Ks = 7.92e-7 m/h.
+  // Werribee clay (docs/model.md §3), α in 1/m of water head, Ks = 7.92e-7 m/h.
   HydraulicParams p_;
   VanGenuchtenLaw law_;
   double ThetaAt(double se) const { return p_.theta_r + se * (p_.theta_s - p_.theta_r); }
@@ -86,7 +86,7 @@ TEST_F(VanGenuchtenTest, DiffusivityIsConductivityTimesSuctionSlope) {
 }
 
 TEST_F(VanGenuchtenTest, ReproducesTheParameterNotesDiffusivityTable) {
-  // werribee-clay-parameters.md §1.5, α in 1/m: D at Se = 0.85 / 0.95 / 0.99 ≈ 3.2e-9 / 1.3e-8 / 4.9e-8 m²/s.
+  // docs/parameters.md §1.5, α in 1/m: D at Se = 0.85 / 0.95 / 0.99 ≈ 3.2e-9 / 1.3e-8 / 4.9e-8 m²/s.
   EXPECT_NEAR(law_.Diffusivity(ThetaAt(0.85), p_), 3.2e-9, 0.1e-9);
   EXPECT_NEAR(law_.Diffusivity(ThetaAt(0.95), p_), 1.3e-8, 0.1e-8);
   EXPECT_NEAR(law_.Diffusivity(ThetaAt(0.99), p_), 4.9e-8, 0.1e-8);

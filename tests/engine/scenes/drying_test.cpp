@@ -78,7 +78,7 @@ TEST_F(DryingSceneTest, PresetsCarryThePapersGeometryAndInitialWater) {
   EXPECT_EQ(free.contact.mould_friction, 0.0);
   EXPECT_EQ(sr1.geometry.r_min_mm, 0.45);
   EXPECT_EQ(sr1.geometry.r_max_mm, 0.70);
-  // the bond tables are data §3.3's: σt0(127 %) = 1.21 kPa, E*(127 %) = 0.201 MPa, u0(127 %) = 63.5 µm
+  // the bond tables are docs/parameters.md §3.3's: σt0(127 %) = 1.21 kPa, E*(127 %) = 0.201 MPa, u0(127 %) = 63.5 µm
   Model m;
   ASSERT_TRUE(ModelParamsFromCase(sr1, &m).ok());
   EXPECT_NEAR(m.bond.tensile_strength.At(1.27), 1210.0, 1e-9);
@@ -174,7 +174,7 @@ TEST_F(DryingSceneTest, SceneVolumesSolidsAndBondsFollowTheCase) {
 }
 
 TEST_F(DryingSceneTest, OneDimensionalColumnOfTheRectangularSampleDeliversThePapersEvaporationToTwentyHours) {
-  // physics.md §7: the sr1 hydraulics through 12.4 mm (van Genuchten, α in 1/m, shrinkage on) in 1D
+  // docs/model.md §7: the sr1 hydraulics through 12.4 mm (van Genuchten, α in 1/m, shrinkage on) in 1D
   // keep up with E(t) to about 20 h and fall short later, when the top reaches residual water content.
   CaseSpec c = ColumnPreset();
   const CaseSpec sr1 = Preset("sr1");
@@ -205,7 +205,7 @@ TEST_F(DryingSceneTest, OneDimensionalColumnOfTheRectangularSampleDeliversThePap
   }
   EXPECT_NEAR(report[0], 149.4, 0.5);
   EXPECT_NEAR(report[1], 143.6, 0.5);
-  EXPECT_LT(report[2], 106.0);  // physics.md's 1D estimate: ≈ 102 % (paper 100.7 %)
+  EXPECT_LT(report[2], 106.0);  // docs/model.md §7's 1D estimate: ≈ 102 % (paper 100.7 %)
   EXPECT_GT(report[3], 41.5 + 5.0);  // falls short late: the crack faces must take over in 3D
   EXPECT_GT(s.hydraulics.shortfall, 0.0);
 }
