@@ -47,219 +47,248 @@ inline int32_t OtherEnd(const int32_t* bond_i, const int32_t* bond_j, int32_t b,
   return bond_i[b] ^ bond_j[b] ^ i;
 }
 
-}  // namespace
+// One implicit step's system and conjugate-gradient passes. Each pass is an orphaned `omp for` over the
+// fixed blocks, so it binds to the parallel region it is called from (or runs serially outside one);
+// the scalars the passes return are the blocks' slots added in block order, the same on every thread.
+class ImplicitSystem {
+ public:
+  ImplicitSystem(const Model& m, State& s, double dt)
+      : dt_(dt),
+        n_(m.n_soil),
+        n_blocks_((n_ + kBlock - 1) / kBlock),
+        theta_r_(m.hydraulics.theta_r),
+        v0_(m.volume0.data()),
+        strain_(s.shrink.strain.data()),
+        offset_(s.hydraulics.bond_offset.data()),
+        list_(s.hydraulics.bond_list.data()),
+        bond_i_(m.bond_i.data()),
+        bond_j_(m.bond_j.data()),
+        conductance_(s.hydraulics.conductance.data()),
+        theta_(s.hydraulics.theta.data()),
+        demand_(s.hydraulics.demand.data()),
+        water_(s.hydraulics.water.data()),
+        evap_(s.hydraulics.evap_rate.data()) {
+    HydraulicSolverWork& w = s.hydraulics.solver;
+    const int32_t n_entries = n_ > 0 ? s.hydraulics.bond_offset[n_] : 0;
+    // sized once (a resize to the same size allocates nothing)
+    for (std::vector<double>* v : {&w.x, &w.r, &w.p, &w.q, &w.rhs, &w.volume, &w.inv_diag}) v->resize(n_);
+    w.entry_conductance.resize(n_entries);
+    w.entry_neighbor.resize(n_entries);
+    w.block_sums.resize(3 * static_cast<size_t>(n_blocks_));
+    x_ = w.x.data(), r_ = w.r.data(), p_ = w.p.data(), q_ = w.q.data(), rhs_ = w.rhs.data();
+    vol_ = w.volume.data(), inv_diag_ = w.inv_diag.data();
+    ec_ = w.entry_conductance.data(), ej_ = w.entry_neighbor.data(), sums_ = w.block_sums.data();
+  }
 
-Status UpdateHydraulicsImplicit(const Model& m, State& s, double dt) {
-  HydraulicState& h = s.hydraulics;
-  HydraulicSolverWork& w = h.solver;
-  const int32_t n = m.n_soil;
-  const int32_t n_entries = n > 0 ? h.bond_offset[n] : 0;
-  const int32_t n_blocks = (n + kBlock - 1) / kBlock;
-  // sized once (a resize to the same size allocates nothing)
-  for (std::vector<double>* v : {&w.x, &w.r, &w.p, &w.q, &w.rhs, &w.volume, &w.inv_diag}) v->resize(n);
-  w.entry_conductance.resize(n_entries);
-  w.entry_neighbor.resize(n_entries);
-  w.block_sums.resize(3 * static_cast<size_t>(n_blocks));
+  int32_t n() const { return n_; }
 
-  const double theta_r = m.hydraulics.theta_r;
-  const double* v0 = m.volume0.data();
-  const double* strain = s.shrink.strain.data();
-  const int32_t* offset = h.bond_offset.data();
-  const int32_t* list = h.bond_list.data();
-  const int32_t* bond_i = m.bond_i.data();
-  const int32_t* bond_j = m.bond_j.data();
-  const double* conductance = h.conductance.data();
-  const double* theta = h.theta.data();
-  const double* demand = h.demand.data();
-  double* water = h.water.data();
-  double* evap = h.evap_rate.data();
-  double* x = w.x.data();
-  double* r = w.r.data();
-  double* p = w.p.data();
-  double* q = w.q.data();
-  double* rhs = w.rhs.data();
-  double* vol = w.volume.data();
-  double* inv_diag = w.inv_diag.data();
-  double* ec = w.entry_conductance.data();
-  int32_t* ej = w.entry_neighbor.data();
-  double* sums = w.block_sums.data();
-
-  int64_t iterations = 0;
-  double residual = 0.0;
-  bool converged = false;
-
-  // (A v)_i = V_i v_i + Σ_k Δt c_k (v_i − v_j): the difference form keeps the round-off of A v at the
-  // size of the differences when Δt Σ c ≫ V
-  auto apply = [&](const double* v, int32_t i) {
-    const double vi = v[i];
-    double a = 0.0;
-    for (int32_t k = offset[i]; k < offset[i + 1]; ++k) a += ec[k] * (vi - v[ej[k]]);
-    return vol[i] * vi + a;
-  };
-
-#pragma omp parallel if (n > kParallelMin)
-  {
-    // the block sums of slot `slot`, added in block order (every thread gets the same value)
-    auto sum_of = [&](int slot) {
-      double t = 0.0;
-      for (int32_t blk = 0; blk < n_blocks; ++blk) t += sums[3 * blk + slot];
-      return t;
-    };
-    auto max_of = [&](int slot) {
-      double t = 0.0;
-      for (int32_t blk = 0; blk < n_blocks; ++blk) {
-        const double e = sums[3 * blk + slot];
-        t = (e > t || std::isnan(e)) ? e : t;  // a NaN stays
-      }
-      return t;
-    };
-    // r = b − A x, p = z = r / diag, and the blocks' r·z and max |r|/V (NaN propagates into the max)
-    auto true_residual = [&]() {
+  // V, the pre-limited evaporation (b = W − Δt E', as UpdateHydraulics limits W* − wanted), the
+  // flattened entries, the preconditioner, and x = θⁿ.
+  void Setup() {
 #pragma omp for schedule(static)
-      for (int32_t blk = 0; blk < n_blocks; ++blk) {
-        double rz = 0.0, rmax = 0.0;
-        const int32_t end = std::min(n, (blk + 1) * kBlock);
-        for (int32_t i = blk * kBlock; i < end; ++i) {
-          const double ri = rhs[i] - apply(x, i);
-          const double zi = ri * inv_diag[i];
-          r[i] = ri;
-          p[i] = zi;
-          rz += ri * zi;
-          const double e = std::abs(ri) / vol[i];
-          rmax = (e > rmax || std::isnan(e)) ? e : rmax;
-        }
-        sums[3 * blk + 1] = rz;
-        sums[3 * blk + 2] = rmax;
-      }
-    };
-
-    // setup: V, the pre-limited evaporation (b = W − Δt E', as UpdateHydraulics limits W* − wanted),
-    // the flattened entries, the preconditioner, and x = θⁿ
-#pragma omp for schedule(static)
-    for (int32_t blk = 0; blk < n_blocks; ++blk) {
-      const int32_t end = std::min(n, (blk + 1) * kBlock);
-      for (int32_t i = blk * kBlock; i < end; ++i) {
-        const double v = v0[i] * (1.0 - strain[i]);
-        const double w_floor = theta_r * v;
-        const double wanted = demand[i] * dt;
-        double b = water[i] - wanted;
-        if (wanted > 0.0 && b < w_floor) b = std::min(water[i], w_floor);
-        rhs[i] = b;
-        vol[i] = v;
+    for (int32_t blk = 0; blk < n_blocks_; ++blk) {
+      for (int32_t i = blk * kBlock; i < End(blk); ++i) {
+        const double v = v0_[i] * (1.0 - strain_[i]);
+        const double w_floor = theta_r_ * v;
+        const double wanted = demand_[i] * dt_;
+        double b = water_[i] - wanted;
+        if (wanted > 0.0 && b < w_floor) b = std::min(water_[i], w_floor);
+        rhs_[i] = b;
+        vol_[i] = v;
         double sum_c = 0.0;
-        for (int32_t k = offset[i]; k < offset[i + 1]; ++k) {
-          const int32_t bond = list[k];
-          const double c = conductance[bond];  // 0 for every soil–boundary bond
-          ec[k] = dt * c;
-          ej[k] = c != 0.0 ? OtherEnd(bond_i, bond_j, bond, i) : i;
-          sum_c += ec[k];
+        for (int32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+          const int32_t bond = list_[k];
+          const double c = conductance_[bond];  // 0 for every soil–boundary bond
+          ec_[k] = dt_ * c;
+          ej_[k] = c != 0.0 ? OtherEnd(bond_i_, bond_j_, bond, i) : i;
+          sum_c += ec_[k];
         }
-        inv_diag[i] = 1.0 / (v + sum_c);
-        x[i] = theta[i];
+        inv_diag_[i] = 1.0 / (v + sum_c);
+        x_[i] = theta_[i];
       }
-    }
-    true_residual();
-    double rz = sum_of(1), rmax = max_of(2);
-    bool fresh = true;  // r is the true residual of x
-    bool done = false;  // the same on every thread: all decide from the same scalars
-    int64_t k = 0;
-    while (true) {
-      if (!(rmax > kTolerance)) {  // also NaN: stops below, unconverged
-        if (std::isnan(rmax)) break;
-        if (fresh) {
-          done = true;
-          break;
-        }
-        // the recursive residual says converged: confirm on the true one, restarting CG from x if not
-        true_residual();
-        rz = sum_of(1), rmax = max_of(2);
-        fresh = true;
-        continue;
-      }
-      if (k >= kMaxIterations) break;
-      // q = A p and p·q
-#pragma omp for schedule(static)
-      for (int32_t blk = 0; blk < n_blocks; ++blk) {
-        double pq = 0.0;
-        const int32_t end = std::min(n, (blk + 1) * kBlock);
-        for (int32_t i = blk * kBlock; i < end; ++i) {
-          const double qi = apply(p, i);
-          q[i] = qi;
-          pq += p[i] * qi;
-        }
-        sums[3 * blk] = pq;
-      }
-      const double pq = sum_of(0);
-      if (!(pq > 0.0) || !std::isfinite(pq)) {  // A is SPD: only a non-finite state gets here
-        rmax = std::numeric_limits<double>::quiet_NaN();
-        break;
-      }
-      const double alpha = rz / pq;
-      // x += α p, r −= α q, and the blocks' r·z, max |r|/V
-#pragma omp for schedule(static)
-      for (int32_t blk = 0; blk < n_blocks; ++blk) {
-        double rzb = 0.0, rmb = 0.0;
-        const int32_t end = std::min(n, (blk + 1) * kBlock);
-        for (int32_t i = blk * kBlock; i < end; ++i) {
-          x[i] += alpha * p[i];
-          const double ri = r[i] - alpha * q[i];
-          r[i] = ri;
-          rzb += ri * (ri * inv_diag[i]);
-          const double e = std::abs(ri) / vol[i];
-          rmb = (e > rmb || std::isnan(e)) ? e : rmb;
-        }
-        sums[3 * blk + 1] = rzb;
-        sums[3 * blk + 2] = rmb;
-      }
-      const double rz_new = sum_of(1);
-      rmax = max_of(2);
-      const double beta = rz > 0.0 ? rz_new / rz : 0.0;
-      rz = rz_new;
-      ++k;
-      fresh = false;
-      if (!(rmax > kTolerance)) continue;  // p is not needed when the check above stops or restarts
-      // p = z + β p
-#pragma omp for schedule(static)
-      for (int32_t blk = 0; blk < n_blocks; ++blk) {
-        const int32_t end = std::min(n, (blk + 1) * kBlock);
-        for (int32_t i = blk * kBlock; i < end; ++i) p[i] = r[i] * inv_diag[i] + beta * p[i];
-      }
-    }
-
-    if (done) {
-      // the flux form with θⁿ⁺¹: bond b contributes c(x_j − x_i) to i and exactly its negative to j
-#pragma omp for schedule(static)
-      for (int32_t blk = 0; blk < n_blocks; ++blk) {
-        const int32_t end = std::min(n, (blk + 1) * kBlock);
-        for (int32_t i = blk * kBlock; i < end; ++i) {
-          const double xi = x[i];
-          double qi = 0.0;
-          for (int32_t e = offset[i]; e < offset[i + 1]; ++e) {
-            const int32_t b = list[e];
-            const double c = conductance[b];
-            if (c == 0.0) continue;
-            qi += c * (x[OtherEnd(bond_i, bond_j, b, i)] - xi);
-          }
-          evap[i] = water[i] - rhs[i];  // the volume removed; a rate below
-          water[i] = rhs[i] + dt * qi;
-        }
-      }
-    }
-#pragma omp master
-    {
-      iterations = k;
-      residual = rmax;
-      converged = done;
     }
   }
 
-  w.iterations = iterations;
-  w.residual = residual;
-  if (!converged)
+  // r = b − A x, p = z = r / diag, and the blocks' r·z and max |r|/V (NaN propagates into the max).
+  void TrueResidual() {
+#pragma omp for schedule(static)
+    for (int32_t blk = 0; blk < n_blocks_; ++blk) {
+      double rz = 0.0, rmax = 0.0;
+      for (int32_t i = blk * kBlock; i < End(blk); ++i) {
+        const double ri = rhs_[i] - Apply(x_, i);
+        const double zi = ri * inv_diag_[i];
+        r_[i] = ri;
+        p_[i] = zi;
+        rz += ri * zi;
+        rmax = MaxKeepingNan(rmax, std::abs(ri) / vol_[i]);
+      }
+      sums_[3 * blk + 1] = rz;
+      sums_[3 * blk + 2] = rmax;
+    }
+  }
+
+  // q = A p; returns p·q.
+  double ApplyToDirection() {
+#pragma omp for schedule(static)
+    for (int32_t blk = 0; blk < n_blocks_; ++blk) {
+      double pq = 0.0;
+      for (int32_t i = blk * kBlock; i < End(blk); ++i) {
+        const double qi = Apply(p_, i);
+        q_[i] = qi;
+        pq += p_[i] * qi;
+      }
+      sums_[3 * blk] = pq;
+    }
+    return SumOf(0);
+  }
+
+  // x += α p, r −= α q, and the blocks' r·z, max |r|/V.
+  void Advance(double alpha) {
+#pragma omp for schedule(static)
+    for (int32_t blk = 0; blk < n_blocks_; ++blk) {
+      double rzb = 0.0, rmb = 0.0;
+      for (int32_t i = blk * kBlock; i < End(blk); ++i) {
+        x_[i] += alpha * p_[i];
+        const double ri = r_[i] - alpha * q_[i];
+        r_[i] = ri;
+        rzb += ri * (ri * inv_diag_[i]);
+        rmb = MaxKeepingNan(rmb, std::abs(ri) / vol_[i]);
+      }
+      sums_[3 * blk + 1] = rzb;
+      sums_[3 * blk + 2] = rmb;
+    }
+  }
+
+  // p = z + β p.
+  void NewDirection(double beta) {
+#pragma omp for schedule(static)
+    for (int32_t blk = 0; blk < n_blocks_; ++blk)
+      for (int32_t i = blk * kBlock; i < End(blk); ++i) p_[i] = r_[i] * inv_diag_[i] + beta * p_[i];
+  }
+
+  // The flux form with θⁿ⁺¹: bond b contributes c(x_j − x_i) to i and exactly its negative to j.
+  void UpdateWater() {
+#pragma omp for schedule(static)
+    for (int32_t blk = 0; blk < n_blocks_; ++blk) {
+      for (int32_t i = blk * kBlock; i < End(blk); ++i) {
+        const double xi = x_[i];
+        double qi = 0.0;
+        for (int32_t e = offset_[i]; e < offset_[i + 1]; ++e) {
+          const int32_t b = list_[e];
+          const double c = conductance_[b];
+          if (c == 0.0) continue;
+          qi += c * (x_[OtherEnd(bond_i_, bond_j_, b, i)] - xi);
+        }
+        evap_[i] = water_[i] - rhs_[i];  // the volume removed; a rate below
+        water_[i] = rhs_[i] + dt_ * qi;
+      }
+    }
+  }
+
+  // The blocks' slot `slot` added (r·z: 1) or maximised (max |r|/V: 2) in block order.
+  double SumOf(int slot) const {
+    double t = 0.0;
+    for (int32_t blk = 0; blk < n_blocks_; ++blk) t += sums_[3 * blk + slot];
+    return t;
+  }
+  double MaxOf(int slot) const {
+    double t = 0.0;
+    for (int32_t blk = 0; blk < n_blocks_; ++blk) t = MaxKeepingNan(t, sums_[3 * blk + slot]);
+    return t;
+  }
+
+ private:
+  static double MaxKeepingNan(double t, double e) { return (e > t || std::isnan(e)) ? e : t; }  // a NaN stays
+  int32_t End(int32_t blk) const { return std::min(n_, (blk + 1) * kBlock); }
+  // (A v)_i = V_i v_i + Σ_k Δt c_k (v_i − v_j): the difference form keeps the round-off of A v at the
+  // size of the differences when Δt Σ c ≫ V
+  double Apply(const double* v, int32_t i) const {
+    const double vi = v[i];
+    double a = 0.0;
+    for (int32_t k = offset_[i]; k < offset_[i + 1]; ++k) a += ec_[k] * (vi - v[ej_[k]]);
+    return vol_[i] * vi + a;
+  }
+
+  const double dt_;
+  const int32_t n_, n_blocks_;
+  const double theta_r_;
+  const double* v0_;
+  const double* strain_;
+  const int32_t* offset_;
+  const int32_t* list_;
+  const int32_t* bond_i_;
+  const int32_t* bond_j_;
+  const double* conductance_;
+  const double* theta_;
+  const double* demand_;
+  double* water_;
+  double* evap_;
+  double *x_, *r_, *p_, *q_, *rhs_, *vol_, *inv_diag_, *ec_, *sums_;
+  int32_t* ej_;
+};
+
+// How a solve ended.
+struct SolveResult {
+  int64_t iterations = 0;
+  double residual = 0.0;  // max |r|/V at the end (NaN for a non-finite state)
+  bool converged = false;
+};
+
+// Jacobi-preconditioned CG from x = θⁿ, called by every thread of the parallel region: each holds the
+// same scalars, so all take the same branches.
+SolveResult Solve(ImplicitSystem& sys) {
+  sys.TrueResidual();
+  double rz = sys.SumOf(1), rmax = sys.MaxOf(2);
+  bool fresh = true;  // r is the true residual of x
+  int64_t k = 0;
+  while (true) {
+    if (!(rmax > kTolerance)) {  // also NaN: stops below, unconverged
+      if (std::isnan(rmax)) return {k, rmax, false};
+      if (fresh) return {k, rmax, true};
+      // the recursive residual says converged: confirm on the true one, restarting CG from x if not
+      sys.TrueResidual();
+      rz = sys.SumOf(1), rmax = sys.MaxOf(2);
+      fresh = true;
+      continue;
+    }
+    if (k >= kMaxIterations) return {k, rmax, false};
+    const double pq = sys.ApplyToDirection();
+    if (!(pq > 0.0) || !std::isfinite(pq))  // A is SPD: only a non-finite state gets here
+      return {k, std::numeric_limits<double>::quiet_NaN(), false};
+    sys.Advance(rz / pq);
+    const double rz_new = sys.SumOf(1);
+    rmax = sys.MaxOf(2);
+    const double beta = rz > 0.0 ? rz_new / rz : 0.0;
+    rz = rz_new;
+    ++k;
+    fresh = false;
+    if (!(rmax > kTolerance)) continue;  // p is not needed when the check above stops or restarts
+    sys.NewDirection(beta);
+  }
+}
+
+}  // namespace
+
+Status UpdateHydraulicsImplicit(const Model& m, State& s, double dt) {
+  ImplicitSystem sys(m, s, dt);
+  SolveResult result;
+#pragma omp parallel if (sys.n() > kParallelMin)
+  {
+    sys.Setup();
+    const SolveResult mine = Solve(sys);
+    if (mine.converged) sys.UpdateWater();
+#pragma omp master
+    result = mine;
+  }
+
+  HydraulicSolverWork& w = s.hydraulics.solver;
+  w.iterations = result.iterations;
+  w.residual = result.residual;
+  if (!result.converged)
     return Status::Unstable(
         "hydraulic step " + std::to_string(s.counters.hydraulic_steps) + " (implicit, Δt = " + Sci(dt) +
-        " s): conjugate gradients stopped after " + std::to_string(iterations) + " iterations with max |r|/V = " +
-        Sci(residual) + " (tolerance " + Sci(kTolerance) +
+        " s): conjugate gradients stopped after " + std::to_string(result.iterations) +
+        " iterations with max |r|/V = " + Sci(result.residual) + " (tolerance " + Sci(kTolerance) +
         "); lower hydraulics.max_step_s or use hydraulics.scheme \"explicit\"");
 
   FinishHydraulicStep(m, s, dt);

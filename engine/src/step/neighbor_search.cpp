@@ -130,72 +130,87 @@ bool NeighborListStale(const Model& m, const State& s) {
          static_cast<int32_t>(c.r_at_build.size()) != m.n_particles;
 }
 
-void BuildNeighborList(const Model& m, State& s) {
-  EnsureMechanicsWork(m, s);
-  const int32_t n = m.n_particles;
-  ContactState& c = s.contacts;
-  const std::vector<Vec3>& x = s.particles.x;
-  const std::vector<double>& r = s.particles.radius;
-  if (c.skin <= 0.0) c.skin = DefaultSkin(m, s);
-  const double skin = c.skin;
+namespace {
 
-  // grid over the current bounding box; cells of 2 r_max + skin, enlarged if there would be > 2N + 64
-  Vec3 lo = n > 0 ? x[0] : Vec3::Zero(), hi = lo;
+// A cell grid over the particles' bounding box, cells of 2 r_max + skin (enlarged until there are at
+// most 2N + 64), with the particles listed cell by cell and their positions and radii copied in that
+// order, so that a scan reads each cell's particles contiguously.
+struct CellGrid {
+  Vec3 lo;
+  double cell = 1.0;
+  int nc[3] = {1, 1, 1};
+  std::vector<int32_t> start;  // first entry of each cell in `list` (ncells + 1)
+  std::vector<int32_t> list;   // particles in cell order (n)
+  std::vector<Vec3> x_cell;    // their positions (n)
+  std::vector<double> r_cell;  // their radii (n)
+
+  int CellOf(const Vec3& p, int d) const { return std::clamp(static_cast<int>((p[d] - lo[d]) / cell), 0, nc[d] - 1); }
+  int Index(int cx, int cy, int cz) const { return (cz * nc[1] + cy) * nc[0] + cx; }
+};
+
+CellGrid BuildCellGrid(const std::vector<Vec3>& x, const std::vector<double>& r, int32_t n, double skin) {
+  CellGrid g;
+  g.lo = n > 0 ? x[0] : Vec3::Zero();
+  Vec3 hi = g.lo;
   double rmax = 0.0;
   for (int32_t i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(x[i]);
+    g.lo = g.lo.cwiseMin(x[i]);
     hi = hi.cwiseMax(x[i]);
     rmax = std::max(rmax, r[i]);
   }
-  double cell = 2.0 * rmax + skin;
-  if (!(cell > 0.0)) cell = 1.0;
-  int nc[3];
+  g.cell = 2.0 * rmax + skin;
+  if (!(g.cell > 0.0)) g.cell = 1.0;
   for (;;) {
     double total = 1.0;
     for (int d = 0; d < 3; ++d) {
-      nc[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
-      total *= nc[d];
+      g.nc[d] = std::max(1, static_cast<int>((hi[d] - g.lo[d]) / g.cell) + 1);
+      total *= g.nc[d];
     }
     if (total <= 2.0 * n + 64) break;
-    cell *= 1.26;
+    g.cell *= 1.26;
   }
-  auto cell_of = [&](const Vec3& p, int d) { return std::clamp(static_cast<int>((p[d] - lo[d]) / cell), 0, nc[d] - 1); };
-  const size_t ncells = static_cast<size_t>(nc[0]) * nc[1] * nc[2];
-  std::vector<int32_t> start(ncells + 1, 0), cid(n), list(n);
+  const size_t ncells = static_cast<size_t>(g.nc[0]) * g.nc[1] * g.nc[2];
+  g.start.assign(ncells + 1, 0);
+  g.list.resize(n);
+  std::vector<int32_t> cid(n);
   for (int32_t i = 0; i < n; ++i) {
-    cid[i] = (cell_of(x[i], 2) * nc[1] + cell_of(x[i], 1)) * nc[0] + cell_of(x[i], 0);
-    ++start[cid[i] + 1];
+    cid[i] = g.Index(g.CellOf(x[i], 0), g.CellOf(x[i], 1), g.CellOf(x[i], 2));
+    ++g.start[cid[i] + 1];
   }
-  for (size_t k = 0; k < ncells; ++k) start[k + 1] += start[k];
-  {
-    std::vector<int32_t> fill(start.begin(), start.end() - 1);
-    for (int32_t i = 0; i < n; ++i) list[fill[cid[i]]++] = i;
-  }
-  // positions and radii in cell order, so that the scan below reads each cell's particles contiguously
-  std::vector<Vec3> x_cell(n);
-  std::vector<double> r_cell(n);
+  for (size_t k = 0; k < ncells; ++k) g.start[k + 1] += g.start[k];
+  std::vector<int32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (int32_t i = 0; i < n; ++i) g.list[fill[cid[i]]++] = i;
+  g.x_cell.resize(n);
+  g.r_cell.resize(n);
   for (int32_t k = 0; k < n; ++k) {
-    x_cell[k] = x[list[k]];
-    r_cell[k] = r[list[k]];
+    g.x_cell[k] = x[g.list[k]];
+    g.r_cell[k] = r[g.list[k]];
   }
+  return g;
+}
 
-  // candidates of each i (j > i), in one pass: each chunk of particles (one thread) appends its pairs,
-  // sorted per i, to its own buffer; the buffers are then joined in chunk order (deterministic). A
-  // boundary particle has none: every j > i is boundary too (soil comes first), and boundary pairs never
-  // interact
+// The candidate pairs (i, j > i, sorted by (i, j)) within the skin and not bonded, into ni, nj. Each
+// chunk of particles (one thread) appends its pairs, sorted per i, to its own buffer; the buffers are
+// then joined in chunk order (deterministic). A boundary particle has none: every j > i is boundary
+// too (soil comes first), and boundary pairs never interact.
+void FindCandidates(const Model& m, const State& s, const CellGrid& g, double skin, std::vector<int32_t>* ni,
+                    std::vector<int32_t>* nj) {
+  const int32_t n = m.n_particles;
+  const std::vector<Vec3>& x = s.particles.x;
+  const std::vector<double>& r = s.particles.radius;
   auto visit = [&](int32_t i, auto&& emit) {
     if (i >= m.n_soil) return;
-    const int cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
+    const int cx = g.CellOf(x[i], 0), cy = g.CellOf(x[i], 1), cz = g.CellOf(x[i], 2);
     const Vec3 xi = x[i];
-    for (int z = std::max(0, cz - 1); z <= std::min(nc[2] - 1, cz + 1); ++z)
-      for (int y = std::max(0, cy - 1); y <= std::min(nc[1] - 1, cy + 1); ++y)
-        for (int xx = std::max(0, cx - 1); xx <= std::min(nc[0] - 1, cx + 1); ++xx) {
-          const int cc = (z * nc[1] + y) * nc[0] + xx;
-          for (int32_t k = start[cc]; k < start[cc + 1]; ++k) {
-            const int32_t j = list[k];
+    for (int z = std::max(0, cz - 1); z <= std::min(g.nc[2] - 1, cz + 1); ++z)
+      for (int y = std::max(0, cy - 1); y <= std::min(g.nc[1] - 1, cy + 1); ++y)
+        for (int xx = std::max(0, cx - 1); xx <= std::min(g.nc[0] - 1, cx + 1); ++xx) {
+          const int cc = g.Index(xx, y, z);
+          for (int32_t k = g.start[cc]; k < g.start[cc + 1]; ++k) {
+            const int32_t j = g.list[k];
             if (j <= i) continue;
-            const double cut = r[i] + r_cell[k] + skin;
-            if ((x_cell[k] - xi).squaredNorm() >= cut * cut) continue;
+            const double cut = r[i] + g.r_cell[k] + skin;
+            if ((g.x_cell[k] - xi).squaredNorm() >= cut * cut) continue;
             if (IntactBond(m, s, i, j)) continue;
             emit(j);
           }
@@ -218,30 +233,44 @@ void BuildNeighborList(const Model& m, State& s) {
     }
   }
   for (int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
-  std::vector<int32_t> ni(count[n]), nj(count[n]);
+  ni->assign(count[n], 0);
+  nj->assign(count[n], 0);
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (int32_t ch = 0; ch < nchunks; ++ch) {
     int32_t k = count[ch * kChunk];
-    std::copy(chunk_j[ch].begin(), chunk_j[ch].end(), nj.begin() + k);
+    std::copy(chunk_j[ch].begin(), chunk_j[ch].end(), nj->begin() + k);
     for (int32_t i = ch * kChunk; i < std::min(n, (ch + 1) * kChunk); ++i)
-      for (int32_t e = count[i]; e < count[i + 1]; ++e) ni[e] = i;
+      for (int32_t e = count[i]; e < count[i + 1]; ++e) (*ni)[e] = i;
   }
+}
 
-  // carry the tangential springs over (both lists are sorted by (i, j))
+// The tangential springs of the old list carried over to the same pairs of the new one (both sorted
+// by (i, j)); new pairs start unsheared.
+std::vector<Vec3> CarriedShear(const ContactState& c, const std::vector<int32_t>& ni, const std::vector<int32_t>& nj) {
   std::vector<Vec3> shear(ni.size(), Vec3::Zero());
-  {
-    size_t a = 0;
-    for (size_t k = 0; k < ni.size(); ++k) {
-      while (a < c.i.size() && (c.i[a] < ni[k] || (c.i[a] == ni[k] && c.j[a] < nj[k]))) ++a;
-      if (a < c.i.size() && c.i[a] == ni[k] && c.j[a] == nj[k] && a < c.shear.size()) shear[k] = c.shear[a];
-    }
+  size_t a = 0;
+  for (size_t k = 0; k < ni.size(); ++k) {
+    while (a < c.i.size() && (c.i[a] < ni[k] || (c.i[a] == ni[k] && c.j[a] < nj[k]))) ++a;
+    if (a < c.i.size() && c.i[a] == ni[k] && c.j[a] == nj[k] && a < c.shear.size()) shear[k] = c.shear[a];
   }
+  return shear;
+}
+
+}  // namespace
+
+void BuildNeighborList(const Model& m, State& s) {
+  EnsureMechanicsWork(m, s);
+  ContactState& c = s.contacts;
+  if (c.skin <= 0.0) c.skin = DefaultSkin(m, s);
+  const CellGrid grid = BuildCellGrid(s.particles.x, s.particles.radius, m.n_particles, c.skin);
+  std::vector<int32_t> ni, nj;
+  FindCandidates(m, s, grid, c.skin, &ni, &nj);
+  c.shear = CarriedShear(c, ni, nj);
   c.i = std::move(ni);
   c.j = std::move(nj);
-  c.shear = std::move(shear);
   c.force.assign(c.i.size(), Vec3::Zero());
-  c.x_at_build = x;
-  c.r_at_build = r;
+  c.x_at_build = s.particles.x;
+  c.r_at_build = s.particles.radius;
   ++c.rebuilds;
 
   RebuildContactAdjacency(m, s);
