@@ -22,24 +22,19 @@
 #include <limits>
 
 #include "mudcrack/hydraulic_law.h"
+#include "step/hydraulic_kernels.h"
 
 namespace mudcrack {
 
 namespace {
 
-// Below this many soil particles the loops run on one thread (fork/join would cost more than the work).
-constexpr int32_t kParallelMin = 4096;
+constexpr int32_t kParallelMin = kHydraulicParallelMin;
 
 // The block [*lo, *hi) of n items that thread t of nt takes (contiguous, in order).
 inline void ThreadBlock(int32_t n, int32_t* lo, int32_t* hi) {
   const int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
   *lo = static_cast<int32_t>(n * t / nt);
   *hi = static_cast<int32_t>(n * (t + 1) / nt);
-}
-
-// The other end of bond b seen from its end i (bond_i ^ bond_j ^ i: no branch).
-inline int32_t OtherEnd(const int32_t* bond_i, const int32_t* bond_j, int32_t b, int32_t i) {
-  return bond_i[b] ^ bond_j[b] ^ i;
 }
 
 }  // namespace
@@ -227,9 +222,7 @@ void UpdateHydraulics(const Model& m, State& s, double dt) {
       }
       const double w_star = water[i] + dt * q;
       const double w_floor = theta_r * (v0[i] * (1.0 - strain[i]));
-      const double wanted = demand[i] * dt;
-      double w_new = w_star - wanted;
-      if (wanted > 0.0 && w_new < w_floor) w_new = std::min(w_star, w_floor);
+      const double w_new = WaterAfterEvaporation(w_star, demand[i] * dt, w_floor);
       evap[i] = w_star - w_new;  // the volume removed, exact (Sterbenz); a rate below
       water[i] = w_new;
     }

@@ -18,14 +18,14 @@
 #include <limits>
 #include <string>
 
+#include "step/hydraulic_kernels.h"
 #include "step/hydraulics.h"
 
 namespace mudcrack {
 
 namespace {
 
-// Below this many soil particles the solver runs on one thread (as in hydraulics.cpp).
-constexpr int32_t kParallelMin = 4096;
+constexpr int32_t kParallelMin = kHydraulicParallelMin;
 // Fixed reduction block: sums do not depend on the thread count.
 constexpr int32_t kBlock = 1024;
 // Stop when max_i |r_i|/V_i ≤ this. A = diag(V) + Δt L is an M-matrix with A·1 = V, so
@@ -41,10 +41,6 @@ std::string Sci(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
-}
-
-inline int32_t OtherEnd(const int32_t* bond_i, const int32_t* bond_j, int32_t b, int32_t i) {
-  return bond_i[b] ^ bond_j[b] ^ i;
 }
 
 // One implicit step's system and conjugate-gradient passes. Each pass is an orphaned `omp for` over the
@@ -90,10 +86,7 @@ class ImplicitSystem {
       for (int32_t i = blk * kBlock; i < End(blk); ++i) {
         const double v = v0_[i] * (1.0 - strain_[i]);
         const double w_floor = theta_r_ * v;
-        const double wanted = demand_[i] * dt_;
-        double b = water_[i] - wanted;
-        if (wanted > 0.0 && b < w_floor) b = std::min(water_[i], w_floor);
-        rhs_[i] = b;
+        rhs_[i] = WaterAfterEvaporation(water_[i], demand_[i] * dt_, w_floor);
         vol_[i] = v;
         double sum_c = 0.0;
         for (int32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
