@@ -93,25 +93,9 @@ CaseSpec BondedBarTensionPreset() {
   CaseSpec c;
   c.preset = "bonded-bar-tension";
   c.scene = "bonded-bar-tension";
-  c.geometry.mould = "rectangular";
-  c.geometry.length_mm = 40.0;
-  c.geometry.width_mm = 10.0;
-  c.geometry.height_mm = 10.0;
-  c.geometry.r_min_mm = 0.45;
-  c.geometry.r_max_mm = 0.70;
-  c.geometry.boundary_layers = 1.0;  // unused: the bar has no mould
-  SetWerribeeClayBonds(&c);  // evaluated at the specimen's water content
-  c.coupling.hydraulics = false;
-  c.coupling.mechanics = true;
-  c.evaporation.enabled = false;
-  c.loading.water_content_pct = 21.3;
-  // pseudo-rate: ~1e-8 m of grip separation per step at resolution 1 (dt ≈ 8e-7 s)
-  c.loading.rate_mm_per_s = 12.5;
+  SetWerribeeClaySpecimen(40.0, 10.0, 10.0, &c);
   c.loading.max_displacement_mm = 0.4;  // 1 % strain: past the peak
   c.motion.gravity_m_per_s2 = 0.0;      // keeps the response self-similar in (σt, u0)
-  c.motion.density = 2060.0;
-  c.output.png = false;
-  c.stop.end_time_h = 1.0;
   return c;
 }
 

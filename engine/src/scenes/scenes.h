@@ -36,6 +36,9 @@ CaseSpec ThreePointBendingPreset();  // three_point_bending.cpp: "three-point-be
 CaseSpec BondedBarTensionPreset();   // bonded_bar_tension.cpp: "bonded-bar-tension"
 // werribee_clay.cpp: the Werribee clay bond tables (docs/parameters.md §3.3) into c->bond
 void SetWerribeeClayBonds(CaseSpec* c);
+// werribee_clay.cpp: a length × width × height mm specimen of that clay at w = 21.3 %, loaded
+// mechanically (no water, no evaporation, no mould), into *c
+void SetWerribeeClaySpecimen(double length_mm, double width_mm, double height_mm, CaseSpec* c);
 
 }  // namespace mudcrack
 

@@ -171,29 +171,12 @@ CaseSpec ThreePointBendingPreset() {
   CaseSpec c;
   c.preset = "three-point-bending";
   c.scene = "three-point-bending";
-  c.geometry.mould = "rectangular";
-  c.geometry.length_mm = 140.0;
-  c.geometry.width_mm = 30.0;
-  c.geometry.height_mm = 30.0;
-  c.geometry.r_min_mm = 0.45;
-  c.geometry.r_max_mm = 0.70;
-  c.geometry.boundary_layers = 1.0;  // unused: the beam has no mould
-  SetWerribeeClayBonds(&c);  // evaluated at the specimen's water content
-  c.coupling.hydraulics = false;
-  c.coupling.mechanics = true;
-  c.evaporation.enabled = false;
-  c.loading.water_content_pct = 21.3;  // Amarasiri et al. (2011) beam
+  SetWerribeeClaySpecimen(140.0, 30.0, 30.0, &c);  // the beam of Amarasiri et al. (2011)
   c.loading.notch_mm = 10.0;
   c.loading.span_mm = 100.0;
-  // pseudo-rate: ~1e-8 m of plate travel per step at resolution 1 (dt ≈ 8e-7 s), ~1e-4 of the wave speed
-  c.loading.rate_mm_per_s = 12.5;
   c.loading.max_displacement_mm = 0.6;
-  // bulk density of the saturated clay at w = 21.3 %: Gs ρw (1 + w) / (1 + w Gs) ≈ 2060 kg/m³
-  c.motion.density = 2060.0;
   c.output.sample_every_h = 0.25;
   c.output.hdf5 = true;
-  c.output.png = false;
-  c.stop.end_time_h = 1.0;
   return c;
 }
 

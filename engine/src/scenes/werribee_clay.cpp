@@ -1,5 +1,6 @@
 // SetWerribeeClayBonds: the Werribee clay bond tables every preset starts from
-// (docs/parameters.md §3.3): w [%] → E* [kPa], σt0 = σs0 [kPa], u0 [µm].
+// (docs/parameters.md §3.3): w [%] → E* [kPa], σt0 = σs0 [kPa], u0 [µm]; and SetWerribeeClaySpecimen,
+// what the mechanical test presets (bending, tension) share.
 #include "scenes/scenes.h"
 
 namespace mudcrack {
@@ -9,6 +10,28 @@ void SetWerribeeClayBonds(CaseSpec* c) {
   c->bond.young_modulus_kpa = {w, {36200, 24800, 20000, 10600, 4250, 1710, 688, 277, 201, 111, 71, 45}};
   c->bond.tensile_strength_kpa = {w, {217, 149, 120, 63.4, 25.5, 10.3, 4.13, 1.66, 1.21, 0.67, 0.42, 0.27}};
   c->bond.softening_um = {w, {10, 10.7, 13, 20, 30, 40, 50, 60, 63.5, 70, 75, 80}};
+}
+
+void SetWerribeeClaySpecimen(double length_mm, double width_mm, double height_mm, CaseSpec* c) {
+  c->geometry.mould = "rectangular";
+  c->geometry.length_mm = length_mm;
+  c->geometry.width_mm = width_mm;
+  c->geometry.height_mm = height_mm;
+  c->geometry.r_min_mm = 0.45;
+  c->geometry.r_max_mm = 0.70;
+  c->geometry.boundary_layers = 1.0;  // unused: a specimen has no mould
+  SetWerribeeClayBonds(c);            // evaluated at the specimen's water content
+  c->coupling.hydraulics = false;
+  c->coupling.mechanics = true;
+  c->evaporation.enabled = false;
+  c->loading.water_content_pct = 21.3;  // Amarasiri et al. (2011)
+  // pseudo-rate: ~1e-8 m of plate or grip travel per step at resolution 1 (dt ≈ 8e-7 s), ~1e-4 of the
+  // wave speed
+  c->loading.rate_mm_per_s = 12.5;
+  // bulk density of the saturated clay at w = 21.3 %: Gs ρw (1 + w) / (1 + w Gs) ≈ 2060 kg/m³
+  c->motion.density = 2060.0;
+  c->output.png = false;
+  c->stop.end_time_h = 1.0;
 }
 
 }  // namespace mudcrack
