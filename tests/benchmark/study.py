@@ -32,10 +32,10 @@ Outputs (in --docs-dir, default the repository's docs/):
 
 Examples:
   /usr/bin/python3 tests/benchmark/study.py --preset demo
-  /usr/bin/python3 tests/benchmark/study.py --preset demo --quick --docs-dir /tmp/study-smoke
+  /usr/bin/python3 tests/benchmark/study.py --preset demo --quick --docs-dir "$(mktemp -d)"
   /usr/bin/python3 tests/benchmark/study.py --preset sr1 --base resolution=0.4 --reference resolution=0.6 \
       --grid coupling.radius_threshold=3e-4,1e-3 --tag sr1-coarse
-Runs are kept in --runs-dir (default /tmp/mudcrack-study/<tag>) and reused when the command is the same
+Runs are kept in --runs-dir (default mudcrack-study/<tag> in the system's temporary directory) and reused when the command is the same
 (--rerun forces new runs).
 """
 
@@ -476,7 +476,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="a small grid for a smoke run")
     ap.add_argument("--score-metrics", type=lambda x: x.split(","), help="comma-separated error columns that "
                     "enter the score (default: every metric whose seed-to-seed noise is within its tolerance)")
-    ap.add_argument("--runs-dir", help="where the runs go (default /tmp/mudcrack-study/<tag>)")
+    ap.add_argument("--runs-dir", help="where the runs go (default mudcrack-study/<tag> in the system's temporary directory)")
     ap.add_argument("--docs-dir", default=os.path.join(sr.REPO, "docs"), help="where data/, figures/ and "
                     "speed-vs-error.md are written (default the repository's docs/)")
     ap.add_argument("--timeout", type=float, default=None, help="kill a run after this many seconds")
@@ -494,7 +494,7 @@ def main():
         spec["grid"], spec["reference"], spec["seeds"] = spec["quick_grid"], spec["quick_reference"], []
     tag = args.tag or (args.preset + ("-quick" if args.quick else ""))
     at_w = args.at_w if args.at_w is not None else spec["at_w"]
-    runs_dir = args.runs_dir or os.path.join("/tmp/mudcrack-study", tag)
+    runs_dir = args.runs_dir or sr.scratch_dir("mudcrack-study", tag)
     base_case = sr.preset_case(binary, args.preset, args.base)
     COST[0] = args.cost
     if args.threads is None:

@@ -19,6 +19,7 @@ import resource
 import shlex
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -72,6 +73,25 @@ def get_field(case, path):
     return node
 
 
+def scratch_dir(*parts):
+    """A directory under the system's temporary directory (where runs go unless told otherwise)."""
+    return os.path.join(tempfile.gettempdir(), *parts)
+
+
+def portable_command(cmd):
+    """The command as reports show it, naming no machine's paths: the binary relative to the repository
+    (or just `mudcrack`), the run directory as RUNS_DIR/<run>."""
+    shown = []
+    for k, c in enumerate(cmd):
+        if k == 0:
+            shown.append(os.path.relpath(c, REPO) if c.startswith(REPO + os.sep) else "mudcrack")
+        elif cmd[k - 1] in ("--out", "-o"):
+            shown.append("RUNS_DIR/" + os.path.basename(c.rstrip(os.sep)))
+        else:
+            shown.append(c)
+    return " ".join(shlex.quote(c) for c in shown)
+
+
 def command_for(binary, case, out_dir, sets, threads):
     cmd = [binary, "run", case, "--out", out_dir, "--quiet"]
     if threads is not None:
@@ -118,7 +138,7 @@ def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun
     cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     rec = {
         "ident": ident,
-        "command": " ".join(shlex.quote(c) for c in cmd),
+        "command": portable_command(cmd),
         "rc": rc,
         "process_wall_s": wall,
         "process_cpu_s": cpu,

@@ -14,7 +14,7 @@ Usage:
   /usr/bin/python3 tests/benchmark/validate_paper.py --resolution 1.0      # the paper's particle size
   /usr/bin/python3 tests/benchmark/validate_paper.py --to-paper-end        # each case to the paper's last state
   /usr/bin/python3 tests/benchmark/validate_paper.py --report-only         # rewrite the report from the runs
-Runs are kept in --runs-dir (default /tmp/mudcrack-validation) and reused when their command is the same.
+Runs are kept in --runs-dir (default: mudcrack-validation in the system's temporary directory) and reused when their command is the same.
 """
 
 import argparse
@@ -407,7 +407,7 @@ def main():
     ap.add_argument("--max-wall-s", type=float, help="stop.max_wall_s for every run (a run that hits it ends "
                     "cleanly with its outputs; the report says where it stopped)")
     ap.add_argument("--set", action="append", default=[], help="extra field=value for every run")
-    ap.add_argument("--runs-dir", default="/tmp/mudcrack-validation")
+    ap.add_argument("--runs-dir", default=sr.scratch_dir("mudcrack-validation"))
     ap.add_argument("--docs-dir", default=os.path.join(sr.REPO, "docs"))
     ap.add_argument("--timeout", type=float)
     ap.add_argument("--rerun", action="store_true")
