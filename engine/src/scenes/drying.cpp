@@ -26,7 +26,6 @@
 #include <string>
 #include <vector>
 
-#include "mudcrack/contact_law.h"
 #include "sample/packing.h"
 #include "scenes/scenes.h"
 #include "step/hydraulics.h"
@@ -40,11 +39,6 @@ Status BuildDryingScene(const CaseSpec& c, Model* m, State* s) {
   *s = State();
   if (Status st = ModelParamsFromCase(c, m); !st.ok()) return st;
   m->scene = "drying";
-  m->bond_law = FindContactLaw(c.bond.law);
-  if (m->bond_law == nullptr) return Status::InvalidArgument("bond.law: unknown contact law \"" + c.bond.law + "\"");
-  m->friction_law = FindContactLaw(c.contact.law);
-  if (m->friction_law == nullptr)
-    return Status::InvalidArgument("contact.law: unknown contact law \"" + c.contact.law + "\"");
 
   const GeometrySpec& g = c.geometry;
   const bool circular = m->mould == Mould::kCircular;

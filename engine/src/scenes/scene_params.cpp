@@ -4,14 +4,29 @@
 #include <cmath>
 #include <string>
 
+#include "mudcrack/case_fields.h"
+#include "mudcrack/contact_law.h"
 #include "mudcrack/hydraulic_law.h"
 #include "scenes/scenes.h"
+#include "util/text.h"
 
 namespace mudcrack {
 
 namespace {
 
 constexpr double kSecondsPerHour = 3600.0;
+
+// A registered contact law of the kind the field needs (a bond law for bond.law, a law for unbonded
+// pairs for contact.law) into *out, else InvalidArgument naming the field and the laws it may name.
+Status ResolveContactLaw(const std::string& field, const std::string& name, bool bonded, const ContactLaw** out) {
+  const ContactLaw* law = FindContactLaw(name);
+  if (law == nullptr || law->bonded() != bonded)
+    return Status::InvalidArgument(field + ": \"" + name + "\" is not a registered " +
+                                   (bonded ? "bond law" : "law for unbonded pairs") + " (" +
+                                   QuotedList(FindCaseField(field)->names()) + ")");
+  *out = law;
+  return Status::Ok();
+}
 
 Table ToTable(const CaseTable& t, double x_scale, double y_scale) {
   Table out;
@@ -82,6 +97,9 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   soil.shrinkage_coefficient = c.soil.shrinkage_coefficient * 100.0;  // per % → per unit w
   soil.shrinkage_limit = c.soil.shrinkage_limit_pct / 100.0;
 
+  if (Status st = ResolveContactLaw("bond.law", c.bond.law, true, &m->bond_law); !st.ok()) return st;
+  if (Status st = ResolveContactLaw("contact.law", c.contact.law, false, &m->friction_law); !st.ok()) return st;
+
   HydraulicParams& hp = m->hydraulics;
   m->hydraulic_law = FindHydraulicLaw(c.hydraulics.law);
   if (m->hydraulic_law == nullptr) {
@@ -151,6 +169,12 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   cp.end_w = c.stop.end_w_pct / 100.0;
   cp.max_wall = c.stop.max_wall_s;
   cp.sample_every = c.output.sample_every_h * kSecondsPerHour;
+  return Status::Ok();
+}
+
+Status RequireBondTables(const Model& m) {
+  if (m.bond.young_modulus.empty() || m.bond.tensile_strength.empty() || m.bond.softening.empty())
+    return Status::InvalidArgument("bond: young_modulus_kpa, tensile_strength_kpa and softening_um tables are required");
   return Status::Ok();
 }
 

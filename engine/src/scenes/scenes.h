@@ -22,8 +22,11 @@ Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s);   // b
 // fraction, kPa → Pa, µm → m), friction, motion, coupling and stop criteria, run flags, and the source
 // case, with the multipliers of FidelityKnobsOf(c.fidelity) (mudcrack/case.h) on the coupling and
 // relaxation knobs. Leaves geometry, particles, bonds and
-// top_area0 to the scene. InvalidArgument naming the field for an unknown hydraulic law or α unit.
+// top_area0 to the scene. Resolves the bond and contact laws and the hydraulic law in their registries.
+// InvalidArgument naming the field for an unknown law, option or α unit.
 Status ModelParamsFromCase(const CaseSpec& c, Model* m);
+// InvalidArgument unless the model has all three bond tables (the mechanics-only scenes need them).
+Status RequireBondTables(const Model& m);
 // Particle radius scale of a case: radii are the geometry's r_min/r_max divided by c.resolution, so
 // resolution 2 halves the particle size (8× the particles) and 0.5 doubles it [-].
 inline double RadiusScale(const CaseSpec& c) { return 1.0 / c.resolution; }

@@ -23,7 +23,6 @@
 #include <cmath>
 #include <vector>
 
-#include "mudcrack/contact_law.h"
 #include "sample/packing.h"
 #include "scenes/scenes.h"
 #include "step/mechanics.h"
@@ -37,15 +36,7 @@ Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s) {
   m->scene = "three-point-bending";
   m->run_hydraulics = false;
   m->run_mechanics = true;
-  m->bond_law = FindContactLaw(c.bond.law);
-  if (m->bond_law == nullptr || !m->bond_law->bonded())
-    return Status::InvalidArgument("bond.law: \"" + c.bond.law + "\" is not a registered bond law (cohesive-frictional)");
-  m->friction_law = FindContactLaw(c.contact.law);
-  if (m->friction_law == nullptr || m->friction_law->bonded())
-    return Status::InvalidArgument("contact.law: \"" + c.contact.law +
-                                   "\" is not a registered contact law for unbonded pairs (linear-coulomb)");
-  if (m->bond.young_modulus.empty() || m->bond.tensile_strength.empty() || m->bond.softening.empty())
-    return Status::InvalidArgument("bond: young_modulus_kpa, tensile_strength_kpa and softening_um tables are required");
+  if (Status st = RequireBondTables(*m); !st.ok()) return st;
 
   const GeometrySpec& g = c.geometry;
   const double length = g.length_mm * 1e-3, width = g.width_mm * 1e-3, height = g.height_mm * 1e-3;
