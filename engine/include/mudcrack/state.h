@@ -156,6 +156,31 @@ struct Counters {
   int64_t broken_soil_boundary = 0;
 };
 
+// A rise of the soil's block count above its running maximum: a macro-crack that cut the upper part
+// of the layer into one more block (crack_analysis.h), pinned to the bond break that completed it.
+struct BlockRise {
+  int64_t blocks = 0;        // the block count reached [count]
+  int64_t break_index = -1;  // index in State::breaks of the break that completed it (−1: not pinned,
+                             // the break list and the bond flags disagree)
+  int32_t bond = -1;         // that break's bond (−1: not pinned)
+  double time = 0.0;         // physical time of that break (not pinned: of the state) [s]
+  double w_mean = 0.0;       // sample mean w at that break [-]
+  Vec3 position{0, 0, 0};    // that break's contact point (not pinned: 0) [m]
+};
+
+// The run's macro-crack history, written by RecordCrackHistory (engine/src/step/crack_history.h) at the
+// start, at every sample and at the end of a run; rises[0] is the first macro-crack, the headline result.
+struct CrackHistory {
+  bool started = false;             // the initial network has been counted
+  int64_t initial_blocks = 0;       // blocks with no bond broken [count]
+  int64_t max_blocks = 0;           // largest block count so far (= initial + rises) [count]
+  int64_t network_particles = 0;    // soil particles in the block network (the upper part) [count]
+  int64_t min_block_particles = 0;  // smallest component counted as a block [particles]
+  int64_t search_from = 0;          // break index from which the next rise is searched
+  std::vector<BlockRise> rises;     // every rise, in order
+  const BlockRise* FirstMacroCrack() const { return rises.empty() ? nullptr : &rises.front(); }
+};
+
 struct State {
   double time = 0.0;       // physical time [s]
   double dt_mech = 0.0;    // current mechanical (pseudo-)time step [s]
@@ -167,6 +192,7 @@ struct State {
   ShrinkState shrink;
   Counters counters;
   std::vector<BreakEvent> breaks;  // every bond break so far, in order
+  CrackHistory crack_history;      // block rises and the first macro-crack
   MechanicsWork mech;              // derived, rebuilt on demand (not part of a checkpoint)
 };
 

@@ -17,7 +17,7 @@
 //                          reported by OnBreak;
 //        then FindSurfaces (the geometry or the bonds changed: only here) and the new reference radii,
 //        water and time (MarkRadiusUpdate).
-//   4. at every output.sample_every: AnalyzeCracks → Observer::OnSample.
+//   4. at every output.sample_every: AnalyzeCracks and RecordCrackHistory → Observer::OnSample.
 //
 // So nothing is recomputed that did not change: no relaxation while no radius changed by more than the
 // threshold, bond parameters only with a relaxation, surfaces only after the geometry moved. Between
@@ -36,6 +36,7 @@
 #include "driver/run_context.h"
 #include "mudcrack/simulation.h"
 #include "step/crack_analysis.h"
+#include "step/crack_history.h"
 #include "step/hydraulics.h"
 #include "step/mechanics.h"
 #include "step/shrinkage.h"
@@ -103,7 +104,6 @@ class DryingRun {
   const Model& m_;
   State& s_;
   RunContext& ctx_;
-  CrackAnalyzer analyzer_;
   const double solids_;  // Σ solid volume of the soil [m³]
   double next_index_ = 0.0;
   double next_sample_ = kNever;
@@ -180,7 +180,8 @@ void DryingRun::EmitSample() {
   Sample sample;
   {
     StageTimer t(ctx_.profile, StageType::kAnalyzeCracks);
-    analyzer_.Analyze(m_, s_, &sample);
+    ctx_.analyzer.Analyze(m_, s_, &sample);
+    RecordCrackHistory(m_, s_, &ctx_.analyzer);
   }
   sample.time = s_.time;
   sample.mechanical_steps = s_.counters.mechanical_steps;
@@ -196,6 +197,7 @@ void DryingRun::EmitSample() {
 
 Status DryingRun::Finish(const Status& st) {
   if (st.ok() && last_sample_time_ != s_.time) EmitSample();
+  RecordCrackHistory(m_, s_, &ctx_.analyzer);
   ctx_.finished = true;
   for (Observer* o : ctx_.observers) o->OnFinish(m_, s_, st);
   return st;
@@ -206,6 +208,7 @@ Status DryingRun::Run() {
   if (ctx_.finished) return Status::Ok();
   if (!ctx_.started) {
     ctx_.started = true;
+    RecordCrackHistory(m_, s_, &ctx_.analyzer);
     for (Observer* o : ctx_.observers) o->OnStart(m_, s_);
   }
   if (HasWater()) EnsureHydraulicWork(m_, s_);

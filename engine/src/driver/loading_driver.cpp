@@ -15,7 +15,7 @@
 //
 // A fresh run first settles the sample under gravity with the driving parts held still, then moves
 // them until the displacement reaches loading.max_displacement_mm, sampling ~400 times (every sample:
-// AnalyzeCracks, then load, displacement, steps, progress and ETA → Observer::OnSample; every new bond
+// AnalyzeCracks and RecordCrackHistory, then load, displacement, steps, progress and ETA → Observer::OnSample; every new bond
 // break → Observer::OnBreak). Stops also on cancel (Cancelled), the wall budget (stop.max_wall_s, OK),
 // RunUntil's bound (a pause: no OnFinish, the next call goes on) and an instability (Unstable, from
 // StepMechanics).
@@ -25,6 +25,7 @@
 
 #include "driver/run_context.h"
 #include "step/crack_analysis.h"
+#include "step/crack_history.h"
 #include "step/mechanics.h"
 
 namespace mudcrack {
@@ -63,6 +64,7 @@ Status RunLoading(const Model& m, State& s, RunContext& ctx) {
   if (ctx.finished) return Status::Ok();
   if (!ctx.started) {
     ctx.started = true;
+    RecordCrackHistory(m, s, &ctx.analyzer);
     for (Observer* o : ctx.observers) o->OnStart(m, s);
   }
   Status st;
@@ -73,7 +75,8 @@ Status RunLoading(const Model& m, State& s, RunContext& ctx) {
   };
   auto sample = [&]() {
     Sample smp;
-    AnalyzeCracks(m, s, &smp);
+    ctx.analyzer.Analyze(m, s, &smp);
+    RecordCrackHistory(m, s, &ctx.analyzer);
     smp.time = s.time;
     smp.load = Load(m, s, drive);
     smp.displacement = drive.speed * s.time;
@@ -122,6 +125,7 @@ Status RunLoading(const Model& m, State& s, RunContext& ctx) {
     }
   }
   if (st.ok() && since > 0) sample();
+  RecordCrackHistory(m, s, &ctx.analyzer);
   ctx.finished = true;
   for (Observer* o : ctx.observers) o->OnFinish(m, s, st);
   return st;

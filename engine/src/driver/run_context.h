@@ -14,6 +14,7 @@
 #include "mudcrack/stages.h"
 #include "mudcrack/state.h"
 #include "mudcrack/status.h"
+#include "step/crack_analysis.h"
 
 namespace mudcrack {
 
@@ -21,6 +22,7 @@ struct RunContext {
   std::vector<Observer*> observers;                 // not owned
   const std::atomic<bool>* cancel = nullptr;        // polled between steps
   StageProfile* profile = nullptr;
+  CrackAnalyzer analyzer;  // the run's one crack analyser: every sample and the crack history
   std::chrono::steady_clock::time_point wall_start = std::chrono::steady_clock::now();
   double until_time = std::numeric_limits<double>::infinity();  // RunUntil's bound [s]
   // Observers have had OnStart (the driver sends it on its first call for this Simulation, fresh or

@@ -2,7 +2,9 @@
 // it belongs to (counts and a hash of the initial geometry and bond list), written to a temporary
 // file and renamed over the target. Doubles are stored as doubles, so a restored State is bit-for-bit
 // the saved one (the mechanics work arrays included, though derived). A field added to State must be
-// added to VisitState below (the checkpoint test compares sizeof(State) to catch a forgotten one).
+// added to VisitState below (the checkpoint test compares sizeof(State) to catch a forgotten one), and
+// any change of the layout bumps kVersion: the root's `version` attribute, which ReadCheckpoint checks
+// before anything else, refusing an older or a newer file with both versions in the message.
 #include "io/checkpoint.h"
 
 #include <cstdio>
@@ -18,19 +20,12 @@ namespace mudcrack {
 namespace {
 
 constexpr const char* kFormat = "mudcrack-checkpoint";
-constexpr int64_t kVersion = 1;
+// The layout's version (the root's `version` attribute); every field of a version is required.
+//   1  the first layout; its later files added bonds/mode_angle, counters/unconverged_relaxations,
+//      counters/fire_restarts and shrink/{water,time}_at_update, so a version-1 file may lack them
+//   2  + /state/crack_history: the block rises and the first macro-crack (State::crack_history)
+constexpr int64_t kVersion = 2;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
-
-// Fields added to version 1 after its first files: a checkpoint without one reads it as empty or 0
-// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation and FIRE-restart
-// counts; the water and time of the last mechanical update, without which the next update's breaks are
-// stamped at its end).
-bool AddedLater(const char* name) {
-  for (const char* later : {"bonds/mode_angle", "counters/unconverged_relaxations", "counters/fire_restarts",
-                            "shrink/water_at_update", "shrink/time_at_update"})
-    if (std::strcmp(name, later) == 0) return true;
-  return false;
-}
 
 // Which model count an array's length must equal (or be empty).
 enum class Len { kParticles, kParticlesPlusOne, kSoil, kSoilPlusOne, kBonds, kAny };
@@ -128,6 +123,14 @@ void VisitState(S& s, V&& v) {
   v("mech/unbalanced", w.unbalanced, Len::kAny);
   v("mech/kinetic_energy", w.kinetic_energy, Len::kAny);
   v("mech/last_rebuild_step", w.last_rebuild_step, Len::kAny);
+  // the crack history's scalars (its rises are columns, WriteRises / ReadRises)
+  auto& ch = s.crack_history;
+  v("crack_history/started", ch.started, Len::kAny);
+  v("crack_history/initial_blocks", ch.initial_blocks, Len::kAny);
+  v("crack_history/max_blocks", ch.max_blocks, Len::kAny);
+  v("crack_history/network_particles", ch.network_particles, Len::kAny);
+  v("crack_history/min_block_particles", ch.min_block_particles, Len::kAny);
+  v("crack_history/search_from", ch.search_from, Len::kAny);
 }
 
 // FNV-1a over bytes: identifies the model's initial geometry and bond list.
@@ -209,7 +212,6 @@ struct Reader {
   const H5File* f;
   const Model* m;
   Status st;
-  bool mech_missing = false;  // a checkpoint from before a MechanicsWork field existed
   std::string Name(const char* n) const { return std::string("/state/") + n; }
   Status CheckLength(const char* name, uint64_t n, Len len) const {
     if (len == Len::kAny || n == 0 || n == Expected(len, *m)) return Status::Ok();
@@ -220,12 +222,6 @@ struct Reader {
   template <typename T>
   void operator()(const char* name, T& value, Len len) {
     if (!st.ok()) return;
-    // the mechanics work arrays are derived: an older checkpoint without one is rebuilt on use
-    if (std::strncmp(name, "mech/", 5) == 0 && !f->Exists(Name(name))) {
-      mech_missing = true;
-      return;
-    }
-    if (AddedLater(name) && !f->Exists(Name(name))) return;
     std::vector<uint64_t> dims;
     if constexpr (std::is_arithmetic_v<T>) {
       using Stored = std::conditional_t<std::is_same_v<T, bool>, uint8_t, T>;
@@ -321,7 +317,80 @@ Status ReadBreaks(const H5File& f, const Model& m, std::vector<BreakEvent>* brea
   return Status::Ok();
 }
 
+Status WriteRises(H5File* f, const std::vector<BlockRise>& rises) {
+  const size_t n = rises.size();
+  std::vector<int64_t> blocks(n), break_index(n);
+  std::vector<int32_t> bond(n);
+  std::vector<double> time(n), w_mean(n), pos(3 * n);
+  for (size_t k = 0; k < n; ++k) {
+    const BlockRise& r = rises[k];
+    blocks[k] = r.blocks;
+    break_index[k] = r.break_index;
+    bond[k] = r.bond;
+    time[k] = r.time;
+    w_mean[k] = r.w_mean;
+    for (int d = 0; d < 3; ++d) pos[3 * k + d] = r.position[d];
+  }
+  Status st;
+  if (st.ok()) st = f->Write("/state/crack_history/rises/blocks", blocks);
+  if (st.ok()) st = f->Write("/state/crack_history/rises/break_index", break_index);
+  if (st.ok()) st = f->Write("/state/crack_history/rises/bond", bond);
+  if (st.ok()) st = f->Write("/state/crack_history/rises/time", time);
+  if (st.ok()) st = f->Write("/state/crack_history/rises/w_mean", w_mean);
+  if (st.ok()) st = f->Write("/state/crack_history/rises/position", pos.data(), {n, 3});
+  return st;
+}
+
+Status ReadRises(const H5File& f, size_t n_breaks, std::vector<BlockRise>* rises) {
+  std::vector<int64_t> blocks, break_index;
+  std::vector<int32_t> bond;
+  std::vector<double> time, w_mean, pos;
+  Status st;
+  if (st.ok()) st = f.Read("/state/crack_history/rises/blocks", &blocks);
+  if (st.ok()) st = f.Read("/state/crack_history/rises/break_index", &break_index);
+  if (st.ok()) st = f.Read("/state/crack_history/rises/bond", &bond);
+  if (st.ok()) st = f.Read("/state/crack_history/rises/time", &time);
+  if (st.ok()) st = f.Read("/state/crack_history/rises/w_mean", &w_mean);
+  if (st.ok()) st = f.Read("/state/crack_history/rises/position", &pos);
+  if (!st.ok()) return st;
+  const size_t n = blocks.size();
+  if (break_index.size() != n || bond.size() != n || time.size() != n || w_mean.size() != n || pos.size() != 3 * n)
+    return Status::IoError(f.path() + ": checkpoint crack history has columns of different lengths");
+  rises->resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    if (break_index[k] < -1 || break_index[k] >= static_cast<int64_t>(n_breaks))
+      return Status::IoError(f.path() + ": checkpoint block rise " + std::to_string(k) + " names break " +
+                             std::to_string(break_index[k]) + " (the checkpoint has " + std::to_string(n_breaks) + ")");
+    BlockRise& r = (*rises)[k];
+    r.blocks = blocks[k];
+    r.break_index = break_index[k];
+    r.bond = bond[k];
+    r.time = time[k];
+    r.w_mean = w_mean[k];
+    r.position = Vec3(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+  }
+  return Status::Ok();
+}
+
+// OK when the file's format version is the one this build reads; otherwise says which it is.
+Status CheckVersion(const H5File& f) {
+  const std::string supported = "this build reads version " + std::to_string(kVersion);
+  int64_t version = 0;
+  if (!f.ReadAttribute("/", "version", &version).ok())
+    return Status::InvalidArgument(f.path() + ": checkpoint has no format version; " + supported +
+                                   " (rerun from the start)");
+  if (version < kVersion)
+    return Status::InvalidArgument(f.path() + ": checkpoint format version " + std::to_string(version) +
+                                   " is older than this build's; " + supported + " (rerun from the start)");
+  if (version > kVersion)
+    return Status::InvalidArgument(f.path() + ": checkpoint format version " + std::to_string(version) +
+                                   " is newer than this build's; " + supported + " (resume it with a newer build)");
+  return Status::Ok();
+}
+
 }  // namespace
+
+int64_t CheckpointFormatVersion() { return kVersion; }
 
 Status WriteCheckpoint(const std::string& path, const Model& m, const State& s) {
   namespace fs = std::filesystem;
@@ -350,6 +419,7 @@ Status WriteCheckpoint(const std::string& path, const Model& m, const State& s) 
       st = w.st;
     }
     if (st.ok()) st = WriteBreaks(f.get(), s.breaks);
+    if (st.ok()) st = WriteRises(f.get(), s.crack_history.rises);
     if (st.ok()) st = f->Close();
   }
   if (!st.ok()) {
@@ -364,14 +434,10 @@ Status ReadCheckpoint(const std::string& path, const Model& m, State* s) {
   Status st = H5File::Open(path, H5File::Mode::kRead, &f);
   if (!st.ok()) return st;
   std::string format;
-  int64_t version = 0;
   if (!f->ReadAttribute("/", "format", &format).ok() || format != kFormat)
     return Status::InvalidArgument(path + ": not a mudcrack checkpoint");
-  st = f->ReadAttribute("/", "version", &version);
+  st = CheckVersion(*f);
   if (!st.ok()) return st;
-  if (version != kVersion)
-    return Status::InvalidArgument(path + ": checkpoint version " + std::to_string(version) + ", this build reads " +
-                                   std::to_string(kVersion));
   // the model it was written for
   int64_t n_particles = -1, n_soil = -1, n_bonds = -1, fingerprint = -1;
   if (st.ok()) st = f->ReadAttribute("/", "n_particles", &n_particles);
@@ -392,11 +458,11 @@ Status ReadCheckpoint(const std::string& path, const Model& m, State* s) {
   Reader rd{f.get(), &m, Status::Ok()};
   VisitState(r, rd);
   if (!rd.st.ok()) return rd.st;
-  if (rd.mech_missing) r.mech = MechanicsWork();  // valid = false: the stages rebuild it
   if (r.contacts.j.size() != r.contacts.i.size() || r.contacts.shear.size() != r.contacts.i.size() ||
       r.contacts.force.size() != r.contacts.i.size())
     return Status::IoError(path + ": checkpoint contact arrays have different lengths");
   st = ReadBreaks(*f, m, &r.breaks);
+  if (st.ok()) st = ReadRises(*f, r.breaks.size(), &r.crack_history.rises);
   if (!st.ok()) return st;
   *s = std::move(r);
   return Status::Ok();

@@ -12,8 +12,11 @@
 namespace mudcrack {
 
 Status WriteCheckpoint(const std::string& path, const Model& m, const State& s);
-// Reads into *s, checking that the file matches the model (particle and bond counts).
+// Reads into *s, checking first the file's format version (an older or a newer one is InvalidArgument
+// naming both), then that the file matches the model (particle and bond counts, the fingerprint).
 Status ReadCheckpoint(const std::string& path, const Model& m, State* s);
+// The checkpoint format version this build writes and reads.
+int64_t CheckpointFormatVersion();
 
 }  // namespace mudcrack
 

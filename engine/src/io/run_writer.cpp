@@ -79,12 +79,6 @@ class RunWriter::Impl {
     double w_mean_pct;
     double time_h;
   };
-  struct BlockRise {  // the block count rose to `blocks` with break `break_index` (0-based)
-    int64_t blocks;
-    int64_t break_index;  // −1: not pinned to a break (the list and the bond flags disagree)
-    double time_s, w_mean;
-    Vec3 position;
-  };
 
   void Report(const char* channel, const Status& st);
   std::string Path(const std::string& name) const { return JoinPath(dir_, name); }
@@ -92,7 +86,6 @@ class RunWriter::Impl {
   void WriteLine(std::FILE** f, const char* name, const std::string& line);
   void FlushEvents(const State& s);
   void ResumeTimeseries(const Model& m, const State& s);
-  void TrackBlocks(const Model& m, const State& s);
   void Snapshot(const Model& m, const State& s, const std::string& label, double target_w_pct);
   void CrackMap(const Model& m, const State& s, const std::string& file, double target_w_pct);
   Json SummaryJson(const Model& m, const State& s, const Status& status);
@@ -116,10 +109,9 @@ class RunWriter::Impl {
   std::vector<Target> snapshot_targets_, map_targets_;
   std::vector<Written> snapshots_, maps_;
 
+  // draws the crack maps and measures the final state; the crack history (block rises, the first
+  // macro-crack) is the engine's, State::crack_history, recorded by the driver's analyser
   CrackAnalyzer analyzer_;
-  int64_t initial_blocks_ = 0, max_blocks_ = 0;
-  size_t block_lo_ = 0;
-  std::vector<BlockRise> rises_;
   double writer_seconds_ = 0.0;  // wall time spent in the callbacks
 };
 
@@ -171,23 +163,6 @@ void RunWriter::Impl::FlushEvents(const State& s) {
     const BreakEvent& e = s.breaks[event_cursor_];
     WriteLine(&events_, kEventsFile, EventRow(e, EffectiveBreakMode(s, e)));
     if (events_ != nullptr) ++event_rows_;
-  }
-}
-
-// Records every rise of the block count above its running maximum, pinned to the break that caused it.
-void RunWriter::Impl::TrackBlocks(const Model& m, const State& s) {
-  const int64_t now = analyzer_.CountBlocks(m, s);
-  while (now > max_blocks_) {
-    const int64_t target = max_blocks_ + 1;
-    BlockRise rise{target, -1, s.time, MeanWaterContent(m, s), Vec3::Zero()};
-    const size_t k = analyzer_.FirstBreakRaisingBlocks(m, s.breaks, block_lo_, s.breaks.size(), target - 1);
-    if (k > 0 && k <= s.breaks.size() && analyzer_.CountBlocksAfterBreaks(m, s.breaks, k) >= target) {
-      const BreakEvent& e = s.breaks[k - 1];
-      rise = {target, static_cast<int64_t>(k - 1), e.time, e.w_mean, e.position};
-      block_lo_ = k - 1;
-    }
-    rises_.push_back(rise);
-    max_blocks_ = target;
   }
 }
 
@@ -292,10 +267,6 @@ void RunWriter::Impl::Start(const Model& m, const State& s) {
         maps_.push_back({CrackMapFileName(t.w_pct), t.w_pct, 100.0 * k.w_mean, k.time / 3600.0});
       }
   }
-  initial_blocks_ = analyzer_.CountBlocksAfterBreaks(m, s.breaks, 0);
-  max_blocks_ = initial_blocks_;
-  block_lo_ = 0;
-  TrackBlocks(m, s);
 }
 
 void RunWriter::Impl::Sample(const Model& m, const State& s, const mudcrack::Sample& sample) {
@@ -304,7 +275,6 @@ void RunWriter::Impl::Sample(const Model& m, const State& s, const mudcrack::Sam
   samples_.push_back(sample);
   WriteLine(&timeseries_, kTimeseriesFile, SampleRow(m, sample, loading_));
   FlushEvents(s);
-  TrackBlocks(m, s);
   // snapshots and maps whose target w has been reached (one snapshot for all reached at once)
   const double w_pct = 100.0 * sample.w_mean;
   std::string label;
@@ -333,7 +303,6 @@ void RunWriter::Impl::Finish(const Model& m, const State& s, const Status& statu
   Start(m, s);
   ScopeTimer timer(&writer_seconds_);
   FlushEvents(s);
-  TrackBlocks(m, s);
   // the final state, unless the last snapshot already shows it
   if (snapshots_.empty() || snapshots_.back().time_h != s.time / 3600.0) Snapshot(m, s, "final", std::nan(""));
   CrackMap(m, s, "crack_map_final.png", std::nan(""));
@@ -399,24 +368,25 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
                 {"curling_mm", 1e3 * fin.curling}};
   j["initial_w_pct"] = 100.0 * m.soil.w0;
 
-  // blocks and macro-cracks
+  // blocks and macro-cracks: the engine's crack history
+  const CrackHistory& history = s.crack_history;
   Json rises = Json::array();
-  for (const BlockRise& r : rises_)
+  for (const BlockRise& r : history.rises)
     rises.push_back({{"blocks", r.blocks},
                      {"break_index", r.break_index},
-                     {"time_h", r.time_s / 3600.0},
+                     {"time_h", r.time / 3600.0},
                      {"w_mean_pct", 100.0 * r.w_mean},
                      {"x_mm", 1e3 * r.position.x()},
                      {"y_mm", 1e3 * r.position.y()},
                      {"z_mm", 1e3 * r.position.z()}});
-  j["blocks"] = {{"initial", initial_blocks_},
+  j["blocks"] = {{"initial", history.initial_blocks},
                  {"final", fin.blocks},
-                 {"max", max_blocks_},
-                 {"min_block_particles", analyzer_.MinBlockSize(m)},
+                 {"max", history.max_blocks},
+                 {"min_block_particles", history.min_block_particles},
                  {"macro_depth_fraction", analyzer_.options().macro_depth_fraction},
-                 {"network_particles", analyzer_.NetworkSize(m)},
+                 {"network_particles", history.network_particles},
                  {"rises", rises}};
-  j["first_macro_crack"] = rises_.empty() ? Json(nullptr) : rises[0];
+  j["first_macro_crack"] = history.rises.empty() ? Json(nullptr) : rises[0];
   const double depth_fraction = analyzer_.options().macro_depth_fraction;
   const std::string upper = depth_fraction == 0.5 ? "upper half" : "upper macro_depth_fraction";
   j["first_macro_crack_criterion"] =

@@ -119,6 +119,30 @@ class CheckpointTest : public ::testing::Test {
     s->mech.kinetic_energy = 7.5e-12;
     s->mech.last_rebuild_step = 4321;
     for (int32_t b : {3, 9, 14}) testing::BreakBond(m_, s, b, 100.0 + b, BreakMode::kMixed);
+    CrackHistory& h = s->crack_history;
+    h.started = true;
+    h.initial_blocks = 3;
+    h.max_blocks = 5;
+    h.network_particles = 36;
+    h.min_block_particles = 7;
+    h.search_from = 1;
+    for (int k = 0; k < 2; ++k) {
+      BlockRise r;
+      r.blocks = 4 + k;
+      r.break_index = k == 0 ? 1 : -1;
+      r.bond = k == 0 ? 9 : -1;
+      r.time = 109.0 + u(rng);
+      r.w_mean = 0.123456789 + u(rng);
+      r.position = Vec3(u(rng), u(rng), u(rng)) * 1e-3;
+      h.rises.push_back(r);
+    }
+  }
+  // Sets the root's format version attribute of the checkpoint at path.
+  static void SetVersion(const std::string& path, int64_t version) {
+    std::unique_ptr<H5File> f;
+    ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
+    ASSERT_TRUE(f->WriteAttribute("/", "version", version).ok());
+    ASSERT_TRUE(f->Close().ok());
   }
   std::string Path(const char* name) const { return (dir_ / name).string(); }
 
@@ -227,6 +251,23 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
     EXPECT_TRUE(SameBits(a.w_mean, b.w_mean));
     EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), 3 * sizeof(double)), 0);
   }
+  const CrackHistory &hr = r.crack_history, &hs = s_.crack_history;
+  EXPECT_EQ(hr.started, hs.started);
+  EXPECT_EQ(hr.initial_blocks, hs.initial_blocks);
+  EXPECT_EQ(hr.max_blocks, hs.max_blocks);
+  EXPECT_EQ(hr.network_particles, hs.network_particles);
+  EXPECT_EQ(hr.min_block_particles, hs.min_block_particles);
+  EXPECT_EQ(hr.search_from, hs.search_from);
+  ASSERT_EQ(hr.rises.size(), hs.rises.size());
+  for (size_t k = 0; k < hr.rises.size(); ++k) {
+    const BlockRise &a = hr.rises[k], &b = hs.rises[k];
+    EXPECT_EQ(a.blocks, b.blocks);
+    EXPECT_EQ(a.break_index, b.break_index);
+    EXPECT_EQ(a.bond, b.bond);
+    EXPECT_TRUE(SameBits(a.time, b.time));
+    EXPECT_TRUE(SameBits(a.w_mean, b.w_mean));
+    EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), 3 * sizeof(double)), 0);
+  }
 }
 
 TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
@@ -241,9 +282,11 @@ TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   EXPECT_EQ(sizeof(ShrinkState), 3 * sizeof(std::vector<double>) + sizeof(double));
   EXPECT_EQ(sizeof(Counters), 7 * sizeof(int64_t));
   EXPECT_EQ(sizeof(MechanicsWork), 8 + 12 * sizeof(std::vector<double>) + 7 * sizeof(double));
+  EXPECT_EQ(sizeof(BlockRise), 2 * sizeof(int64_t) + 8 + 2 * sizeof(double) + sizeof(Vec3));
+  EXPECT_EQ(sizeof(CrackHistory), 8 + 5 * sizeof(int64_t) + sizeof(std::vector<BlockRise>));
   EXPECT_EQ(sizeof(State), 3 * sizeof(double) + sizeof(ParticleState) + sizeof(BondState) + sizeof(ContactState) +
                                sizeof(HydraulicState) + sizeof(ShrinkState) + sizeof(Counters) +
-                               sizeof(std::vector<BreakEvent>) + sizeof(MechanicsWork));
+                               sizeof(std::vector<BreakEvent>) + sizeof(CrackHistory) + sizeof(MechanicsWork));
 }
 
 TEST_F(CheckpointTest, ReplacesAnExistingCheckpointAndLeavesNoTemporaryFiles) {
@@ -293,56 +336,89 @@ TEST_F(CheckpointTest, SameCountsButAnotherPackingIsRejected) {
   EXPECT_NE(st.message().find("different packing"), std::string::npos) << st.message();
 }
 
-TEST_F(CheckpointTest, OlderCheckpointWithoutMechanicsWorkLoadsWithWorkToRebuild) {
-  const std::string path = Path("old.h5");
+TEST_F(CheckpointTest, FileCarriesTheFormatVersionThisBuildReads) {
+  const std::string path = Path("v.h5");
   ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
-  {
-    std::unique_ptr<H5File> f;
-    ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
-    ASSERT_TRUE(f->Remove("/state/mech/travel_bound").ok());
-    ASSERT_TRUE(f->Close().ok());
-  }
-  State r;
-  const Status st = ReadCheckpoint(path, m_, &r);
-  ASSERT_TRUE(st.ok()) << st.ToString();
-  EXPECT_FALSE(r.mech.valid);
-  EXPECT_TRUE(r.mech.bond_offset.empty());
-  EXPECT_TRUE(SameBits(r.particles.x, s_.particles.x));
-  // a missing field of the state proper is an error naming it
-  {
-    std::unique_ptr<H5File> f;
-    ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
-    ASSERT_TRUE(f->Remove("/state/bonds/damage").ok());
-    ASSERT_TRUE(f->Close().ok());
-  }
-  const Status bad = ReadCheckpoint(path, m_, &r);
-  EXPECT_FALSE(bad.ok());
-  EXPECT_NE(bad.message().find("bonds/damage"), std::string::npos) << bad.message();
+  std::unique_ptr<H5File> f;
+  ASSERT_TRUE(H5File::Open(path, H5File::Mode::kRead, &f).ok());
+  int64_t version = 0;
+  ASSERT_TRUE(f->ReadAttribute("/", "version", &version).ok());
+  EXPECT_EQ(version, CheckpointFormatVersion());
+  EXPECT_EQ(CheckpointFormatVersion(), 2) << "the crack history's layout is version 2";
 }
 
-TEST_F(CheckpointTest, OlderCheckpointWithoutTheLaterFieldsReadsThemAsEmptyAndZero) {
-  const std::string path = Path("v1-first.h5");
+TEST_F(CheckpointTest, OlderFormatVersionIsRefusedNamingBothVersions) {
+  // a version-1 file, e.g. one from before bonds/mode_angle, is refused by its version, not by a field
+  const std::string path = Path("v1.h5");
   ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
   {
     std::unique_ptr<H5File> f;
     ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
     ASSERT_TRUE(f->Remove("/state/bonds/mode_angle").ok());
-    ASSERT_TRUE(f->Remove("/state/counters/unconverged_relaxations").ok());
-    ASSERT_TRUE(f->Remove("/state/counters/fire_restarts").ok());
-    ASSERT_TRUE(f->Remove("/state/shrink/water_at_update").ok());
-    ASSERT_TRUE(f->Remove("/state/shrink/time_at_update").ok());
+    ASSERT_TRUE(f->Remove("/state/crack_history").ok());
+    ASSERT_TRUE(f->Close().ok());
+  }
+  SetVersion(path, 1);
+  State r;
+  const Status st = ReadCheckpoint(path, m_, &r);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("format version 1 is older"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("reads version 2"), std::string::npos) << st.message();
+  EXPECT_EQ(st.message().find("mode_angle"), std::string::npos) << st.message();
+}
+
+TEST_F(CheckpointTest, NewerFormatVersionIsRefusedNamingBothVersions) {
+  const std::string path = Path("v3.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  SetVersion(path, CheckpointFormatVersion() + 1);
+  State r;
+  const Status st = ReadCheckpoint(path, m_, &r);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("format version 3 is newer"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("reads version 2"), std::string::npos) << st.message();
+}
+
+TEST_F(CheckpointTest, CheckpointWithoutAFormatVersionIsRefused) {
+  const std::string path = Path("unversioned.h5");
+  {
+    std::unique_ptr<H5File> f;
+    ASSERT_TRUE(H5File::Open(path, H5File::Mode::kCreate, &f).ok());
+    ASSERT_TRUE(f->WriteAttribute("/", "format", std::string("mudcrack-checkpoint")).ok());
     ASSERT_TRUE(f->Close().ok());
   }
   State r;
   const Status st = ReadCheckpoint(path, m_, &r);
-  ASSERT_TRUE(st.ok()) << st.ToString();
-  EXPECT_TRUE(r.bonds.mode_angle.empty());
-  EXPECT_EQ(r.counters.unconverged_relaxations, 0);
-  EXPECT_EQ(r.counters.fire_restarts, 0);
-  EXPECT_TRUE(r.shrink.water_at_update.empty());
-  EXPECT_EQ(r.shrink.time_at_update, 0.0);
-  EXPECT_TRUE(SameBits(r.bonds.damage, s_.bonds.damage));
-  EXPECT_TRUE(r.mech.valid);  // the mechanics work was all there
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("no format version"), std::string::npos) << st.message();
+  EXPECT_NE(st.message().find("reads version 2"), std::string::npos) << st.message();
+}
+
+TEST_F(CheckpointTest, MissingFieldOfTheCurrentVersionIsAnErrorNamingIt) {
+  for (const char* field : {"/state/bonds/damage", "/state/mech/travel_bound", "/state/crack_history/max_blocks",
+                            "/state/crack_history/rises/time"}) {
+    const std::string path = Path("holey.h5");
+    ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+    {
+      std::unique_ptr<H5File> f;
+      ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
+      ASSERT_TRUE(f->Remove(field).ok());
+      ASSERT_TRUE(f->Close().ok());
+    }
+    State r;
+    const Status st = ReadCheckpoint(path, m_, &r);
+    EXPECT_FALSE(st.ok()) << field;
+    EXPECT_NE(st.message().find(std::string(field).substr(7)), std::string::npos) << st.message();
+  }
+}
+
+TEST_F(CheckpointTest, BlockRiseNamingABreakTheFileDoesNotHoldIsRefused) {
+  s_.crack_history.rises[0].break_index = static_cast<int64_t>(s_.breaks.size());
+  const std::string path = Path("rise.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  State r;
+  const Status st = ReadCheckpoint(path, m_, &r);
+  EXPECT_EQ(st.code(), Status::Code::kIoError);
+  EXPECT_NE(st.message().find("block rise 0"), std::string::npos) << st.message();
 }
 
 TEST_F(CheckpointTest, GarbageAndMissingFilesAreErrorsNotCrashes) {

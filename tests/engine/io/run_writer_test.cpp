@@ -17,6 +17,7 @@
 #include "io/tables.h"
 #include "lattice_sample.h"
 #include "step/crack_analysis.h"
+#include "step/crack_history.h"
 
 namespace mudcrack {
 namespace {
@@ -73,15 +74,25 @@ class RunWriterTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(root_); }
 
-  // Sends a sample of the current state (as the driver does after AnalyzeCracks).
+  // The start, a sample and the end of a run, as the driver sends them: the crack history recorded by
+  // the run's analyser first, then the observer.
+  void SendStart(RunWriter* w) {
+    RecordCrackHistory(m_, s_, &driver_analyzer_);
+    w->OnStart(m_, s_);
+  }
   void SendSample(RunWriter* w) {
     Sample sample;
-    AnalyzeCracks(m_, s_, &sample);
+    driver_analyzer_.Analyze(m_, s_, &sample);
+    RecordCrackHistory(m_, s_, &driver_analyzer_);
     sample.time = s_.time;
     sample.hydraulic_steps = s_.counters.hydraulic_steps;
     sample.mechanical_steps = s_.counters.mechanical_steps;
     sample.wall_seconds = 0.01 * s_.counters.hydraulic_steps;
     w->OnSample(m_, s_, sample);
+  }
+  void SendFinish(RunWriter* w, const Status& st) {
+    RecordCrackHistory(m_, s_, &driver_analyzer_);
+    w->OnFinish(m_, s_, st);
   }
   void BreakAndReport(RunWriter* w, int32_t b, BreakMode mode) {
     testing::BreakBond(m_, &s_, b, s_.time, mode);
@@ -128,14 +139,15 @@ class RunWriterTest : public ::testing::Test {
   }
   // The scripted run: a sample at the start and after each of 11 steps of 15 minutes.
   void ScriptedRun(RunWriter* w) {
-    w->OnStart(m_, s_);
+    SendStart(w);
     SendSample(w);
     for (int step = 1; step <= 11; ++step) ScriptStep(w, step);
-    w->OnFinish(m_, s_, Status::Ok());
+    SendFinish(w, Status::Ok());
   }
   void FreshSample() {
     m_ = Model();
     s_ = State();
+    driver_analyzer_ = CrackAnalyzer();
     SetUpSample();
   }
   void SetUpSample() {
@@ -164,6 +176,7 @@ class RunWriterTest : public ::testing::Test {
   fs::path root_, dir_;
   Model m_;
   State s_;
+  CrackAnalyzer driver_analyzer_;  // the run's one analyser, as the driver owns it
   StageProfile profile_;
 };
 
@@ -339,21 +352,23 @@ TEST_F(RunWriterTest, ResumedRunContinuesTheOutputsOfItsFirstPart) {
   State checkpoint;
   {
     auto w = MakeWriter(Options());
-    w->OnStart(m_, s_);
+    SendStart(w.get());
     SendSample(w.get());
     for (int step = 1; step <= 9; ++step) {
       ScriptStep(w.get(), step);
       if (step == 6) checkpoint = s_;
     }
   }
-  // resumed from the checkpoint with a new writer, on to the end
+  // resumed from the checkpoint (its crack history included) with a new writer and a new run's
+  // analyser, on to the end
   s_ = checkpoint;
+  driver_analyzer_ = CrackAnalyzer();
   RunOutputOptions o = Options();
   o.resume = true;
   auto w = MakeWriter(o);
-  w->OnStart(m_, s_);
+  SendStart(w.get());
   for (int step = 7; step <= 11; ++step) ScriptStep(w.get(), step);
-  w->OnFinish(m_, s_, Status::Ok());
+  SendFinish(w.get(), Status::Ok());
   ASSERT_TRUE(w->status().ok()) << w->status().ToString();
   const Csv resumed = ReadCsv(dir_ / kTimeseriesFile);
   ASSERT_EQ(resumed.rows.size(), whole.rows.size());
@@ -387,14 +402,14 @@ TEST_F(RunWriterTest, DirectoryThatCannotBeMadeIsAClearError) {
 
 TEST_F(RunWriterTest, DirectoryRemovedDuringTheRunIsReportedNotACrash) {
   auto w = MakeWriter(Options());
-  w->OnStart(m_, s_);
+  SendStart(w.get());
   SendSample(w.get());
   fs::remove_all(dir_);
   for (int k = 0; k < 6; ++k) {
     Advance();
     SendSample(w.get());
   }
-  w->OnFinish(m_, s_, Status::Cancelled("stopped"));
+  SendFinish(w.get(), Status::Cancelled("stopped"));
   EXPECT_EQ(w->status().code(), Status::Code::kIoError);
   EXPECT_FALSE(w->status().message().empty());
 }
