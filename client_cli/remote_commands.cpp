@@ -441,7 +441,9 @@ void RunShow(const ConnectionFlags& conn, const std::string& id, bool json) {
     std::printf("w          %.2f %%\n", p.w_mean_pct());
     std::printf("cracks     %lld soil–soil, %lld soil–mould\n", static_cast<long long>(p.microcracks_soil_soil()),
                 static_cast<long long>(p.microcracks_soil_boundary()));
-    std::printf("blocks     %lld\n", static_cast<long long>(p.blocks()));
+    std::printf("blocks     %lld (at most %lld)\n", static_cast<long long>(p.blocks()), static_cast<long long>(p.max_blocks()));
+    if (p.has_first_macro_crack())
+      std::printf("macro      first at t %.4g h, w %.2f %%\n", p.first_macro_crack().time_h(), p.first_macro_crack().w_mean_pct());
     std::printf("wall       %s\n", Duration(p.wall_s()).c_str());
   }
   std::printf("artefacts  %d files\n", r.artefacts_size());
@@ -465,6 +467,20 @@ void RunCancel(const ConnectionFlags& conn, const std::string& id) {
 }
 
 // ---- results
+
+// "macro-cracks: …": the engine's crack history (block rises and the first macro-crack).
+void PrintCrackHistory(const v1::CrackHistory& h) {
+  std::printf("macro-cracks: %d block rises, %lld blocks initially, %lld at most", h.rises_size(),
+              static_cast<long long>(h.initial_blocks()), static_cast<long long>(h.max_blocks()));
+  if (h.has_first_macro_crack()) {
+    const v1::BlockRise& f = h.first_macro_crack();
+    std::printf("; first at t %.4g h, w %.2f %%, (%.3g, %.3g, %.3g) mm, break %lld (bond %d)", f.time_h(), f.w_mean_pct(),
+                f.x_mm(), f.y_mm(), f.z_mm(), static_cast<long long>(f.break_index()), f.bond());
+  } else {
+    std::printf("; no macro-crack yet");
+  }
+  std::printf("\n");
+}
 
 void RunResults(const ConnectionFlags& conn, const std::string& id, int points, bool json) {
   if (points < 0) Fail(kRemoteInvalid, "--points: must be ≥ 0 (got " + std::to_string(points) + ")");
@@ -494,7 +510,9 @@ void RunResults(const ConnectionFlags& conn, const std::string& id, int points, 
               static_cast<long long>(c.soil_boundary()), static_cast<long long>(c.tensile()), static_cast<long long>(c.shear()),
               static_cast<long long>(c.mixed()));
   if (c.first_crack_time_h() >= 0) std::printf("; first at t %.4g h, w %.2f %%", c.first_crack_time_h(), c.first_crack_w_pct());
-  std::printf("\n\n%9s  %7s  %7s  %7s  %8s  %8s  %6s  %6s  %9s\n", "TIME_H", "W_%", "W_TOP_%", "W_BOT_%", "CRK_SS", "CRK_SB",
+  std::printf("\n");
+  PrintCrackHistory(r.crack_history());
+  std::printf("\n%9s  %7s  %7s  %7s  %8s  %8s  %6s  %6s  %9s\n", "TIME_H", "W_%", "W_TOP_%", "W_BOT_%", "CRK_SS", "CRK_SB",
               "BLOCKS", "CIF", "LOAD_N");
   for (const v1::TimeSeriesPoint& p : r.series())
     std::printf("%9.4g  %7.2f  %7.2f  %7.2f  %8lld  %8lld  %6lld  %6.3f  %9.4g\n", p.time_h(), p.w_mean_pct(), p.w_top_pct(),

@@ -36,6 +36,18 @@ std::string Lower(std::string s) {
   return s;
 }
 
+// A block rise in the lab's units (as mudcrack.v1.BlockRise).
+json RiseJson(const BlockRise& r) {
+  return {{"blocks", r.blocks},
+          {"break_index", r.break_index},
+          {"bond", r.bond},
+          {"time_h", r.time / kHour},
+          {"w_mean_pct", r.w_mean * 100.0},
+          {"x_mm", r.position.x() * 1e3},
+          {"y_mm", r.position.y() * 1e3},
+          {"z_mm", r.position.z() * 1e3}};
+}
+
 json JobJson(const JobRecord& j) {
   json o = {
       {"id", std::to_string(j.id)},
@@ -70,10 +82,21 @@ json JobJson(const JobRecord& j) {
       {"wall_s", p.wall_seconds},
       {"mechanical_steps", p.mechanical_steps},
       {"hydraulic_steps", p.hydraulic_steps},
+      {"max_blocks", p.max_blocks},
+      {"first_macro_crack", p.has_first_macro_crack ? RiseJson(p.first_macro_crack) : json(nullptr)},
   };
   if (j.error_code != ErrorCode::kOk || !j.error_message.empty())
     o["error"] = {{"code", ErrorCodeName(j.error_code)}, {"message", j.error_message}};
   return o;
+}
+
+json CrackHistoryJson(const CrackHistory& h) {
+  json rises = json::array();
+  for (const BlockRise& r : h.rises) rises.push_back(RiseJson(r));
+  return {{"initial_blocks", h.initial_blocks},
+          {"max_blocks", h.max_blocks},
+          {"rises", rises},
+          {"first_macro_crack", h.rises.empty() ? json(nullptr) : rises[0]}};
 }
 
 json SampleJson(const Sample& s) {
@@ -236,6 +259,7 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
                         {"first_crack_w_pct", NoneOr(c.first_crack_w, 100.0)},
                         {"first_detach_time_h", NoneOr(c.first_detach_time, 1.0 / kHour)},
                         {"first_detach_w_pct", NoneOr(c.first_detach_w, 100.0)}};
+      body["crack_history"] = CrackHistoryJson(r.crack_history);
       if (r.has_summary) {
         const RunSummary& m = r.summary;
         body["summary"] = {{"time_h", m.time / kHour},

@@ -54,8 +54,7 @@ double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 class JobObserver : public Observer {
  public:
   JobObserver(const JobRecord& job, Simulation* sim, MetadataStore* store, WatchHub* hub, double wall_before,
-              double checkpoint_every_s, double flush_interval_s, std::string checkpoint_path, size_t breaks_before,
-              CrackStats cracks_before)
+              double checkpoint_every_s, double flush_interval_s, std::string checkpoint_path, const State& before)
       : job_(job),
         sim_(sim),
         store_(store),
@@ -64,16 +63,19 @@ class JobObserver : public Observer {
         checkpoint_every_s_(checkpoint_every_s),
         flush_interval_s_(flush_interval_s),
         checkpoint_path_(std::move(checkpoint_path)),
-        breaks_seen_(breaks_before),
+        breaks_seen_(before.breaks.size()),
+        rises_seen_(before.crack_history.rises.size()),
         last_flush_(Clock::now()),
         last_checkpoint_(Clock::now()) {
     job_.case_json.clear();
-    batch_.cracks = cracks_before;
-    batch_.first_break_index = static_cast<int64_t>(breaks_before);
+    for (const BreakEvent& e : before.breaks) batch_.cracks.Add(e);  // the breaks restored with a checkpoint
+    batch_.first_break_index = static_cast<int64_t>(breaks_seen_);
+    batch_.first_rise_index = static_cast<int64_t>(rises_seen_);
   }
 
   void OnSample(const Model& m, const State& s, const Sample& x) override {
     CollectBreaks(s);
+    CollectRises(s);
     batch_.samples.push_back(x);
     JobProgress& p = batch_.progress;
     p.has_sample = true;
@@ -101,13 +103,18 @@ class JobObserver : public Observer {
 
   // Writes pending samples and breaks in one transaction.
   void Flush() {
-    if (sim_ != nullptr) CollectBreaks(sim_->state());
+    if (sim_ != nullptr) {
+      CollectBreaks(sim_->state());
+      CollectRises(sim_->state());
+    }
     if (batch_.samples.empty() && batch_.breaks.empty() && !batch_.progress.has_sample) return;
     ServiceStatus st = store_->RecordProgress(job_.id, batch_);
     if (!st.ok()) spdlog::warn("job {}: progress not stored: {}", job_.id, st.ToString());
     batch_.first_break_index += static_cast<int64_t>(batch_.breaks.size());
+    batch_.first_rise_index += static_cast<int64_t>(batch_.rises.size());
     batch_.samples.clear();
     batch_.breaks.clear();
+    batch_.rises.clear();
     last_flush_ = Clock::now();
   }
 
@@ -137,6 +144,17 @@ class JobObserver : public Observer {
       batch_.cracks.Add(s.breaks[breaks_seen_]);
     }
   }
+  // The engine's block rises since the last call, its block counts and the first macro-crack.
+  void CollectRises(const State& s) {
+    const CrackHistory& h = s.crack_history;
+    for (; rises_seen_ < h.rises.size(); ++rises_seen_) batch_.rises.push_back(h.rises[rises_seen_]);
+    batch_.initial_blocks = h.initial_blocks;
+    batch_.max_blocks = h.max_blocks;
+    JobProgress& p = batch_.progress;
+    p.max_blocks = h.max_blocks;
+    p.has_first_macro_crack = h.FirstMacroCrack() != nullptr;
+    if (p.has_first_macro_crack) p.first_macro_crack = *h.FirstMacroCrack();
+  }
 
   JobRecord job_;
   Simulation* sim_;
@@ -147,6 +165,7 @@ class JobObserver : public Observer {
   double flush_interval_s_;
   std::string checkpoint_path_;
   size_t breaks_seen_;
+  size_t rises_seen_;
   ProgressBatch batch_;
   Sample last_;
   bool has_last_ = false;
@@ -170,13 +189,6 @@ ErrorCode EngineCode(const Status& st) {
     case Status::Code::kUnimplemented: return ErrorCode::kFailedPrecondition;
     default: return ErrorCode::kInternal;
   }
-}
-
-// Recomputes crack aggregates from the breaks restored with a checkpoint.
-CrackStats CracksOf(const State& s) {
-  CrackStats c;
-  for (const BreakEvent& e : s.breaks) c.Add(e);
-  return c;
 }
 
 }  // namespace
@@ -234,9 +246,11 @@ RunOutcome SimulationRunner::Run(const JobRecord& job, RunControl& control) {
   if (!resumed) {
     Status st = Simulation::Create(spec, &sim);
     if (!st.ok()) return Failed(EngineCode(st), st.message());
-    store_->ResetResults(id, -1.0, 0);
+    store_->ResetResults(id, -1.0, 0, 0);
   } else {
-    store_->ResetResults(id, sim->state().time, static_cast<int64_t>(sim->state().breaks.size()));
+    const State& restored = sim->state();
+    store_->ResetResults(id, restored.time, static_cast<int64_t>(restored.breaks.size()),
+                         static_cast<int64_t>(restored.crack_history.rises.size()));
   }
 
   const Model& model = sim->model();
@@ -264,7 +278,7 @@ RunOutcome SimulationRunner::Run(const JobRecord& job, RunControl& control) {
   JobRecord running = job;
   running.particles = model.n_particles;
   JobObserver progress(running, sim.get(), store_, hub_, wall_before, every, options_.flush_interval_s, checkpoint,
-                       sim->state().breaks.size(), CracksOf(sim->state()));
+                       sim->state());
   sim->AddObserver(&progress);
   std::vector<std::unique_ptr<Observer>> outputs;
   if (options_.outputs) {

@@ -280,6 +280,7 @@ ServiceStatus JobService::Results(const User& user, int64_t id, const ResultsArg
     out->series.swap(thin);
   }
   if (!(st = store_->GetCrackStats(id, &out->cracks)).ok()) return st;
+  if (!(st = store_->GetCrackHistory(id, &out->crack_history)).ok()) return st;
   int limit = args.max_breaks == 0 ? kDefaultMaxBreaks : args.max_breaks;
   if (!(st = store_->Breaks(id, limit, &out->breaks, &out->breaks_total)).ok()) return st;
   if (!(st = store_->Log(id, &out->log)).ok()) return st;

@@ -66,6 +66,7 @@ struct JobResults {
   JobRecord job;
   std::vector<Sample> series;
   CrackStats cracks;
+  CrackHistory crack_history;  // block rises and the first macro-crack (the engine's)
   std::vector<BreakEvent> breaks;
   int64_t breaks_total = 0;
   std::vector<LogEntry> log;

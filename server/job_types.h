@@ -45,6 +45,9 @@ struct JobProgress {
   int64_t hydraulic_steps = 0;
   double load = 0.0;              // [N]
   double displacement = 0.0;      // [m]
+  int64_t max_blocks = 0;         // largest block count so far (State::crack_history) [count]
+  bool has_first_macro_crack = false;
+  BlockRise first_macro_crack;    // the engine's first macro-crack (valid when has_first_macro_crack)
 };
 
 struct JobRecord {

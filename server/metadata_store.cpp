@@ -104,6 +104,30 @@ CREATE TABLE job_log(
   message TEXT NOT NULL) STRICT;
 CREATE INDEX job_log_by_job ON job_log(job_id, id);
 )sql",
+    // 1 → 2: the engine's crack history (State::crack_history): block rises and the first macro-crack.
+    R"sql(
+CREATE TABLE crack_history(
+  job_id INTEGER PRIMARY KEY REFERENCES jobs(id) ON DELETE CASCADE,
+  initial_blocks INTEGER NOT NULL,          -- blocks with no bond broken
+  max_blocks INTEGER NOT NULL) STRICT;      -- largest block count so far
+CREATE TABLE block_rises(                   -- every rise of the block count, in order; idx 0 is the
+  job_id INTEGER NOT NULL REFERENCES jobs(id) ON DELETE CASCADE,  -- first macro-crack; SI units
+  idx INTEGER NOT NULL,
+  blocks INTEGER NOT NULL,                  -- the block count reached
+  break_index INTEGER NOT NULL,             -- breaks.idx of the break that completed it (-1: not pinned)
+  bond INTEGER NOT NULL,                    -- that break's bond (-1: not pinned)
+  time REAL NOT NULL, w_mean REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  PRIMARY KEY(job_id, idx)) WITHOUT ROWID, STRICT;
+ALTER TABLE jobs ADD COLUMN p_max_blocks INTEGER NOT NULL DEFAULT 0;  -- latest sample: largest block count
+ALTER TABLE jobs ADD COLUMN p_macro_blocks INTEGER NOT NULL DEFAULT 0;  -- first macro-crack (0: none yet)
+ALTER TABLE jobs ADD COLUMN p_macro_break INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE jobs ADD COLUMN p_macro_bond INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE jobs ADD COLUMN p_macro_time REAL NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN p_macro_w REAL NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN p_macro_x REAL NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN p_macro_y REAL NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN p_macro_z REAL NOT NULL DEFAULT 0;
+)sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == MetadataStore::kSchemaVersion,
               "one migration per schema version");
@@ -222,7 +246,8 @@ constexpr const char* kJobColumns =
     "id, owner, name, COALESCE(request_id, ''), scene, preset, case_json, state, priority, threads, particles, "
     "submit_ms, start_ms, end_ms, update_ms, attempts, cancel_requested, checkpoint, checkpoint_time, "
     "p_has, p_fraction, p_time, p_w_mean, p_ss, p_sb, p_blocks, p_cif, p_eta, p_wall, p_mech, p_hyd, p_load, p_disp, "
-    "error_code, error_message";
+    "error_code, error_message, p_max_blocks, p_macro_blocks, p_macro_break, p_macro_bond, p_macro_time, p_macro_w, "
+    "p_macro_x, p_macro_y, p_macro_z";
 
 JobRecord ReadJob(const Stmt& s) {
   JobRecord j;
@@ -263,6 +288,16 @@ JobRecord ReadJob(const Stmt& s) {
   p.displacement = s.Real(c++);
   j.error_code = static_cast<ErrorCode>(s.Int(c++));
   j.error_message = s.Text(c++);
+  p.max_blocks = s.Int(c++);
+  BlockRise& r = p.first_macro_crack;
+  r.blocks = s.Int(c++);
+  r.break_index = s.Int(c++);
+  r.bond = static_cast<int32_t>(s.Int(c++));
+  r.time = s.Real(c++);
+  r.w_mean = s.Real(c++);
+  const double x = s.Real(c++), y = s.Real(c++), z = s.Real(c++);
+  r.position = Vec3{x, y, z};
+  p.has_first_macro_crack = r.blocks > 0;
   return j;
 }
 
@@ -751,15 +786,36 @@ ServiceStatus MetadataStore::RecordProgress(int64_t id, const ProgressBatch& b) 
         s.Reset();
       }
     }
+    if (!b.rises.empty()) {
+      Stmt s(writer_,
+             "INSERT OR REPLACE INTO block_rises(job_id, idx, blocks, break_index, bond, time, w_mean, x, y, z) "
+             "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      int64_t idx = b.first_rise_index;
+      for (const BlockRise& r : b.rises) {
+        s.Bind(1, id).Bind(2, idx++).Bind(3, r.blocks).Bind(4, r.break_index).Bind(5, r.bond);
+        s.Bind(6, Finite(r.time)).Bind(7, Finite(r.w_mean)).Bind(8, Finite(r.position.x()));
+        s.Bind(9, Finite(r.position.y())).Bind(10, Finite(r.position.z()));
+        s.Run();
+        s.Reset();
+      }
+    }
     const JobProgress& p = b.progress;
     Stmt j(writer_,
            "UPDATE jobs SET p_has = ?, p_fraction = ?, p_time = ?, p_w_mean = ?, p_ss = ?, p_sb = ?, p_blocks = ?, p_cif = ?, "
-           "p_eta = ?, p_wall = ?, p_mech = ?, p_hyd = ?, p_load = ?, p_disp = ?, update_ms = ? WHERE id = ?");
+           "p_eta = ?, p_wall = ?, p_mech = ?, p_hyd = ?, p_load = ?, p_disp = ?, update_ms = ?, p_max_blocks = ?, "
+           "p_macro_blocks = ?, p_macro_break = ?, p_macro_bond = ?, p_macro_time = ?, p_macro_w = ?, p_macro_x = ?, "
+           "p_macro_y = ?, p_macro_z = ? WHERE id = ?");
     j.Bind(1, p.has_sample ? 1 : 0).Bind(2, Finite(p.fraction)).Bind(3, Finite(p.time)).Bind(4, Finite(p.w_mean));
     j.Bind(5, p.microcracks_soil_soil).Bind(6, p.microcracks_soil_boundary).Bind(7, p.blocks);
     j.Bind(8, Finite(p.crack_intensity)).Bind(9, Finite(p.eta_seconds)).Bind(10, Finite(p.wall_seconds));
     j.Bind(11, p.mechanical_steps).Bind(12, p.hydraulic_steps).Bind(13, Finite(p.load)).Bind(14, Finite(p.displacement));
-    j.Bind(15, NowMs()).Bind(16, id).Run();
+    const BlockRise none{0, -1, -1, 0.0, 0.0, Vec3::Zero()};
+    const BlockRise& r = p.has_first_macro_crack ? p.first_macro_crack : none;
+    j.Bind(15, NowMs()).Bind(16, p.max_blocks).Bind(17, r.blocks).Bind(18, r.break_index).Bind(19, r.bond);
+    j.Bind(20, Finite(r.time)).Bind(21, Finite(r.w_mean)).Bind(22, Finite(r.position.x()));
+    j.Bind(23, Finite(r.position.y())).Bind(24, Finite(r.position.z())).Bind(25, id).Run();
+    Stmt h(writer_, "INSERT OR REPLACE INTO crack_history(job_id, initial_blocks, max_blocks) VALUES(?, ?, ?)");
+    h.Bind(1, id).Bind(2, b.initial_blocks).Bind(3, b.max_blocks).Run();
     const CrackStats& c = b.cracks;
     Stmt cs(writer_,
             "INSERT OR REPLACE INTO crack_stats(job_id, soil_soil, soil_boundary, tensile, shear, mixed, first_crack_time, "
@@ -773,7 +829,7 @@ ServiceStatus MetadataStore::RecordProgress(int64_t id, const ProgressBatch& b) 
   return ServiceStatus::Ok();
 }
 
-ServiceStatus MetadataStore::ResetResults(int64_t id, double time, int64_t break_count) {
+ServiceStatus MetadataStore::ResetResults(int64_t id, double time, int64_t break_count, int64_t rise_count) {
   std::lock_guard<std::mutex> lock(write_mu_);
   try {
     WriteTxn txn(writer_);
@@ -784,13 +840,21 @@ ServiceStatus MetadataStore::ResetResults(int64_t id, double time, int64_t break
       b.Bind(1, id).Run();
       Stmt c(writer_, "DELETE FROM crack_stats WHERE job_id = ?");
       c.Bind(1, id).Run();
-      Stmt d(writer_, "UPDATE jobs SET p_has = 0, checkpoint = '', checkpoint_time = 0, wall_done = 0 WHERE id = ?");
+      Stmt e(writer_, "DELETE FROM block_rises WHERE job_id = ?");
+      e.Bind(1, id).Run();
+      Stmt h(writer_, "DELETE FROM crack_history WHERE job_id = ?");
+      h.Bind(1, id).Run();
+      Stmt d(writer_,
+             "UPDATE jobs SET p_has = 0, p_max_blocks = 0, p_macro_blocks = 0, checkpoint = '', checkpoint_time = 0, "
+             "wall_done = 0 WHERE id = ?");
       d.Bind(1, id).Run();
     } else {
       Stmt a(writer_, "DELETE FROM samples WHERE job_id = ? AND time > ?");
       a.Bind(1, id).Bind(2, time).Run();
       Stmt b(writer_, "DELETE FROM breaks WHERE job_id = ? AND idx >= ?");
       b.Bind(1, id).Bind(2, break_count).Run();
+      Stmt r(writer_, "DELETE FROM block_rises WHERE job_id = ? AND idx >= ?");
+      r.Bind(1, id).Bind(2, rise_count).Run();
     }
     txn.Commit();
   } catch (const std::exception& e) {
@@ -941,6 +1005,37 @@ ServiceStatus MetadataStore::GetCrackStats(int64_t id, CrackStats* out) {
       out->first_crack_w = s.Real(6);
       out->first_detach_time = s.Real(7);
       out->first_detach_w = s.Real(8);
+    }
+  } catch (const std::exception& e) {
+    return Internal(e);
+  }
+  return ServiceStatus::Ok();
+}
+
+ServiceStatus MetadataStore::GetCrackHistory(int64_t id, CrackHistory* out) {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  *out = CrackHistory{};
+  try {
+    ReadTxn txn(reader_);
+    Stmt h(reader_, "SELECT initial_blocks, max_blocks FROM crack_history WHERE job_id = ?");
+    h.Bind(1, id);
+    if (h.Step()) {
+      out->started = true;
+      out->initial_blocks = h.Int(0);
+      out->max_blocks = h.Int(1);
+    }
+    Stmt s(reader_,
+           "SELECT blocks, break_index, bond, time, w_mean, x, y, z FROM block_rises WHERE job_id = ? ORDER BY idx");
+    s.Bind(1, id);
+    while (s.Step()) {
+      BlockRise r;
+      r.blocks = s.Int(0);
+      r.break_index = s.Int(1);
+      r.bond = static_cast<int32_t>(s.Int(2));
+      r.time = s.Real(3);
+      r.w_mean = s.Real(4);
+      r.position = Vec3{s.Real(5), s.Real(6), s.Real(7)};
+      out->rises.push_back(r);
     }
   } catch (const std::exception& e) {
     return Internal(e);

@@ -47,11 +47,15 @@ struct ProgressBatch {
   std::vector<BreakEvent> breaks;  // new bond breaks
   int64_t first_break_index = 0;   // index of breaks[0] in the run
   CrackStats cracks;               // aggregates over all breaks so far
+  std::vector<BlockRise> rises;    // new block rises (State::crack_history)
+  int64_t first_rise_index = 0;    // index of rises[0] in the run's history
+  int64_t initial_blocks = 0;      // the history's initial and largest block counts
+  int64_t max_blocks = 0;
 };
 
 class MetadataStore {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   // Opens (creating or migrating) the store at `path`.
   static ServiceStatus Open(const std::string& path, std::unique_ptr<MetadataStore>* out);
@@ -99,9 +103,9 @@ class MetadataStore {
 
   // --- results
   ServiceStatus RecordProgress(int64_t id, const ProgressBatch& batch);
-  // Forgets results past a checkpoint (samples after `time`, breaks from index `break_count`), or all
-  // of them with time < 0, before a run resumes or reruns.
-  ServiceStatus ResetResults(int64_t id, double time, int64_t break_count);
+  // Forgets results past a checkpoint (samples after `time`, breaks from index `break_count`, block
+  // rises from index `rise_count`), or all of them with time < 0, before a run resumes or reruns.
+  ServiceStatus ResetResults(int64_t id, double time, int64_t break_count, int64_t rise_count);
   ServiceStatus SetCheckpoint(int64_t id, const std::string& file, double time);
   ServiceStatus SetParticles(int64_t id, int64_t particles);
   ServiceStatus SetWallDone(int64_t id, double wall_s);
@@ -110,6 +114,8 @@ class MetadataStore {
   ServiceStatus Series(int64_t id, std::vector<Sample>* out);
   ServiceStatus Breaks(int64_t id, int limit, std::vector<BreakEvent>* out, int64_t* total);
   ServiceStatus GetCrackStats(int64_t id, CrackStats* out);
+  // The job's crack history (block rises, first macro-crack); `started` false before any was stored.
+  ServiceStatus GetCrackHistory(int64_t id, CrackHistory* out);
   ServiceStatus Log(int64_t id, std::vector<LogEntry>* out);
   // *found false when the job has no summary (yet).
   ServiceStatus GetSummary(int64_t id, RunSummary* out, bool* found);

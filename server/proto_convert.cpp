@@ -74,6 +74,8 @@ void JobToProto(const JobRecord& j, v1::Job* out) {
     q->set_hydraulic_steps(p.hydraulic_steps);
     q->set_load_n(p.load);
     q->set_displacement_mm(p.displacement * kMm);
+    q->set_max_blocks(p.max_blocks);
+    if (p.has_first_macro_crack) RiseToProto(p.first_macro_crack, q->mutable_first_macro_crack());
   }
   if (j.error_code != ErrorCode::kOk || !j.error_message.empty()) {
     out->mutable_error()->set_code(RpcCode(j.error_code));
@@ -134,6 +136,24 @@ void BreakToProto(const BreakEvent& e, int64_t index, v1::BreakEvent* out) {
   out->set_z_mm(e.position.z() * kMm);
 }
 
+void RiseToProto(const BlockRise& r, v1::BlockRise* out) {
+  out->set_blocks(r.blocks);
+  out->set_break_index(r.break_index);
+  out->set_bond(r.bond);
+  out->set_time_h(Hours(r.time));
+  out->set_w_mean_pct(r.w_mean * kPct);
+  out->set_x_mm(r.position.x() * kMm);
+  out->set_y_mm(r.position.y() * kMm);
+  out->set_z_mm(r.position.z() * kMm);
+}
+
+void CrackHistoryToProto(const CrackHistory& h, v1::CrackHistory* out) {
+  out->set_initial_blocks(h.initial_blocks);
+  out->set_max_blocks(h.max_blocks);
+  for (const BlockRise& r : h.rises) RiseToProto(r, out->add_rises());
+  if (const BlockRise* first = h.FirstMacroCrack()) RiseToProto(*first, out->mutable_first_macro_crack());
+}
+
 void CracksToProto(const CrackStats& c, v1::CrackStatistics* out) {
   out->set_soil_soil(c.soil_soil);
   out->set_soil_boundary(c.soil_boundary);
@@ -171,6 +191,7 @@ void ResultsToProto(const JobResults& r, const std::vector<ArtefactInfo>& artefa
   JobToProto(r.job, out->mutable_job());
   for (const Sample& s : r.series) SampleToProto(s, out->add_series());
   CracksToProto(r.cracks, out->mutable_cracks());
+  CrackHistoryToProto(r.crack_history, out->mutable_crack_history());
   int64_t k = 0;
   for (const BreakEvent& e : r.breaks) BreakToProto(e, k++, out->add_breaks());
   out->set_breaks_total(r.breaks_total);

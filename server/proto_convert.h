@@ -24,6 +24,8 @@ void JobToProto(const JobRecord& j, v1::Job* out);
 void UpdateToProto(const JobUpdate& u, v1::JobEvent* out);
 void SampleToProto(const Sample& s, v1::TimeSeriesPoint* out);
 void BreakToProto(const BreakEvent& e, int64_t index, v1::BreakEvent* out);
+void RiseToProto(const BlockRise& r, v1::BlockRise* out);
+void CrackHistoryToProto(const CrackHistory& h, v1::CrackHistory* out);
 void CracksToProto(const CrackStats& c, v1::CrackStatistics* out);
 void SummaryToProto(const RunSummary& s, v1::Summary* out);
 void ArtefactToProto(const ArtefactInfo& a, v1::Artefact* out);

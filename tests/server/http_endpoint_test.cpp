@@ -105,6 +105,12 @@ TEST_F(HttpEndpointTest, OneJobCarriesItsTimeSeries) {
   EXPECT_EQ(body["series"][9]["microcracks_soil_soil"], 10);
   EXPECT_TRUE(body["summary"].is_object());
   EXPECT_TRUE(body["cracks"].is_object());
+  // the fake runner's first macro-crack (halfway: step 5 of 10, break 4), in the history and on the job
+  ASSERT_EQ(body["crack_history"]["rises"].size(), 1u) << body["crack_history"].dump() << body["job"].dump();
+  EXPECT_EQ(body["crack_history"]["first_macro_crack"]["break_index"], 4);
+  EXPECT_DOUBLE_EQ(body["crack_history"]["first_macro_crack"]["time_h"].get<double>(), 5.0 - 1.0 / 6.0);
+  EXPECT_EQ(body["job"]["progress"]["first_macro_crack"]["break_index"], 4);
+  EXPECT_EQ(body["job"]["progress"]["max_blocks"], 2);
   // another user's job does not exist for bob
   EXPECT_EQ(Fetch("/api/v1/jobs/" + id, bob_)->status, 404);
   EXPECT_EQ(Fetch("/api/v1/jobs/x1", alice_)->status, 400);

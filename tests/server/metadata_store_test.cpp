@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <filesystem>
 #include <thread>
 
 #include "test_support.h"
@@ -145,7 +146,7 @@ TEST_F(MetadataStoreTest, ResetAfterACheckpointForgetsOnlyLaterResults) {
     b.breaks.push_back(e);
   }
   ASSERT_TRUE(store_->RecordProgress(j.id, b).ok());
-  ASSERT_TRUE(store_->ResetResults(j.id, 450.0, 5).ok());
+  ASSERT_TRUE(store_->ResetResults(j.id, 450.0, 5, 0).ok());
   std::vector<Sample> series;
   store_->Series(j.id, &series);
   ASSERT_EQ(series.size(), 5u);
@@ -154,9 +155,121 @@ TEST_F(MetadataStoreTest, ResetAfterACheckpointForgetsOnlyLaterResults) {
   int64_t total = 0;
   store_->Breaks(j.id, 100, &breaks, &total);
   EXPECT_EQ(total, 5);
-  ASSERT_TRUE(store_->ResetResults(j.id, -1.0, 0).ok());
+  ASSERT_TRUE(store_->ResetResults(j.id, -1.0, 0, 0).ok());
   store_->Series(j.id, &series);
   EXPECT_TRUE(series.empty());
+}
+
+// A rise of the block count to `blocks`, completed by break `k` at time t.
+BlockRise Rise(int64_t blocks, int64_t k, double t) {
+  BlockRise r;
+  r.blocks = blocks;
+  r.break_index = k;
+  r.bond = static_cast<int32_t>(100 + k);
+  r.time = t;
+  r.w_mean = 1.5 - 1e-4 * t;
+  r.position = Vec3(1e-3 * k, 2e-3, 3e-3);
+  return r;
+}
+
+TEST_F(MetadataStoreTest, CrackHistoryIsStoredWithTheFirstMacroCrackOnTheJobsProgress) {
+  JobRecord j = Insert("alice");
+  CrackHistory none;
+  ASSERT_TRUE(store_->GetCrackHistory(j.id, &none).ok());
+  EXPECT_FALSE(none.started);
+  EXPECT_TRUE(none.rises.empty());
+  // two flushes: the first macro-crack, then two more rises
+  ProgressBatch b;
+  b.progress.has_sample = true;
+  b.initial_blocks = 1;
+  b.max_blocks = 2;
+  b.rises = {Rise(2, 7, 1800.0)};
+  b.progress.max_blocks = 2;
+  b.progress.has_first_macro_crack = true;
+  b.progress.first_macro_crack = b.rises[0];
+  ASSERT_TRUE(store_->RecordProgress(j.id, b).ok());
+  b.first_rise_index = 1;
+  b.rises = {Rise(3, 9, 2000.0), Rise(4, 15, 2500.0)};
+  b.max_blocks = b.progress.max_blocks = 4;
+  ASSERT_TRUE(store_->RecordProgress(j.id, b).ok());
+
+  CrackHistory h;
+  ASSERT_TRUE(store_->GetCrackHistory(j.id, &h).ok());
+  EXPECT_TRUE(h.started);
+  EXPECT_EQ(h.initial_blocks, 1);
+  EXPECT_EQ(h.max_blocks, 4);
+  ASSERT_EQ(h.rises.size(), 3u);
+  const BlockRise want = Rise(2, 7, 1800.0);
+  ASSERT_NE(h.FirstMacroCrack(), nullptr);
+  EXPECT_EQ(h.FirstMacroCrack()->blocks, 2);
+  EXPECT_EQ(h.FirstMacroCrack()->break_index, 7);
+  EXPECT_EQ(h.FirstMacroCrack()->bond, 107);
+  EXPECT_EQ(h.FirstMacroCrack()->time, 1800.0);
+  EXPECT_EQ(h.FirstMacroCrack()->w_mean, want.w_mean);
+  EXPECT_EQ(h.FirstMacroCrack()->position, want.position);
+  EXPECT_EQ(h.rises[2].blocks, 4);
+  EXPECT_EQ(h.rises[2].break_index, 15);
+
+  JobRecord back;
+  ASSERT_TRUE(store_->GetJob(j.id, &back).ok());
+  EXPECT_EQ(back.progress.max_blocks, 4);
+  ASSERT_TRUE(back.progress.has_first_macro_crack);
+  EXPECT_EQ(back.progress.first_macro_crack.break_index, 7);
+  EXPECT_EQ(back.progress.first_macro_crack.time, 1800.0);
+  EXPECT_EQ(back.progress.first_macro_crack.position, want.position);
+}
+
+TEST_F(MetadataStoreTest, ResetAfterACheckpointForgetsOnlyTheLaterBlockRises) {
+  JobRecord j = Insert("alice");
+  ProgressBatch b;
+  b.progress.has_sample = true;
+  b.progress.has_first_macro_crack = true;
+  b.rises = {Rise(2, 7, 1800.0), Rise(3, 9, 2000.0), Rise(4, 15, 2500.0)};
+  b.progress.first_macro_crack = b.rises[0];
+  ASSERT_TRUE(store_->RecordProgress(j.id, b).ok());
+  ASSERT_TRUE(store_->ResetResults(j.id, 2100.0, 10, 2).ok());  // the checkpoint held two rises
+  CrackHistory h;
+  ASSERT_TRUE(store_->GetCrackHistory(j.id, &h).ok());
+  ASSERT_EQ(h.rises.size(), 2u);
+  EXPECT_EQ(h.rises[1].break_index, 9);
+  ASSERT_TRUE(store_->ResetResults(j.id, -1.0, 0, 0).ok());  // a rerun from the start
+  ASSERT_TRUE(store_->GetCrackHistory(j.id, &h).ok());
+  EXPECT_FALSE(h.started);
+  EXPECT_TRUE(h.rises.empty());
+  JobRecord back;
+  ASSERT_TRUE(store_->GetJob(j.id, &back).ok());
+  EXPECT_FALSE(back.progress.has_first_macro_crack);
+}
+
+TEST_F(MetadataStoreTest, VersionOneStoreIsMigratedToTheCrackHistoryKeepingItsJobs) {
+  JobRecord j = Insert("alice");
+  store_.reset();
+  // turn the file back into a version-1 store: no crack-history tables or progress columns
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(Path().c_str(), &db), SQLITE_OK);
+    std::string sql = "DROP TABLE block_rises; DROP TABLE crack_history;";
+    for (const char* c : {"p_max_blocks", "p_macro_blocks", "p_macro_break", "p_macro_bond", "p_macro_time", "p_macro_w",
+                          "p_macro_x", "p_macro_y", "p_macro_z"})
+      sql += std::string(" ALTER TABLE jobs DROP COLUMN ") + c + ";";
+    sql += " PRAGMA user_version = 1;";
+    char* err = nullptr;
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+    sqlite3_close(db);
+  }
+  ASSERT_TRUE(MetadataStore::Open(Path(), &store_).ok());
+  EXPECT_EQ(store_->SchemaVersion(), 2);
+  EXPECT_TRUE(std::filesystem::exists(Path() + ".v1.bak"));
+  JobRecord back;
+  ASSERT_TRUE(store_->GetJob(j.id, &back).ok());
+  EXPECT_EQ(back.owner, "alice");
+  EXPECT_FALSE(back.progress.has_first_macro_crack);
+  ProgressBatch b;
+  b.rises = {Rise(2, 3, 60.0)};
+  ASSERT_TRUE(store_->RecordProgress(j.id, b).ok());
+  CrackHistory h;
+  ASSERT_TRUE(store_->GetCrackHistory(j.id, &h).ok());
+  EXPECT_EQ(h.rises.size(), 1u);
 }
 
 TEST_F(MetadataStoreTest, SecondConnectionWritingConcurrentlyNeverSeesDatabaseLocked) {

@@ -155,6 +155,16 @@ TEST_F(SimulationServiceImplTest, SubmitThenWatchReplaysAndStreamsToTheFinalStat
   EXPECT_EQ(events.front().kind(), v1::JobEvent::KIND_SNAPSHOT);
   EXPECT_EQ(events.back().job().state(), v1::JOB_STATE_SUCCEEDED);
   for (size_t k = 1; k < events.size(); ++k) EXPECT_GT(events[k].seq(), events[k - 1].seq());
+  // the runner's first macro-crack (halfway, at 10 h less 10 minutes) is streamed in progress
+  bool streamed = false;
+  for (const v1::JobEvent& e : events) {
+    if (e.kind() != v1::JobEvent::KIND_PROGRESS || !e.job().progress().has_first_macro_crack()) continue;
+    streamed = true;
+    EXPECT_EQ(e.job().progress().first_macro_crack().break_index(), 9);
+    EXPECT_DOUBLE_EQ(e.job().progress().first_macro_crack().time_h(), 10.0 - 1.0 / 6.0);
+    EXPECT_EQ(e.job().progress().max_blocks(), 2);
+  }
+  EXPECT_TRUE(streamed);
   // results come from the store
   v1::GetResultsRequest rr;
   rr.set_job_id(job.id());
@@ -165,6 +175,15 @@ TEST_F(SimulationServiceImplTest, SubmitThenWatchReplaysAndStreamsToTheFinalStat
   EXPECT_DOUBLE_EQ(results.series(19).time_h(), 20.0);
   EXPECT_TRUE(results.has_summary());
   EXPECT_EQ(results.summary().status(), "OK");
+  const v1::CrackHistory& h = results.crack_history();
+  EXPECT_EQ(h.initial_blocks(), 1);
+  EXPECT_EQ(h.max_blocks(), 2);
+  ASSERT_EQ(h.rises_size(), 1);
+  ASSERT_TRUE(h.has_first_macro_crack());
+  EXPECT_EQ(h.first_macro_crack().break_index(), 9);
+  EXPECT_EQ(h.first_macro_crack().bond(), 50);
+  EXPECT_DOUBLE_EQ(h.first_macro_crack().x_mm(), 1.0);
+  EXPECT_DOUBLE_EQ(h.first_macro_crack().z_mm(), 3.0);
   // the resolved case is kept beside the outputs
   bool has_case = false;
   for (const auto& a : results.artefacts()) has_case = has_case || a.name() == "case.json";

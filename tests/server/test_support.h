@@ -214,11 +214,27 @@ class FakeRunner : public JobRunner {
       p.time = s.time;
       p.w_mean = s.w_mean;
       p.microcracks_soil_soil = k;
+      if (k == (options_.steps + 1) / 2) {  // halfway: the first macro-crack, completed by break k − 1
+        BlockRise r;
+        r.blocks = 2;
+        r.break_index = k - 1;
+        r.bond = 40 + k;
+        r.time = s.time - 600.0;
+        r.w_mean = s.w_mean;
+        r.position = Vec3(1e-3, 2e-3, 3e-3);
+        batch.rises.push_back(r);
+        batch.initial_blocks = 1;
+        batch.max_blocks = p.max_blocks = 2;
+        p.has_first_macro_crack = true;
+        p.first_macro_crack = r;
+      }
       j.progress = p;
       hub_->Publish(JobUpdate::Kind::kProgress, j);
       if (k % options_.flush_every == 0 || k == options_.steps) {
         store_->RecordProgress(job.id, batch);
+        batch.first_rise_index += static_cast<int64_t>(batch.rises.size());
         batch.samples.clear();
+        batch.rises.clear();
       }
     }
     {
