@@ -137,6 +137,15 @@ class CheckpointTest : public ::testing::Test {
       h.rises.push_back(r);
     }
   }
+  // Expects ReadCheckpoint(path) to refuse the file by its version, saying `says` and the supported one.
+  void ExpectRefusedByVersion(const std::string& path, const std::string& says) const {
+    State r;
+    const Status st = ReadCheckpoint(path, m_, &r);
+    EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+    EXPECT_NE(st.message().find(says), std::string::npos) << st.message();
+    EXPECT_NE(st.message().find("this build reads version 2"), std::string::npos) << st.message();
+    EXPECT_EQ(st.message().find("mode_angle"), std::string::npos) << "refused by its version, not a field";
+  }
   // Sets the root's format version attribute of the checkpoint at path.
   static void SetVersion(const std::string& path, int64_t version) {
     std::unique_ptr<H5File> f;
@@ -359,23 +368,14 @@ TEST_F(CheckpointTest, OlderFormatVersionIsRefusedNamingBothVersions) {
     ASSERT_TRUE(f->Close().ok());
   }
   SetVersion(path, 1);
-  State r;
-  const Status st = ReadCheckpoint(path, m_, &r);
-  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(st.message().find("format version 1 is older"), std::string::npos) << st.message();
-  EXPECT_NE(st.message().find("reads version 2"), std::string::npos) << st.message();
-  EXPECT_EQ(st.message().find("mode_angle"), std::string::npos) << st.message();
+  ExpectRefusedByVersion(path, "format version 1 is older");
 }
 
 TEST_F(CheckpointTest, NewerFormatVersionIsRefusedNamingBothVersions) {
   const std::string path = Path("v3.h5");
   ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
   SetVersion(path, CheckpointFormatVersion() + 1);
-  State r;
-  const Status st = ReadCheckpoint(path, m_, &r);
-  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(st.message().find("format version 3 is newer"), std::string::npos) << st.message();
-  EXPECT_NE(st.message().find("reads version 2"), std::string::npos) << st.message();
+  ExpectRefusedByVersion(path, "format version 3 is newer");
 }
 
 TEST_F(CheckpointTest, CheckpointWithoutAFormatVersionIsRefused) {
@@ -386,11 +386,7 @@ TEST_F(CheckpointTest, CheckpointWithoutAFormatVersionIsRefused) {
     ASSERT_TRUE(f->WriteAttribute("/", "format", std::string("mudcrack-checkpoint")).ok());
     ASSERT_TRUE(f->Close().ok());
   }
-  State r;
-  const Status st = ReadCheckpoint(path, m_, &r);
-  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
-  EXPECT_NE(st.message().find("no format version"), std::string::npos) << st.message();
-  EXPECT_NE(st.message().find("reads version 2"), std::string::npos) << st.message();
+  ExpectRefusedByVersion(path, "has no format version");
 }
 
 TEST_F(CheckpointTest, MissingFieldOfTheCurrentVersionIsAnErrorNamingIt) {
