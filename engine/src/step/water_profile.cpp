@@ -1,0 +1,45 @@
+// MeasureWaterProfile: the soil's mean water content, and that of the top and bottom halves of the
+// initial layer (by initial centre height), solids-weighted (definitions in crack_analysis.h).
+#include "step/crack_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mudcrack::crack_metrics {
+
+void MeasureWaterProfile(const Model& m, const State& s, Sample* out) {
+  const int32_t n_soil = m.n_soil;
+  const double gs = m.soil.specific_gravity;
+  const bool have_water = s.hydraulics.water.size() >= static_cast<size_t>(n_soil) &&
+                          m.solid_volume.size() >= static_cast<size_t>(n_soil) && gs > 0 && n_soil > 0;
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -std::numeric_limits<double>::infinity();
+  for (int32_t i = 0; i < n_soil && i < static_cast<int32_t>(m.position0.size()); ++i) {
+    const double r = i < static_cast<int32_t>(m.radius0.size()) ? m.radius0[i] : 0.0;
+    z_lo = std::min(z_lo, m.position0[i].z() - r);
+    z_hi = std::max(z_hi, m.position0[i].z() + r);
+  }
+  const double z_mid = 0.5 * (z_lo + z_hi);
+  if (have_water) {
+    double w_all = 0, vs_all = 0, w_top = 0, vs_top = 0, w_bot = 0, vs_bot = 0;
+    for (int32_t i = 0; i < n_soil; ++i) {
+      const double wv = s.hydraulics.water[i], vs = m.solid_volume[i];
+      w_all += wv;
+      vs_all += vs;
+      if (m.position0[i].z() >= z_mid) {
+        w_top += wv;
+        vs_top += vs;
+      } else {
+        w_bot += wv;
+        vs_bot += vs;
+      }
+    }
+    out->w_mean = vs_all > 0 ? w_all / (gs * vs_all) : 0.0;
+    out->w_top = vs_top > 0 ? w_top / (gs * vs_top) : out->w_mean;
+    out->w_bottom = vs_bot > 0 ? w_bot / (gs * vs_bot) : out->w_mean;
+  } else {
+    out->w_mean = out->w_top = out->w_bottom = m.soil.w0;
+  }
+}
+
+}  // namespace mudcrack::crack_metrics
