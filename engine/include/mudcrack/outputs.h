@@ -16,9 +16,10 @@
 // which the block network — the soil particles whose initial centre lies in the upper half of the
 // layer's depth (CrackAnalysisOptions::macro_depth_fraction = 0.5), joined by intact soil–soil bonds
 // between two of them — holds more soil blocks (components of ≥ 1 % of those particles and ≥ 20 of
-// them, see step/crack_analysis.h) than the initial network. It is detected at a sample and pinned to
-// the exact break by bisection over the break list; its w is that break's sample-mean w. Every later
-// rise of the block count is listed too. summary.json gives the fraction and the network's size
+// them, see step/crack_analysis.h) than the initial network. The engine records it with every later
+// rise of the block count (State::crack_history, engine/src/step/crack_history.h): detected at a
+// sample and pinned to the exact break by bisection over the break list; its w is that break's
+// sample-mean w. The writer writes the history out as it is. summary.json gives the fraction and the network's size
 // (blocks.macro_depth_fraction, blocks.network_particles).
 //
 // Errors: Create fails with a Status naming the directory when it cannot be made or written. A

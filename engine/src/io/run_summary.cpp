@@ -1,0 +1,245 @@
+// summary.json: what the run was and what came out, written by the run writer at OnFinish, one
+// section per function in the order of the file (contract in mudcrack/outputs.h). The crack history
+// (blocks, first macro-crack) is the engine's (State::crack_history), written out as it is.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "io/case_json.h"
+#include "io/run_writer_impl.h"
+#include "io/tables.h"
+#include "mudcrack/simulation.h"
+
+namespace mudcrack {
+namespace {
+
+const char* CodeName(Status::Code c) {
+  switch (c) {
+    case Status::Code::kOk: return "ok";
+    case Status::Code::kInvalidArgument: return "invalid_argument";
+    case Status::Code::kNotFound: return "not_found";
+    case Status::Code::kUnstable: return "unstable";
+    case Status::Code::kCancelled: return "cancelled";
+    case Status::Code::kIoError: return "io_error";
+    case Status::Code::kUnimplemented: return "unimplemented";
+    case Status::Code::kInternal: return "internal";
+  }
+  return "unknown";
+}
+
+// Non-finite numbers become null in JSON; keep them explicit instead of silently zero.
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json BondsJson(const Model& m, const State& s) {
+  int64_t ss = 0, sb = 0;
+  for (BondType t : m.bond_type) (t == BondType::kSoilSoil ? ss : sb) += 1;
+  return {{"total", m.n_bonds0()},
+          {"soil_soil", ss},
+          {"soil_boundary", sb},
+          {"broken", static_cast<int64_t>(s.breaks.size())},
+          {"intact", m.n_bonds0() - static_cast<int64_t>(s.breaks.size())}};
+}
+
+// Water balance in grams: initial − final = evaporated (to round-off).
+Json WaterJson(const Model& m, const State& s) {
+  double water_now = 0.0;
+  for (size_t i = 0; i < s.hydraulics.water.size(); ++i) water_now += s.hydraulics.water[i];
+  const double g0 = WaterGrams(m, s.hydraulics.water_initial), g1 = WaterGrams(m, water_now);
+  const double ge = WaterGrams(m, s.hydraulics.evaporated), gs = WaterGrams(m, s.hydraulics.shortfall);
+  return {{"initial_g", g0},
+          {"final_g", g1},
+          {"evaporated_g", ge},
+          {"prescribed_g", ge + gs},
+          {"evaporation_shortfall_g", gs},
+          {"balance_error_g", g0 - g1 - ge},
+          {"relative_balance_error", g0 > 0 ? (g0 - g1 - ge) / g0 : 0.0}};
+}
+
+// The final state's crack and water statistics.
+Json FinalJson(const State& s, const Sample& fin) {
+  return {{"time_h", s.time / 3600.0},
+          {"w_mean_pct", 100.0 * fin.w_mean},
+          {"w_top_pct", 100.0 * fin.w_top},
+          {"w_bottom_pct", 100.0 * fin.w_bottom},
+          {"blocks", fin.blocks},
+          {"cif", fin.crack_intensity},
+          {"tension_fraction", fin.tension_fraction},
+          {"mean_tensile_force_n", fin.mean_tensile_force},
+          {"mean_compressive_force_n", fin.mean_compressive_force},
+          {"curling_mm", 1e3 * fin.curling}};
+}
+
+Json RiseJson(const BlockRise& r) {
+  return {{"blocks", r.blocks},
+          {"break_index", r.break_index},
+          {"time_h", r.time / 3600.0},
+          {"w_mean_pct", 100.0 * r.w_mean},
+          {"x_mm", 1e3 * r.position.x()},
+          {"y_mm", 1e3 * r.position.y()},
+          {"z_mm", 1e3 * r.position.z()}};
+}
+
+// blocks: the engine's crack history and the final count.
+Json BlocksJson(const CrackHistory& history, const Sample& fin, double depth_fraction) {
+  Json rises = Json::array();
+  for (const BlockRise& r : history.rises) rises.push_back(RiseJson(r));
+  return {{"initial", history.initial_blocks},
+          {"final", fin.blocks},
+          {"max", history.max_blocks},
+          {"min_block_particles", history.min_block_particles},
+          {"macro_depth_fraction", depth_fraction},
+          {"network_particles", history.network_particles},
+          {"rises", rises}};
+}
+
+std::string MacroCrackCriterion(double depth_fraction) {
+  const std::string upper = depth_fraction == 0.5 ? "upper half" : "upper macro_depth_fraction";
+  return "first bond break after which the block network has more blocks than the initial network, i.e. the first "
+         "crack that cuts through the upper part of the layer. Block network: the soil particles whose initial "
+         "centre lies in the " + upper + " of the layer's depth (z0 >= z_top - macro_depth_fraction "
+         "(z_top - z_bottom), z_top / z_bottom the highest / lowest initial soil centre; network_particles of "
+         "them), joined by intact soil-soil bonds between two of them; a block is a component of at least "
+         "min_block_particles of them (>= 1 % of the network and >= 20 particles). w is the sample mean at that "
+         "break";
+}
+
+// Micro-cracks by type and mode.
+Json MicrocracksJson(const MicrocrackTally& tally) {
+  auto modes = [&](BondType t) {
+    return Json{{"tensile", tally.At(t, BreakMode::kTensile)},
+                {"shear", tally.At(t, BreakMode::kShear)},
+                {"mixed", tally.At(t, BreakMode::kMixed)},
+                {"unclassified", tally.At(t, BreakMode::kNone)}};
+  };
+  return {{"total", tally.Total()},
+          {"soil_soil", tally.ByType(BondType::kSoilSoil)},
+          {"soil_boundary", tally.ByType(BondType::kSoilBoundary)},
+          {"by_mode",
+           {{"tensile", tally.ByMode(BreakMode::kTensile)},
+            {"shear", tally.ByMode(BreakMode::kShear)},
+            {"mixed", tally.ByMode(BreakMode::kMixed)},
+            {"unclassified", tally.ByMode(BreakMode::kNone)}}},
+          {"soil_soil_by_mode", modes(BondType::kSoilSoil)},
+          {"soil_boundary_by_mode", modes(BondType::kSoilBoundary)},
+          {"mode_rule", BreakModeRule()}};
+}
+
+// Mechanics scenes: the peak load of the time series and the last sample's load.
+Json LoadingJson(const std::vector<Sample>& samples) {
+  const auto peak = std::max_element(samples.begin(), samples.end(), [](const auto& a, const auto& b) {
+    return std::abs(a.load) < std::abs(b.load);
+  });
+  return {{"peak_load_n", peak->load},
+          {"displacement_at_peak_mm", 1e3 * peak->displacement},
+          {"final_load_n", samples.back().load},
+          {"final_displacement_mm", 1e3 * samples.back().displacement}};
+}
+
+Json StepsJson(const Model& m, const State& s) {
+  return {{"hydraulic", s.counters.hydraulic_steps},
+          {"mechanical", s.counters.mechanical_steps},
+          {"relaxations", s.counters.relaxations},
+          {"unconverged_relaxations", s.counters.unconverged_relaxations},
+          {"fire_restarts", s.counters.fire_restarts},
+          // a relaxation that reaches the cap is unconverged by design in the capped presets: what
+          // it left unsettled carries into the next one; the end state's ratio says what is left,
+          // against the fixed force scale (the mean soil particle weight, or without gravity the mean
+          // bond capacity; physics.md §6), which the bond forces of a dried sample exceed by orders
+          // of magnitude
+          {"relax_max_steps", m.motion.relax_max_steps},
+          {"relax_tolerance", m.motion.relax_tolerance},
+          {"final_unbalanced_ratio", s.mech.unbalanced},
+          {"force_scale_n", s.force_scale}};
+}
+
+// stage_seconds and stage_calls of *j, one key per stage (empty objects without a profile).
+void AddStageTimes(const StageProfile* profile, Json* j) {
+  Json stages = Json::object(), calls = Json::object();
+  if (profile != nullptr)
+    for (int k = 0; k < static_cast<int>(StageType::kCount); ++k) {
+      stages[StageName(static_cast<StageType>(k))] = profile->seconds[k];
+      calls[StageName(static_cast<StageType>(k))] = profile->calls[k];
+    }
+  (*j)["stage_seconds"] = stages;
+  (*j)["stage_calls"] = calls;
+}
+
+Json HydraulicsJson(const Model& m) {
+  return {{"law", m.source.hydraulics.law},
+          {"alpha", m.source.hydraulics.alpha},
+          {"alpha_unit", m.source.hydraulics.alpha_unit},
+          {"alpha_per_m", m.hydraulics.alpha_per_m},
+          {"saturation_guard", m.hydraulics.saturation_guard}};
+}
+
+}  // namespace
+
+Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& status) {
+  mudcrack::Sample fin;
+  analyzer_.Analyze(m, s, &fin);
+  const MicrocrackTally& tally = analyzer_.TallyBreaks(s);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  const double depth_fraction = analyzer_.options().macro_depth_fraction;
+  Json j;
+  j["format"] = "mudcrack-summary-1";
+  j["status"] = {{"code", CodeName(status.code())}, {"message", status.message()}};
+  const std::string stopped_by = status.ok() ? StopCriterionReached(m, s) : "";
+  j["stopped_by"] = stopped_by.empty() ? Json(nullptr) : Json(stopped_by);
+  j["scene"] = m.scene;
+  j["dimension"] = m.dimension;
+  j["particles"] = {{"total", m.n_particles}, {"soil", m.n_soil}, {"boundary", m.n_particles - m.n_soil}};
+  j["bonds"] = BondsJson(m, s);
+  j["water"] = WaterJson(m, s);
+  j["final"] = FinalJson(s, fin);
+  j["initial_w_pct"] = 100.0 * m.soil.w0;
+  j["blocks"] = BlocksJson(s.crack_history, fin, depth_fraction);
+  j["first_macro_crack"] = s.crack_history.rises.empty() ? Json(nullptr) : RiseJson(s.crack_history.rises[0]);
+  j["first_macro_crack_criterion"] = MacroCrackCriterion(depth_fraction);
+  j["microcracks"] = MicrocracksJson(tally);
+  if (loading_ && !samples_.empty()) j["loading"] = LoadingJson(samples_);
+  j["steps"] = StepsJson(m, s);
+  j["wall_seconds"] = wall;
+  AddStageTimes(profile_, &j);
+  j["output_writer_seconds"] = writer_seconds_;  // this writer's callbacks, up to the summary
+  j["hydraulics"] = HydraulicsJson(m);
+  j["saturation_guard"] = m.hydraulics.saturation_guard;
+  j["outputs"] = OutputsJson();
+  j["output_errors"] = errors_;
+  j["case"] = CaseJson(m);
+  return j;
+}
+
+// What was written: rows, snapshots and crack maps, and the targets the run never reached.
+Json RunWriter::Impl::OutputsJson() const {
+  auto listed = [](const std::vector<Written>& v) {
+    Json a = Json::array();
+    for (const Written& w : v)
+      a.push_back({{"name", w.name},
+                   {"target_w_pct", Number(w.target_w_pct)},
+                   {"w_mean_pct", w.w_mean_pct},
+                   {"time_h", w.time_h}});
+    return a;
+  };
+  Json missed = Json::array();
+  for (const Target& t : map_targets_)
+    if (!t.done) missed.push_back(t.w_pct);
+  Json missed_snap = Json::array();
+  for (const Target& t : snapshot_targets_)
+    if (!t.done) missed_snap.push_back(t.w_pct);
+  return {{"timeseries_rows", static_cast<int64_t>(samples_.size())},
+          {"event_rows", event_rows_},
+          {"snapshots", listed(snapshots_)},
+          {"crack_maps", listed(maps_)},
+          {"snapshot_w_pct_not_reached", missed_snap},
+          {"crack_map_w_pct_not_reached", missed}};
+}
+
+// The case as given by the caller, else as the model's source holds it.
+Json RunWriter::Impl::CaseJson(const Model& m) const {
+  Json c;
+  if (!options_.case_json.empty()) c = Json::parse(options_.case_json, nullptr, false);
+  if (c.is_discarded() || c.is_null()) c = CaseToJsonObject(m.source);
+  return c;
+}
+
+}  // namespace mudcrack
