@@ -1,0 +1,36 @@
+// The metadata store's sqlite3 layer: errors, statement execution and connections (see
+// sqlite_wrapper.h).
+#include "sqlite_wrapper.h"
+
+namespace mudcrack::server::sql {
+
+[[noreturn]] void Fail(sqlite3* db, const std::string& what) {
+  throw StoreError(what + ": " + sqlite3_errmsg(db));
+}
+
+void Exec(sqlite3* db, const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err != nullptr ? err : "unknown error";
+    sqlite3_free(err);
+    throw StoreError(std::string("sqlite: ") + msg);
+  }
+}
+
+sqlite3* OpenConnection(const std::string& path, bool read_only) {
+  sqlite3* db = nullptr;
+  int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
+  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+    std::string msg = db != nullptr ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw StoreError("cannot open " + path + ": " + msg);
+  }
+  sqlite3_busy_timeout(db, 5000);
+  Exec(db, "PRAGMA foreign_keys=ON; PRAGMA synchronous=NORMAL;");
+  if (read_only) Exec(db, "PRAGMA query_only=ON;");
+  return db;
+}
+
+ServiceStatus Internal(const std::exception& e) { return ServiceStatus::Error(ErrorCode::kInternal, std::string("store: ") + e.what()); }
+
+}  // namespace mudcrack::server::sql
