@@ -22,6 +22,7 @@
 
 namespace mudcrack {
 class Observer;
+class Simulation;
 struct Model;
 }  // namespace mudcrack
 
@@ -91,6 +92,10 @@ class SimulationRunner : public JobRunner {
   static constexpr const char* kCheckpointFile = "checkpoint.h5";
 
  private:
+  // Makes the output observers (options_.outputs, else the run writer) and adds them to sim.
+  Status AttachOutputs(const JobRecord& job, const std::string& dir, bool resumed, Simulation* sim,
+                       std::vector<std::unique_ptr<Observer>>* outputs) const;
+
   SimulationRunnerOptions options_;
   MetadataStore* store_;
   WatchHub* hub_;
