@@ -347,6 +347,18 @@ TEST_F(MudcrackdTest, SubmitWatchResultsAndDownloadOfTheDemoPresetThroughTheCli)
   for (size_t k = 1; k < series.size(); ++k)
     EXPECT_GE(count(series[k]["microcracks_soil_soil"]), count(series[k - 1]["microcracks_soil_soil"])) << "sample " << k;
   EXPECT_EQ(count(r["summary"]["microcracks_soil_soil"]), count(cracks["soil_soil"]));
+  // the engine's crack history: returned as the job's summary.json has it, and shown by `results`
+  const json& history = r["crack_history"];
+  ASSERT_TRUE(history.contains("first_macro_crack")) << res.out;
+  const json summary_file = json::parse(testing::ReadFile(Data() + "/jobs/" + id + "/summary.json"));
+  EXPECT_EQ(count(history["first_macro_crack"]["break_index"]),
+            summary_file["first_macro_crack"]["break_index"].get<int64_t>());
+  EXPECT_EQ(history["rises"].size(), summary_file["blocks"]["rises"].size());
+  CommandResult text = Cli(alice, {"results", id});
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_TRUE(std::regex_search(text.out, std::regex(R"(macro-cracks: \d+ block rises, \d+ blocks initially, \d+ at most; )"
+                                                     R"(first at t [0-9.e+-]+ h, w [0-9.]+ %)")))
+      << text.out;
 
   // the HDF5 result and its ParaView companion come down byte for byte
   CommandResult dl = Cli(alice, {"download", id, "result.h5", "result.xmf", "--out", dir_ / "dl"});
