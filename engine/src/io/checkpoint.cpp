@@ -30,9 +30,10 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n Ã
 // Which model count an array's length must equal (or be empty).
 enum class Len { kParticles, kParticlesPlusOne, kSoil, kSoilPlusOne, kBonds, kAny };
 
-// Calls v(name, field, expected length) for every persistent field of a State (const or not).
+// VisitState's groups: each calls v(name, field, expected length) for its fields of a State (const or
+// not), in the order they are written.
 template <typename S, typename V>
-void VisitState(S& s, V&& v) {
+void VisitParticlesAndBonds(S& s, V& v) {
   v("time", s.time, Len::kAny);
   v("dt_mech", s.dt_mech, Len::kAny);
   v("force_scale", s.force_scale, Len::kAny);
@@ -63,6 +64,10 @@ void VisitState(S& s, V&& v) {
   v("bonds/strength", b.strength, Len::kBonds);
   v("bonds/softening", b.softening, Len::kBonds);
   v("bonds/area", b.area, Len::kBonds);
+}
+
+template <typename S, typename V>
+void VisitContactsAndWater(S& s, V& v) {
   auto& c = s.contacts;
   v("contacts/i", c.i, Len::kAny);
   v("contacts/j", c.j, Len::kAny);
@@ -91,6 +96,10 @@ void VisitState(S& s, V&& v) {
   v("shrink/radius_at_update", s.shrink.radius_at_update, Len::kSoil);
   v("shrink/water_at_update", s.shrink.water_at_update, Len::kSoil);
   v("shrink/time_at_update", s.shrink.time_at_update, Len::kAny);
+}
+
+template <typename S, typename V>
+void VisitCountersAndWork(S& s, V& v) {
   auto& k = s.counters;
   v("counters/hydraulic_steps", k.hydraulic_steps, Len::kAny);
   v("counters/mechanical_steps", k.mechanical_steps, Len::kAny);
@@ -123,7 +132,11 @@ void VisitState(S& s, V&& v) {
   v("mech/unbalanced", w.unbalanced, Len::kAny);
   v("mech/kinetic_energy", w.kinetic_energy, Len::kAny);
   v("mech/last_rebuild_step", w.last_rebuild_step, Len::kAny);
-  // the crack history's scalars (its rises are columns, WriteRises / ReadRises)
+}
+
+// The crack history's scalars (its rises are columns, WriteRises / ReadRises).
+template <typename S, typename V>
+void VisitCrackHistory(S& s, V& v) {
   auto& ch = s.crack_history;
   v("crack_history/started", ch.started, Len::kAny);
   v("crack_history/initial_blocks", ch.initial_blocks, Len::kAny);
@@ -131,6 +144,15 @@ void VisitState(S& s, V&& v) {
   v("crack_history/network_particles", ch.network_particles, Len::kAny);
   v("crack_history/min_block_particles", ch.min_block_particles, Len::kAny);
   v("crack_history/search_from", ch.search_from, Len::kAny);
+}
+
+// Calls v(name, field, expected length) for every persistent field of a State (const or not).
+template <typename S, typename V>
+void VisitState(S& s, V&& v) {
+  VisitParticlesAndBonds(s, v);
+  VisitContactsAndWater(s, v);
+  VisitCountersAndWork(s, v);
+  VisitCrackHistory(s, v);
 }
 
 // FNV-1a over bytes: identifies the model's initial geometry and bond list.
