@@ -207,6 +207,27 @@ ServiceStatus MetadataStore::Migrate() {
   return ServiceStatus::Ok();
 }
 
+ServiceStatus MetadataStore::Write(const std::function<ServiceStatus()>& body) {
+  std::lock_guard<std::mutex> lock(write_mu_);
+  try {
+    WriteTxn txn(writer_);
+    ServiceStatus st = body();
+    if (st.ok()) txn.Commit();
+    return st;
+  } catch (const std::exception& e) {
+    return Internal(e);
+  }
+}
+
+ServiceStatus MetadataStore::Read(const std::function<ServiceStatus()>& body) {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    return Internal(e);
+  }
+}
+
 ServiceStatus MetadataStore::StartBoot(uint64_t* boot_id) {
   std::lock_guard<std::mutex> lock(write_mu_);
   try {

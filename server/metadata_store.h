@@ -18,6 +18,7 @@
 #ifndef MUDCRACK_SERVER_METADATA_STORE_H_
 #define MUDCRACK_SERVER_METADATA_STORE_H_
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -127,6 +128,11 @@ class MetadataStore {
  private:
   explicit MetadataStore(std::string path);
   ServiceStatus Migrate();
+  // Runs body on the writer connection, under its mutex, in BEGIN IMMEDIATE … COMMIT: committed when
+  // body returns OK, rolled back otherwise. A failure (sql::StoreError) comes back as kInternal.
+  ServiceStatus Write(const std::function<ServiceStatus()>& body);
+  // Runs body on the read-only connection under its mutex; a failure comes back as kInternal.
+  ServiceStatus Read(const std::function<ServiceStatus()>& body);
 
   std::string path_;
   std::mutex write_mu_;

@@ -63,22 +63,18 @@ ServiceStatus MetadataStore::InsertJob(JobRecord* job, bool* existed) {
 }
 
 ServiceStatus MetadataStore::GetJob(int64_t id, JobRecord* out) {
-  std::lock_guard<std::mutex> lock(read_mu_);
-  try {
+  return Read([&] {
     Stmt s(reader_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?").c_str());
     s.Bind(1, id);
     if (!s.Step()) return ServiceStatus::Error(ErrorCode::kNotFound, "job " + std::to_string(id) + " not found");
     *out = ReadJob(s);
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::ListJobs(const JobFilter& f, std::vector<JobRecord>* out, int64_t* total) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   out->clear();
-  try {
+  return Read([&] {
     std::string where = " WHERE 1";
     if (!f.owner.empty()) where += " AND owner = ?1";
     if (!f.states.empty()) {
@@ -103,53 +99,40 @@ ServiceStatus MetadataStore::ListJobs(const JobFilter& f, std::vector<JobRecord>
     if (f.before_id > 0) s.Bind(2, f.before_id);
     s.Bind(3, f.limit);
     while (s.Step()) out->push_back(ReadJob(s));
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::JobsInState(JobState state, std::vector<JobRecord>* out) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   out->clear();
-  try {
+  return Read([&] {
     Stmt s(reader_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE state = ? ORDER BY id").c_str());
     s.Bind(1, static_cast<int>(state));
     while (s.Step()) out->push_back(ReadJob(s));
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::CountByState(std::map<JobState, int64_t>* out) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   out->clear();
-  try {
+  return Read([&] {
     Stmt s(reader_, "SELECT state, COUNT(*) FROM jobs GROUP BY state");
     while (s.Step()) (*out)[static_cast<JobState>(s.Int(0))] = s.Int(1);
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::CountJobs(const std::string& owner, JobState state, int64_t* n) {
-  std::lock_guard<std::mutex> lock(read_mu_);
-  try {
+  return Read([&] {
     Stmt s(reader_, "SELECT COUNT(*) FROM jobs WHERE owner = ? AND state = ?");
     s.Bind(1, owner).Bind(2, static_cast<int>(state));
     *n = s.Step() ? s.Int(0) : 0;
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::MarkRunning(int64_t id, uint64_t boot_id, bool* applied) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     int64_t now = NowMs();
     Stmt s(writer_,
            "UPDATE jobs SET state = ?, attempts = attempts + 1, start_ms = ?, update_ms = ?, boot_id = ? "
@@ -157,17 +140,12 @@ ServiceStatus MetadataStore::MarkRunning(int64_t id, uint64_t boot_id, bool* app
     s.Bind(1, static_cast<int>(JobState::kRunning)).Bind(2, now).Bind(3, now).Bind(4, static_cast<int64_t>(boot_id));
     s.Bind(5, id).Bind(6, static_cast<int>(JobState::kQueued)).Run();
     *applied = sqlite3_changes(writer_) > 0;
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::CancelIfQueued(int64_t id, const std::string& message, bool* applied) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     int64_t now = NowMs();
     Stmt s(writer_,
            "UPDATE jobs SET state = ?, end_ms = ?, update_ms = ?, error_code = ?, error_message = ?, cancel_requested = 1 "
@@ -177,31 +155,21 @@ ServiceStatus MetadataStore::CancelIfQueued(int64_t id, const std::string& messa
     s.Bind(7, static_cast<int>(JobState::kQueued)).Run();
     *applied = sqlite3_changes(writer_) > 0;
     if (*applied) InsertLog(writer_, id, "finished", message);
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::SetCancelRequested(int64_t id) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     Stmt s(writer_, "UPDATE jobs SET cancel_requested = 1, update_ms = ? WHERE id = ?");
     s.Bind(1, NowMs()).Bind(2, id).Run();
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::FinishJob(int64_t id, JobState state, ErrorCode code, const std::string& message,
                                        const RunSummary* summary) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     int64_t now = NowMs();
     Stmt s(writer_, "UPDATE jobs SET state = ?, end_ms = ?, update_ms = ?, error_code = ?, error_message = ? WHERE id = ?");
     s.Bind(1, static_cast<int>(state)).Bind(2, now).Bind(3, now).Bind(4, static_cast<int>(code)).Bind(5, message);
@@ -217,26 +185,18 @@ ServiceStatus MetadataStore::FinishJob(int64_t id, JobState state, ErrorCode cod
       u.Bind(11, summary->particles).Bind(12, summary->bonds).Bind(13, summary->status).Run();
     }
     InsertLog(writer_, id, "finished", std::string(JobStateName(state)) + (message.empty() ? "" : ": " + message));
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::RequeueJob(int64_t id, double wall_total_s) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     Stmt s(writer_, "UPDATE jobs SET state = ?, update_ms = ?, wall_done = ? WHERE id = ? AND state = ?");
     s.Bind(1, static_cast<int>(JobState::kQueued)).Bind(2, NowMs()).Bind(3, Finite(wall_total_s)).Bind(4, id);
     s.Bind(5, static_cast<int>(JobState::kRunning)).Run();
     InsertLog(writer_, id, "interrupted", "the daemon stopped; the job goes back to the queue");
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::RecoverInterrupted(int max_crashes, std::vector<int64_t>* requeued,
@@ -294,55 +254,37 @@ ServiceStatus MetadataStore::RecoverInterrupted(int max_crashes, std::vector<int
 }
 
 ServiceStatus MetadataStore::SetCheckpoint(int64_t id, const std::string& file, double time) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     Stmt s(writer_, "UPDATE jobs SET checkpoint = ?, checkpoint_time = ? WHERE id = ?");
     s.Bind(1, file).Bind(2, Finite(time)).Bind(3, id).Run();
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::SetParticles(int64_t id, int64_t particles) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     Stmt s(writer_, "UPDATE jobs SET particles = ? WHERE id = ?");
     s.Bind(1, particles).Bind(2, id).Run();
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::SetWallDone(int64_t id, double wall_s) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     Stmt s(writer_, "UPDATE jobs SET wall_done = ? WHERE id = ?");
     s.Bind(1, Finite(wall_s)).Bind(2, id).Run();
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::GetWallDone(int64_t id, double* wall_s) {
-  std::lock_guard<std::mutex> lock(read_mu_);
-  try {
+  return Read([&] {
     Stmt s(reader_, "SELECT wall_done FROM jobs WHERE id = ?");
     s.Bind(1, id);
     if (!s.Step()) return ServiceStatus::Error(ErrorCode::kNotFound, "job " + std::to_string(id) + " not found");
     *wall_s = s.Real(0);
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 }  // namespace mudcrack::server

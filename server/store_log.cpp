@@ -6,33 +6,23 @@
 namespace mudcrack::server {
 
 using sql::InsertLog;
-using sql::Internal;
 using sql::Stmt;
-using sql::WriteTxn;
 
 ServiceStatus MetadataStore::AppendLog(int64_t id, const std::string& kind, const std::string& message) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     InsertLog(writer_, id, kind, message);
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::Log(int64_t id, std::vector<LogEntry>* out) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   out->clear();
-  try {
+  return Read([&] {
     Stmt s(reader_, "SELECT time_ms, kind, message FROM job_log WHERE job_id = ? ORDER BY id");
     s.Bind(1, id);
     while (s.Step()) out->push_back(LogEntry{s.Int(0), s.Text(1), s.Text(2)});
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 }  // namespace mudcrack::server

@@ -9,15 +9,11 @@
 namespace mudcrack::server {
 
 using sql::Finite;
-using sql::Internal;
 using sql::ReadTxn;
 using sql::Stmt;
-using sql::WriteTxn;
 
 ServiceStatus MetadataStore::RecordProgress(int64_t id, const ProgressBatch& b) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     if (!b.samples.empty()) {
       Stmt s(writer_,
              "INSERT OR REPLACE INTO samples(job_id, time, w_mean, w_top, w_bottom, ss, sb, blocks, cif, tension_fraction, "
@@ -85,17 +81,12 @@ ServiceStatus MetadataStore::RecordProgress(int64_t id, const ProgressBatch& b) 
             "first_crack_w, first_detach_time, first_detach_w) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     cs.Bind(1, id).Bind(2, c.soil_soil).Bind(3, c.soil_boundary).Bind(4, c.tensile).Bind(5, c.shear).Bind(6, c.mixed);
     cs.Bind(7, c.first_crack_time).Bind(8, c.first_crack_w).Bind(9, c.first_detach_time).Bind(10, c.first_detach_w).Run();
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::ResetResults(int64_t id, double time, int64_t break_count, int64_t rise_count) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  try {
-    WriteTxn txn(writer_);
+  return Write([&] {
     if (time < 0) {
       Stmt a(writer_, "DELETE FROM samples WHERE job_id = ?");
       a.Bind(1, id).Run();
@@ -119,17 +110,13 @@ ServiceStatus MetadataStore::ResetResults(int64_t id, double time, int64_t break
       Stmt r(writer_, "DELETE FROM block_rises WHERE job_id = ? AND idx >= ?");
       r.Bind(1, id).Bind(2, rise_count).Run();
     }
-    txn.Commit();
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::Series(int64_t id, std::vector<Sample>* out) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   out->clear();
-  try {
+  return Read([&] {
     Stmt s(reader_,
            "SELECT time, w_mean, w_top, w_bottom, ss, sb, blocks, cif, tension_fraction, mean_tensile, mean_compressive, "
            "curling, evaporated, shortfall, load, displacement, mech, hyd, wall, progress, eta FROM samples WHERE job_id = ? "
@@ -161,16 +148,13 @@ ServiceStatus MetadataStore::Series(int64_t id, std::vector<Sample>* out) {
       x.eta_seconds = s.Real(c++);
       out->push_back(x);
     }
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::Breaks(int64_t id, int limit, std::vector<BreakEvent>* out, int64_t* total) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   out->clear();
-  try {
+  return Read([&] {
     ReadTxn txn(reader_);
     {
       Stmt c(reader_, "SELECT COUNT(*) FROM breaks WHERE job_id = ?");
@@ -193,16 +177,13 @@ ServiceStatus MetadataStore::Breaks(int64_t id, int limit, std::vector<BreakEven
       e.position = Vec3{s.Real(8), s.Real(9), s.Real(10)};
       out->push_back(e);
     }
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::GetCrackStats(int64_t id, CrackStats* out) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   *out = CrackStats{};
-  try {
+  return Read([&] {
     Stmt s(reader_,
            "SELECT soil_soil, soil_boundary, tensile, shear, mixed, first_crack_time, first_crack_w, first_detach_time, "
            "first_detach_w FROM crack_stats WHERE job_id = ?");
@@ -218,16 +199,13 @@ ServiceStatus MetadataStore::GetCrackStats(int64_t id, CrackStats* out) {
       out->first_detach_time = s.Real(7);
       out->first_detach_w = s.Real(8);
     }
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::GetCrackHistory(int64_t id, CrackHistory* out) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   *out = CrackHistory{};
-  try {
+  return Read([&] {
     ReadTxn txn(reader_);
     Stmt h(reader_, "SELECT initial_blocks, max_blocks FROM crack_history WHERE job_id = ?");
     h.Bind(1, id);
@@ -249,16 +227,13 @@ ServiceStatus MetadataStore::GetCrackHistory(int64_t id, CrackHistory* out) {
       r.position = Vec3{s.Real(5), s.Real(6), s.Real(7)};
       out->rises.push_back(r);
     }
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::GetSummary(int64_t id, RunSummary* out, bool* found) {
-  std::lock_guard<std::mutex> lock(read_mu_);
   *found = false;
-  try {
+  return Read([&] {
     Stmt s(reader_,
            "SELECT time, w_mean, ss, sb, blocks, cif, wall, mech, hyd, particles, bonds, status FROM summaries WHERE job_id = ?");
     s.Bind(1, id);
@@ -277,25 +252,20 @@ ServiceStatus MetadataStore::GetSummary(int64_t id, RunSummary* out, bool* found
       out->bonds = s.Int(10);
       out->status = s.Text(11);
     }
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 ServiceStatus MetadataStore::EngineTotals(int64_t* steps, double* simulated_s, double* wall_s) {
-  std::lock_guard<std::mutex> lock(read_mu_);
-  try {
+  return Read([&] {
     Stmt s(reader_, "SELECT COALESCE(SUM(p_mech + p_hyd), 0), COALESCE(SUM(p_time), 0), COALESCE(SUM(p_wall), 0) FROM jobs");
     if (s.Step()) {
       *steps = s.Int(0);
       *simulated_s = s.Real(1);
       *wall_s = s.Real(2);
     }
-  } catch (const std::exception& e) {
-    return Internal(e);
-  }
-  return ServiceStatus::Ok();
+    return ServiceStatus::Ok();
+  });
 }
 
 }  // namespace mudcrack::server
