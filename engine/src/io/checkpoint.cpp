@@ -271,125 +271,135 @@ struct Reader {
   }
 };
 
-Status WriteBreaks(H5File* f, const std::vector<BreakEvent>& breaks) {
-  const size_t n = breaks.size();
-  std::vector<int32_t> bond(n), i(n), j(n);
-  std::vector<uint8_t> type(n), mode(n);
-  std::vector<double> time(n), w(n), w_mean(n), pos(3 * n);
-  for (size_t k = 0; k < n; ++k) {
-    const BreakEvent& e = breaks[k];
-    bond[k] = e.bond;
-    i[k] = e.i;
-    j[k] = e.j;
-    type[k] = static_cast<uint8_t>(e.type);
-    mode[k] = static_cast<uint8_t>(e.mode);
-    time[k] = e.time;
-    w[k] = e.w;
-    w_mean[k] = e.w_mean;
-    for (int d = 0; d < 3; ++d) pos[3 * k + d] = e.position[d];
-  }
+// The break list and the block rises are tables: one dataset per column under a group, each column
+// described once (VisitBreakColumns, VisitRiseColumns) for both the writer and the reader. Enums are
+// stored as uint8, Vec3 as n × 3 doubles.
+template <typename V>
+void VisitBreakColumns(V& v) {
+  v("bond", &BreakEvent::bond);
+  v("i", &BreakEvent::i);
+  v("j", &BreakEvent::j);
+  v("type", &BreakEvent::type);
+  v("mode", &BreakEvent::mode);
+  v("time", &BreakEvent::time);
+  v("w", &BreakEvent::w);
+  v("w_mean", &BreakEvent::w_mean);
+  v("position", &BreakEvent::position);
+}
+
+template <typename V>
+void VisitRiseColumns(V& v) {
+  v("blocks", &BlockRise::blocks);
+  v("break_index", &BlockRise::break_index);
+  v("bond", &BlockRise::bond);
+  v("time", &BlockRise::time);
+  v("w_mean", &BlockRise::w_mean);
+  v("position", &BlockRise::position);
+}
+
+// How a column of T is stored: enums as their uint8 underlying type, the rest as they are.
+template <typename T, bool = std::is_enum_v<T>>
+struct StoredType {
+  using type = T;
+};
+template <typename T>
+struct StoredType<T, true> {
+  using type = std::underlying_type_t<T>;
+};
+template <typename T>
+using Stored = typename StoredType<T>::type;
+
+// Writes each column of rows; stops at the first error.
+template <typename Row>
+struct ColumnWriter {
+  H5File* f;
+  const std::string group;
+  const std::vector<Row>& rows;
   Status st;
-  if (st.ok()) st = f->Write("/state/breaks/bond", bond);
-  if (st.ok()) st = f->Write("/state/breaks/i", i);
-  if (st.ok()) st = f->Write("/state/breaks/j", j);
-  if (st.ok()) st = f->Write("/state/breaks/type", type);
-  if (st.ok()) st = f->Write("/state/breaks/mode", mode);
-  if (st.ok()) st = f->Write("/state/breaks/time", time);
-  if (st.ok()) st = f->Write("/state/breaks/w", w);
-  if (st.ok()) st = f->Write("/state/breaks/w_mean", w_mean);
-  if (st.ok()) st = f->Write("/state/breaks/position", pos.data(), {n, 3});
-  return st;
+  template <typename T>
+  void operator()(const char* name, T Row::*member) {
+    if (!st.ok()) return;
+    const std::string path = group + "/" + name;
+    const size_t n = rows.size();
+    if constexpr (std::is_same_v<T, Vec3>) {
+      std::vector<double> v(3 * n);
+      for (size_t k = 0; k < n; ++k)
+        for (int d = 0; d < 3; ++d) v[3 * k + d] = (rows[k].*member)[d];
+      st = f->Write(path, v.data(), {n, 3});
+    } else {
+      std::vector<Stored<T>> v(n);
+      for (size_t k = 0; k < n; ++k) v[k] = static_cast<Stored<T>>(rows[k].*member);
+      st = f->Write(path, v);
+    }
+  }
+};
+
+// Reads each column into *rows (sized by the first column); stops at the first error, or at a column
+// whose length differs from the first's.
+template <typename Row>
+struct ColumnReader {
+  const H5File& f;
+  const std::string group;
+  std::vector<Row>* rows;
+  Status st;
+  bool sized = false;
+  template <typename T>
+  void operator()(const char* name, T Row::*member) {
+    if (!st.ok()) return;
+    const std::string path = group + "/" + name;
+    const size_t width = std::is_same_v<T, Vec3> ? 3 : 1;
+    std::vector<std::conditional_t<std::is_same_v<T, Vec3>, double, Stored<T>>> v;
+    st = f.Read(path, &v);
+    if (!st.ok()) return;
+    if (!sized) rows->resize(v.size() / width);
+    sized = true;
+    if (v.size() != width * rows->size()) {
+      st = Status::IoError(f.path() + ": checkpoint table " + group + " has columns of different lengths");
+      return;
+    }
+    for (size_t k = 0; k < rows->size(); ++k) {
+      if constexpr (std::is_same_v<T, Vec3>)
+        (*rows)[k].*member = Vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+      else
+        (*rows)[k].*member = static_cast<T>(v[k]);
+    }
+  }
+};
+
+Status WriteBreaks(H5File* f, const std::vector<BreakEvent>& breaks) {
+  ColumnWriter<BreakEvent> w{f, "/state/breaks", breaks, Status::Ok()};
+  VisitBreakColumns(w);
+  return w.st;
 }
 
 Status ReadBreaks(const H5File& f, const Model& m, std::vector<BreakEvent>* breaks) {
-  std::vector<int32_t> bond, i, j;
-  std::vector<uint8_t> type, mode;
-  std::vector<double> time, w, w_mean, pos;
-  Status st;
-  if (st.ok()) st = f.Read("/state/breaks/bond", &bond);
-  if (st.ok()) st = f.Read("/state/breaks/i", &i);
-  if (st.ok()) st = f.Read("/state/breaks/j", &j);
-  if (st.ok()) st = f.Read("/state/breaks/type", &type);
-  if (st.ok()) st = f.Read("/state/breaks/mode", &mode);
-  if (st.ok()) st = f.Read("/state/breaks/time", &time);
-  if (st.ok()) st = f.Read("/state/breaks/w", &w);
-  if (st.ok()) st = f.Read("/state/breaks/w_mean", &w_mean);
-  if (st.ok()) st = f.Read("/state/breaks/position", &pos);
-  if (!st.ok()) return st;
-  const size_t n = bond.size();
-  if (i.size() != n || j.size() != n || type.size() != n || mode.size() != n || time.size() != n || w.size() != n ||
-      w_mean.size() != n || pos.size() != 3 * n)
-    return Status::IoError(f.path() + ": checkpoint break list has columns of different lengths");
-  breaks->resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    if (bond[k] < 0 || bond[k] >= m.n_bonds0() || type[k] > 1 || mode[k] > 3)
+  ColumnReader<BreakEvent> rd{f, "/state/breaks", breaks, Status::Ok()};
+  VisitBreakColumns(rd);
+  if (!rd.st.ok()) return rd.st;
+  for (size_t k = 0; k < breaks->size(); ++k) {
+    const BreakEvent& e = (*breaks)[k];
+    if (e.bond < 0 || e.bond >= m.n_bonds0() || static_cast<uint8_t>(e.type) > 1 || static_cast<uint8_t>(e.mode) > 3)
       return Status::IoError(f.path() + ": checkpoint break " + std::to_string(k) + " names bond " +
-                             std::to_string(bond[k]) + " (model has " + std::to_string(m.n_bonds0()) + ")");
-    BreakEvent& e = (*breaks)[k];
-    e.bond = bond[k];
-    e.i = i[k];
-    e.j = j[k];
-    e.type = static_cast<BondType>(type[k]);
-    e.mode = static_cast<BreakMode>(mode[k]);
-    e.time = time[k];
-    e.w = w[k];
-    e.w_mean = w_mean[k];
-    e.position = Vec3(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+                             std::to_string(e.bond) + " (model has " + std::to_string(m.n_bonds0()) + ")");
   }
   return Status::Ok();
 }
 
 Status WriteRises(H5File* f, const std::vector<BlockRise>& rises) {
-  const size_t n = rises.size();
-  std::vector<int64_t> blocks(n), break_index(n);
-  std::vector<int32_t> bond(n);
-  std::vector<double> time(n), w_mean(n), pos(3 * n);
-  for (size_t k = 0; k < n; ++k) {
-    const BlockRise& r = rises[k];
-    blocks[k] = r.blocks;
-    break_index[k] = r.break_index;
-    bond[k] = r.bond;
-    time[k] = r.time;
-    w_mean[k] = r.w_mean;
-    for (int d = 0; d < 3; ++d) pos[3 * k + d] = r.position[d];
-  }
-  Status st;
-  if (st.ok()) st = f->Write("/state/crack_history/rises/blocks", blocks);
-  if (st.ok()) st = f->Write("/state/crack_history/rises/break_index", break_index);
-  if (st.ok()) st = f->Write("/state/crack_history/rises/bond", bond);
-  if (st.ok()) st = f->Write("/state/crack_history/rises/time", time);
-  if (st.ok()) st = f->Write("/state/crack_history/rises/w_mean", w_mean);
-  if (st.ok()) st = f->Write("/state/crack_history/rises/position", pos.data(), {n, 3});
-  return st;
+  ColumnWriter<BlockRise> w{f, "/state/crack_history/rises", rises, Status::Ok()};
+  VisitRiseColumns(w);
+  return w.st;
 }
 
 Status ReadRises(const H5File& f, size_t n_breaks, std::vector<BlockRise>* rises) {
-  std::vector<int64_t> blocks, break_index;
-  std::vector<int32_t> bond;
-  std::vector<double> time, w_mean, pos;
-  Status st;
-  if (st.ok()) st = f.Read("/state/crack_history/rises/blocks", &blocks);
-  if (st.ok()) st = f.Read("/state/crack_history/rises/break_index", &break_index);
-  if (st.ok()) st = f.Read("/state/crack_history/rises/bond", &bond);
-  if (st.ok()) st = f.Read("/state/crack_history/rises/time", &time);
-  if (st.ok()) st = f.Read("/state/crack_history/rises/w_mean", &w_mean);
-  if (st.ok()) st = f.Read("/state/crack_history/rises/position", &pos);
-  if (!st.ok()) return st;
-  const size_t n = blocks.size();
-  if (break_index.size() != n || bond.size() != n || time.size() != n || w_mean.size() != n || pos.size() != 3 * n)
-    return Status::IoError(f.path() + ": checkpoint crack history has columns of different lengths");
-  rises->resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    if (break_index[k] < -1 || break_index[k] >= static_cast<int64_t>(n_breaks))
+  ColumnReader<BlockRise> rd{f, "/state/crack_history/rises", rises, Status::Ok()};
+  VisitRiseColumns(rd);
+  if (!rd.st.ok()) return rd.st;
+  for (size_t k = 0; k < rises->size(); ++k) {
+    const int64_t b = (*rises)[k].break_index;
+    if (b < -1 || b >= static_cast<int64_t>(n_breaks))
       return Status::IoError(f.path() + ": checkpoint block rise " + std::to_string(k) + " names break " +
-                             std::to_string(break_index[k]) + " (the checkpoint has " + std::to_string(n_breaks) + ")");
-    BlockRise& r = (*rises)[k];
-    r.blocks = blocks[k];
-    r.break_index = break_index[k];
-    r.bond = bond[k];
-    r.time = time[k];
-    r.w_mean = w_mean[k];
-    r.position = Vec3(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+                             std::to_string(b) + " (the checkpoint has " + std::to_string(n_breaks) + ")");
   }
   return Status::Ok();
 }

@@ -407,6 +407,27 @@ TEST_F(CheckpointTest, MissingFieldOfTheCurrentVersionIsAnErrorNamingIt) {
   }
 }
 
+TEST_F(CheckpointTest, TableWithAColumnOfAnotherLengthIsRefusedNamingTheTable) {
+  for (const char* table : {"/state/breaks", "/state/crack_history/rises"}) {
+    const std::string path = Path("short.h5");
+    ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+    {
+      std::unique_ptr<H5File> f;
+      ASSERT_TRUE(H5File::Open(path, H5File::Mode::kReadWrite, &f).ok());
+      const std::string column = std::string(table) + "/time";
+      ASSERT_TRUE(f->Remove(column).ok());
+      ASSERT_TRUE(f->Write(column, std::vector<double>{1.0, 2.0, 3.0, 4.0, 5.0}).ok());
+      ASSERT_TRUE(f->Close().ok());
+    }
+    State r;
+    const Status st = ReadCheckpoint(path, m_, &r);
+    EXPECT_EQ(st.code(), Status::Code::kIoError);
+    EXPECT_NE(st.message().find(std::string("table ") + table + " has columns of different lengths"),
+              std::string::npos)
+        << st.message();
+  }
+}
+
 TEST_F(CheckpointTest, BlockRiseNamingABreakTheFileDoesNotHoldIsRefused) {
   s_.crack_history.rises[0].break_index = static_cast<int64_t>(s_.breaks.size());
   const std::string path = Path("rise.h5");
