@@ -2,7 +2,9 @@
 // it belongs to (counts and a hash of the initial geometry and bond list), written to a temporary
 // file and renamed over the target. Doubles are stored as doubles, so a restored State is bit-for-bit
 // the saved one (the mechanics work arrays included, though derived). A field added to State must be
-// added to VisitState below (the checkpoint test compares sizeof(State) to catch a forgotten one).
+// added to VisitState below (the checkpoint test compares sizeof(State) to catch a forgotten one), and
+// any change of the layout bumps kVersion: the root's `version` attribute, which ReadCheckpoint checks
+// before anything else, refusing an older or a newer file with both versions in the message.
 #include "io/checkpoint.h"
 
 #include <cstdio>
@@ -18,26 +20,20 @@ namespace mudcrack {
 namespace {
 
 constexpr const char* kFormat = "mudcrack-checkpoint";
-constexpr int64_t kVersion = 1;
+// The layout's version (the root's `version` attribute); every field of a version is required.
+//   1  the first layout; its later files added bonds/mode_angle, counters/unconverged_relaxations,
+//      counters/fire_restarts and shrink/{water,time}_at_update, so a version-1 file may lack them
+//   2  + /state/crack_history: the block rises and the first macro-crack (State::crack_history)
+constexpr int64_t kVersion = 2;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
-
-// Fields added to version 1 after its first files: a checkpoint without one reads it as empty or 0
-// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation and FIRE-restart
-// counts; the water and time of the last mechanical update, without which the next update's breaks are
-// stamped at its end).
-bool AddedLater(const char* name) {
-  for (const char* later : {"bonds/mode_angle", "counters/unconverged_relaxations", "counters/fire_restarts",
-                            "shrink/water_at_update", "shrink/time_at_update"})
-    if (std::strcmp(name, later) == 0) return true;
-  return false;
-}
 
 // Which model count an array's length must equal (or be empty).
 enum class Len { kParticles, kParticlesPlusOne, kSoil, kSoilPlusOne, kBonds, kAny };
 
-// Calls v(name, field, expected length) for every persistent field of a State (const or not).
+// VisitState's groups: each calls v(name, field, expected length) for its fields of a State (const or
+// not), in the order they are written.
 template <typename S, typename V>
-void VisitState(S& s, V&& v) {
+void VisitParticlesAndBonds(S& s, V& v) {
   v("time", s.time, Len::kAny);
   v("dt_mech", s.dt_mech, Len::kAny);
   v("force_scale", s.force_scale, Len::kAny);
@@ -68,6 +64,10 @@ void VisitState(S& s, V&& v) {
   v("bonds/strength", b.strength, Len::kBonds);
   v("bonds/softening", b.softening, Len::kBonds);
   v("bonds/area", b.area, Len::kBonds);
+}
+
+template <typename S, typename V>
+void VisitContactsAndWater(S& s, V& v) {
   auto& c = s.contacts;
   v("contacts/i", c.i, Len::kAny);
   v("contacts/j", c.j, Len::kAny);
@@ -96,6 +96,10 @@ void VisitState(S& s, V&& v) {
   v("shrink/radius_at_update", s.shrink.radius_at_update, Len::kSoil);
   v("shrink/water_at_update", s.shrink.water_at_update, Len::kSoil);
   v("shrink/time_at_update", s.shrink.time_at_update, Len::kAny);
+}
+
+template <typename S, typename V>
+void VisitCountersAndWork(S& s, V& v) {
   auto& k = s.counters;
   v("counters/hydraulic_steps", k.hydraulic_steps, Len::kAny);
   v("counters/mechanical_steps", k.mechanical_steps, Len::kAny);
@@ -128,6 +132,27 @@ void VisitState(S& s, V&& v) {
   v("mech/unbalanced", w.unbalanced, Len::kAny);
   v("mech/kinetic_energy", w.kinetic_energy, Len::kAny);
   v("mech/last_rebuild_step", w.last_rebuild_step, Len::kAny);
+}
+
+// The crack history's scalars (its rises are columns, WriteRises / ReadRises).
+template <typename S, typename V>
+void VisitCrackHistory(S& s, V& v) {
+  auto& ch = s.crack_history;
+  v("crack_history/started", ch.started, Len::kAny);
+  v("crack_history/initial_blocks", ch.initial_blocks, Len::kAny);
+  v("crack_history/max_blocks", ch.max_blocks, Len::kAny);
+  v("crack_history/network_particles", ch.network_particles, Len::kAny);
+  v("crack_history/min_block_particles", ch.min_block_particles, Len::kAny);
+  v("crack_history/search_from", ch.search_from, Len::kAny);
+}
+
+// Calls v(name, field, expected length) for every persistent field of a State (const or not).
+template <typename S, typename V>
+void VisitState(S& s, V&& v) {
+  VisitParticlesAndBonds(s, v);
+  VisitContactsAndWater(s, v);
+  VisitCountersAndWork(s, v);
+  VisitCrackHistory(s, v);
 }
 
 // FNV-1a over bytes: identifies the model's initial geometry and bond list.
@@ -209,7 +234,6 @@ struct Reader {
   const H5File* f;
   const Model* m;
   Status st;
-  bool mech_missing = false;  // a checkpoint from before a MechanicsWork field existed
   std::string Name(const char* n) const { return std::string("/state/") + n; }
   Status CheckLength(const char* name, uint64_t n, Len len) const {
     if (len == Len::kAny || n == 0 || n == Expected(len, *m)) return Status::Ok();
@@ -220,12 +244,6 @@ struct Reader {
   template <typename T>
   void operator()(const char* name, T& value, Len len) {
     if (!st.ok()) return;
-    // the mechanics work arrays are derived: an older checkpoint without one is rebuilt on use
-    if (std::strncmp(name, "mech/", 5) == 0 && !f->Exists(Name(name))) {
-      mech_missing = true;
-      return;
-    }
-    if (AddedLater(name) && !f->Exists(Name(name))) return;
     std::vector<uint64_t> dims;
     if constexpr (std::is_arithmetic_v<T>) {
       using Stored = std::conditional_t<std::is_same_v<T, bool>, uint8_t, T>;
@@ -253,75 +271,158 @@ struct Reader {
   }
 };
 
-Status WriteBreaks(H5File* f, const std::vector<BreakEvent>& breaks) {
-  const size_t n = breaks.size();
-  std::vector<int32_t> bond(n), i(n), j(n);
-  std::vector<uint8_t> type(n), mode(n);
-  std::vector<double> time(n), w(n), w_mean(n), pos(3 * n);
-  for (size_t k = 0; k < n; ++k) {
-    const BreakEvent& e = breaks[k];
-    bond[k] = e.bond;
-    i[k] = e.i;
-    j[k] = e.j;
-    type[k] = static_cast<uint8_t>(e.type);
-    mode[k] = static_cast<uint8_t>(e.mode);
-    time[k] = e.time;
-    w[k] = e.w;
-    w_mean[k] = e.w_mean;
-    for (int d = 0; d < 3; ++d) pos[3 * k + d] = e.position[d];
-  }
+// The break list and the block rises are tables: one dataset per column under a group, each column
+// described once (VisitBreakColumns, VisitRiseColumns) for both the writer and the reader. Enums are
+// stored as uint8, Vec3 as n × 3 doubles.
+template <typename V>
+void VisitBreakColumns(V& v) {
+  v("bond", &BreakEvent::bond);
+  v("i", &BreakEvent::i);
+  v("j", &BreakEvent::j);
+  v("type", &BreakEvent::type);
+  v("mode", &BreakEvent::mode);
+  v("time", &BreakEvent::time);
+  v("w", &BreakEvent::w);
+  v("w_mean", &BreakEvent::w_mean);
+  v("position", &BreakEvent::position);
+}
+
+template <typename V>
+void VisitRiseColumns(V& v) {
+  v("blocks", &BlockRise::blocks);
+  v("break_index", &BlockRise::break_index);
+  v("bond", &BlockRise::bond);
+  v("time", &BlockRise::time);
+  v("w_mean", &BlockRise::w_mean);
+  v("position", &BlockRise::position);
+}
+
+// How a column of T is stored: enums as their uint8 underlying type, the rest as they are.
+template <typename T, bool = std::is_enum_v<T>>
+struct StoredType {
+  using type = T;
+};
+template <typename T>
+struct StoredType<T, true> {
+  using type = std::underlying_type_t<T>;
+};
+template <typename T>
+using Stored = typename StoredType<T>::type;
+
+// Writes each column of rows; stops at the first error.
+template <typename Row>
+struct ColumnWriter {
+  H5File* f;
+  const std::string group;
+  const std::vector<Row>& rows;
   Status st;
-  if (st.ok()) st = f->Write("/state/breaks/bond", bond);
-  if (st.ok()) st = f->Write("/state/breaks/i", i);
-  if (st.ok()) st = f->Write("/state/breaks/j", j);
-  if (st.ok()) st = f->Write("/state/breaks/type", type);
-  if (st.ok()) st = f->Write("/state/breaks/mode", mode);
-  if (st.ok()) st = f->Write("/state/breaks/time", time);
-  if (st.ok()) st = f->Write("/state/breaks/w", w);
-  if (st.ok()) st = f->Write("/state/breaks/w_mean", w_mean);
-  if (st.ok()) st = f->Write("/state/breaks/position", pos.data(), {n, 3});
-  return st;
+  template <typename T>
+  void operator()(const char* name, T Row::*member) {
+    if (!st.ok()) return;
+    const std::string path = group + "/" + name;
+    const size_t n = rows.size();
+    if constexpr (std::is_same_v<T, Vec3>) {
+      std::vector<double> v(3 * n);
+      for (size_t k = 0; k < n; ++k)
+        for (int d = 0; d < 3; ++d) v[3 * k + d] = (rows[k].*member)[d];
+      st = f->Write(path, v.data(), {n, 3});
+    } else {
+      std::vector<Stored<T>> v(n);
+      for (size_t k = 0; k < n; ++k) v[k] = static_cast<Stored<T>>(rows[k].*member);
+      st = f->Write(path, v);
+    }
+  }
+};
+
+// Reads each column into *rows (sized by the first column); stops at the first error, or at a column
+// whose length differs from the first's.
+template <typename Row>
+struct ColumnReader {
+  const H5File& f;
+  const std::string group;
+  std::vector<Row>* rows;
+  Status st;
+  bool sized = false;
+  template <typename T>
+  void operator()(const char* name, T Row::*member) {
+    if (!st.ok()) return;
+    const std::string path = group + "/" + name;
+    const size_t width = std::is_same_v<T, Vec3> ? 3 : 1;
+    std::vector<std::conditional_t<std::is_same_v<T, Vec3>, double, Stored<T>>> v;
+    st = f.Read(path, &v);
+    if (!st.ok()) return;
+    if (!sized) rows->resize(v.size() / width);
+    sized = true;
+    if (v.size() != width * rows->size()) {
+      st = Status::IoError(f.path() + ": checkpoint table " + group + " has columns of different lengths");
+      return;
+    }
+    for (size_t k = 0; k < rows->size(); ++k) {
+      if constexpr (std::is_same_v<T, Vec3>)
+        (*rows)[k].*member = Vec3(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+      else
+        (*rows)[k].*member = static_cast<T>(v[k]);
+    }
+  }
+};
+
+Status WriteBreaks(H5File* f, const std::vector<BreakEvent>& breaks) {
+  ColumnWriter<BreakEvent> w{f, "/state/breaks", breaks, Status::Ok()};
+  VisitBreakColumns(w);
+  return w.st;
 }
 
 Status ReadBreaks(const H5File& f, const Model& m, std::vector<BreakEvent>* breaks) {
-  std::vector<int32_t> bond, i, j;
-  std::vector<uint8_t> type, mode;
-  std::vector<double> time, w, w_mean, pos;
-  Status st;
-  if (st.ok()) st = f.Read("/state/breaks/bond", &bond);
-  if (st.ok()) st = f.Read("/state/breaks/i", &i);
-  if (st.ok()) st = f.Read("/state/breaks/j", &j);
-  if (st.ok()) st = f.Read("/state/breaks/type", &type);
-  if (st.ok()) st = f.Read("/state/breaks/mode", &mode);
-  if (st.ok()) st = f.Read("/state/breaks/time", &time);
-  if (st.ok()) st = f.Read("/state/breaks/w", &w);
-  if (st.ok()) st = f.Read("/state/breaks/w_mean", &w_mean);
-  if (st.ok()) st = f.Read("/state/breaks/position", &pos);
-  if (!st.ok()) return st;
-  const size_t n = bond.size();
-  if (i.size() != n || j.size() != n || type.size() != n || mode.size() != n || time.size() != n || w.size() != n ||
-      w_mean.size() != n || pos.size() != 3 * n)
-    return Status::IoError(f.path() + ": checkpoint break list has columns of different lengths");
-  breaks->resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    if (bond[k] < 0 || bond[k] >= m.n_bonds0() || type[k] > 1 || mode[k] > 3)
+  ColumnReader<BreakEvent> rd{f, "/state/breaks", breaks, Status::Ok()};
+  VisitBreakColumns(rd);
+  if (!rd.st.ok()) return rd.st;
+  for (size_t k = 0; k < breaks->size(); ++k) {
+    const BreakEvent& e = (*breaks)[k];
+    if (e.bond < 0 || e.bond >= m.n_bonds0() || static_cast<uint8_t>(e.type) > 1 || static_cast<uint8_t>(e.mode) > 3)
       return Status::IoError(f.path() + ": checkpoint break " + std::to_string(k) + " names bond " +
-                             std::to_string(bond[k]) + " (model has " + std::to_string(m.n_bonds0()) + ")");
-    BreakEvent& e = (*breaks)[k];
-    e.bond = bond[k];
-    e.i = i[k];
-    e.j = j[k];
-    e.type = static_cast<BondType>(type[k]);
-    e.mode = static_cast<BreakMode>(mode[k]);
-    e.time = time[k];
-    e.w = w[k];
-    e.w_mean = w_mean[k];
-    e.position = Vec3(pos[3 * k], pos[3 * k + 1], pos[3 * k + 2]);
+                             std::to_string(e.bond) + " (model has " + std::to_string(m.n_bonds0()) + ")");
   }
   return Status::Ok();
 }
 
+Status WriteRises(H5File* f, const std::vector<BlockRise>& rises) {
+  ColumnWriter<BlockRise> w{f, "/state/crack_history/rises", rises, Status::Ok()};
+  VisitRiseColumns(w);
+  return w.st;
+}
+
+Status ReadRises(const H5File& f, size_t n_breaks, std::vector<BlockRise>* rises) {
+  ColumnReader<BlockRise> rd{f, "/state/crack_history/rises", rises, Status::Ok()};
+  VisitRiseColumns(rd);
+  if (!rd.st.ok()) return rd.st;
+  for (size_t k = 0; k < rises->size(); ++k) {
+    const int64_t b = (*rises)[k].break_index;
+    if (b < -1 || b >= static_cast<int64_t>(n_breaks))
+      return Status::IoError(f.path() + ": checkpoint block rise " + std::to_string(k) + " names break " +
+                             std::to_string(b) + " (the checkpoint has " + std::to_string(n_breaks) + ")");
+  }
+  return Status::Ok();
+}
+
+// OK when the file's format version is the one this build reads; otherwise says which it is.
+Status CheckVersion(const H5File& f) {
+  const std::string supported = "this build reads version " + std::to_string(kVersion);
+  int64_t version = 0;
+  if (!f.ReadAttribute("/", "version", &version).ok())
+    return Status::InvalidArgument(f.path() + ": checkpoint has no format version; " + supported +
+                                   " (rerun from the start)");
+  if (version < kVersion)
+    return Status::InvalidArgument(f.path() + ": checkpoint format version " + std::to_string(version) +
+                                   " is older than this build's; " + supported + " (rerun from the start)");
+  if (version > kVersion)
+    return Status::InvalidArgument(f.path() + ": checkpoint format version " + std::to_string(version) +
+                                   " is newer than this build's; " + supported + " (resume it with a newer build)");
+  return Status::Ok();
+}
+
 }  // namespace
+
+int64_t CheckpointFormatVersion() { return kVersion; }
 
 Status WriteCheckpoint(const std::string& path, const Model& m, const State& s) {
   namespace fs = std::filesystem;
@@ -350,6 +451,7 @@ Status WriteCheckpoint(const std::string& path, const Model& m, const State& s) 
       st = w.st;
     }
     if (st.ok()) st = WriteBreaks(f.get(), s.breaks);
+    if (st.ok()) st = WriteRises(f.get(), s.crack_history.rises);
     if (st.ok()) st = f->Close();
   }
   if (!st.ok()) {
@@ -364,14 +466,10 @@ Status ReadCheckpoint(const std::string& path, const Model& m, State* s) {
   Status st = H5File::Open(path, H5File::Mode::kRead, &f);
   if (!st.ok()) return st;
   std::string format;
-  int64_t version = 0;
   if (!f->ReadAttribute("/", "format", &format).ok() || format != kFormat)
     return Status::InvalidArgument(path + ": not a mudcrack checkpoint");
-  st = f->ReadAttribute("/", "version", &version);
+  st = CheckVersion(*f);
   if (!st.ok()) return st;
-  if (version != kVersion)
-    return Status::InvalidArgument(path + ": checkpoint version " + std::to_string(version) + ", this build reads " +
-                                   std::to_string(kVersion));
   // the model it was written for
   int64_t n_particles = -1, n_soil = -1, n_bonds = -1, fingerprint = -1;
   if (st.ok()) st = f->ReadAttribute("/", "n_particles", &n_particles);
@@ -392,11 +490,11 @@ Status ReadCheckpoint(const std::string& path, const Model& m, State* s) {
   Reader rd{f.get(), &m, Status::Ok()};
   VisitState(r, rd);
   if (!rd.st.ok()) return rd.st;
-  if (rd.mech_missing) r.mech = MechanicsWork();  // valid = false: the stages rebuild it
   if (r.contacts.j.size() != r.contacts.i.size() || r.contacts.shear.size() != r.contacts.i.size() ||
       r.contacts.force.size() != r.contacts.i.size())
     return Status::IoError(path + ": checkpoint contact arrays have different lengths");
   st = ReadBreaks(*f, m, &r.breaks);
+  if (st.ok()) st = ReadRises(*f, r.breaks.size(), &r.crack_history.rises);
   if (!st.ok()) return st;
   *s = std::move(r);
   return Status::Ok();
