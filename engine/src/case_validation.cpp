@@ -11,6 +11,7 @@
 #include "mudcrack/case.h"
 #include "mudcrack/contact_law.h"
 #include "mudcrack/hydraulic_law.h"
+#include "mudcrack/relaxation_method.h"
 #include "mudcrack/scene.h"
 
 namespace mudcrack {
@@ -19,7 +20,11 @@ namespace {
 // The names a case may use for options, in one place. Laws and scenes are looked up in their registries.
 const std::vector<std::string> kMoulds = {"rectangular", "circular"};
 const std::vector<std::string> kAlphaUnits = {"1/m", "1/kPa", "1/cm"};
-const std::vector<std::string> kRelaxations = {"local-damping", "density-scaling", "fire", "fire-scaled"};
+const std::vector<std::string> kRelaxations = [] {
+  std::vector<std::string> names;
+  for (const RelaxationMethod& r : RelaxationMethods()) names.push_back(r.name);
+  return names;
+}();
 const std::vector<std::string> kHydraulicSchemes = {"explicit", "implicit"};
 const std::vector<std::string> kFidelities = {"quick", "default", "reference"};
 

@@ -72,17 +72,27 @@ struct EvaporationParams {
   double top_area0 = 0.0;          // A_ss0 [m²]
 };
 
+// The two strategies of a relaxation method (a row of mudcrack/relaxation_method.h), chosen once per run.
+enum class Integrator : uint8_t {
+  kLocalDamping = 0,  // Cundall local damping
+  kFire = 1,          // FIRE (Bitzek et al. 2006)
+};
+enum class MassScaling : uint8_t {
+  kNone = 0,           // inertial masses are the physical ones
+  kRaiseToMedian = 1,  // soil masses raised (never lowered) to the median critical step
+  kMatchMedian = 2,    // every stiff soil particle's mass set to k t² (t² the median m/k)
+};
+
 struct MotionParams {
   double local_damping = 0.7;
   Vec3 gravity{0.0, 0.0, -9.81};   // [m/s²]
   double safety_factor = 0.3;
-  std::string relaxation = "local-damping";  // "local-damping" | "density-scaling" | "fire" | "fire-scaled"
+  Integrator integrator = Integrator::kLocalDamping;  // from motion.relaxation's registry row
+  MassScaling mass_scaling = MassScaling::kNone;      // likewise
   double fire_max_step = 1.0;      // FIRE's largest step / the critical step √(m/k) [-]
   double relax_tolerance = 1e-3;
   int64_t relax_max_steps = 20000;
   int64_t fire_restart_steps = 0;  // FIRE restart after this many steps without a new minimum ratio (0: off)
-
-  bool UsesFire() const { return relaxation == "fire" || relaxation == "fire-scaled"; }
 };
 
 struct CouplingParams {

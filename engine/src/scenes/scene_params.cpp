@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mudcrack/hydraulic_law.h"
+#include "mudcrack/relaxation_method.h"
 #include "scenes/scenes.h"
 
 namespace mudcrack {
@@ -120,7 +121,11 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   mp.local_damping = c.motion.local_damping;
   mp.gravity = Vec3(0.0, 0.0, -c.motion.gravity_m_per_s2);
   mp.safety_factor = c.motion.safety_factor;
-  mp.relaxation = c.motion.relaxation;
+  if (!UseRelaxationMethod(c.motion.relaxation, &mp)) {
+    std::string names;
+    for (const RelaxationMethod& r : RelaxationMethods()) names += std::string(names.empty() ? "" : ", ") + "\"" + r.name + "\"";
+    return Status::InvalidArgument("motion.relaxation: unknown method \"" + c.motion.relaxation + "\" (registered: " + names + ")");
+  }
   mp.fire_max_step = c.motion.fire_max_step;
   m->particle_density = c.motion.density;
 

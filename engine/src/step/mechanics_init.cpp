@@ -91,10 +91,8 @@ void RefreshInertialMasses(const Model& m, State& s) {
   w.inertial_inertia.clear();
   w.inertial_mass.shrink_to_fit();
   w.inertial_inertia.shrink_to_fit();
-  const bool both_ways = m.motion.relaxation == "fire-scaled";
-  if ((m.motion.relaxation != "density-scaling" && !both_ways) ||
-      static_cast<int32_t>(s.particles.stiffness.size()) != n)
-    return;
+  const bool both_ways = m.motion.mass_scaling == MassScaling::kMatchMedian;
+  if (m.motion.mass_scaling == MassScaling::kNone || static_cast<int32_t>(s.particles.stiffness.size()) != n) return;
   w.inertial_mass = s.particles.mass;
   w.inertial_inertia = s.particles.inertia;
   std::vector<double> t;

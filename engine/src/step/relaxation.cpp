@@ -101,7 +101,7 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
   // minimum stop everything and restart FIRE. Why: past its minimum the ratio of a late sr1 relaxation
   // (paper size) drifted up again for 100–200 steps while α decayed towards 0 and the kinetic energy
   // grew, until the power turned negative; from a stop it fell below the tolerance within ~30 steps.
-  const int64_t restart_after = m.motion.UsesFire() ? m.motion.fire_restart_steps : 0;
+  const int64_t restart_after = m.motion.integrator == Integrator::kFire ? m.motion.fire_restart_steps : 0;
   double best = std::numeric_limits<double>::infinity();
   int64_t since_best = 0;
   Status st;

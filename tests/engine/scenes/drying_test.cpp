@@ -109,7 +109,8 @@ TEST_F(DryingSceneTest, FidelityQuickensOrRefinesTheUpdatesTheRampTheToleranceTh
   c.fidelity = "reference";
   ASSERT_TRUE(ModelParamsFromCase(c, &reference).ok());
   EXPECT_DOUBLE_EQ(base.coupling.radius_threshold, 1.6e-2);
-  EXPECT_EQ(base.motion.relaxation, "fire-scaled");
+  EXPECT_EQ(base.motion.integrator, Integrator::kFire) << "fire-scaled";
+  EXPECT_EQ(base.motion.mass_scaling, MassScaling::kMatchMedian);
   EXPECT_DOUBLE_EQ(base.motion.fire_max_step, 1.3);
   EXPECT_DOUBLE_EQ(quick.coupling.radius_threshold, 2.4e-2);
   EXPECT_DOUBLE_EQ(reference.coupling.radius_threshold, 4e-3);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lattice.h"
+#include "mudcrack/relaxation_method.h"
 #include "sample/packing.h"
 #include "step/integration.h"
 #include "step/mechanics.h"
@@ -172,7 +173,7 @@ void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settle
   m.bond_type = pairs.type;
   SetConstantBondTables(&m, 1e6, 1e6, 1e-4);  // strong: nothing breaks
   m.motion.gravity = Vec3(0, 0, -1000.0);
-  m.motion.relaxation = relaxation;
+  ASSERT_TRUE(UseRelaxationMethod(relaxation, &m.motion)) << relaxation;
   m.motion.relax_tolerance = tol;
   m.motion.relax_max_steps = 200000;
   m.motion.fire_max_step = fire_max_step;
@@ -235,7 +236,7 @@ TEST_F(RelaxationTest, AWeaklyHeldParticlePressedIntoAStiffContactStaysStableUnd
   // a top particle whose bonds are all broken but one lateral bond 10⁴× softer than the rest: its
   // scaled inertial mass is 10⁴× below its neighbours', and it is pressed 5 % of its radius into the
   // particle below, a contact as stiff as a bond (sc1 at resolution 0.5 failed so at 23 h)
-  m_.motion.relaxation = "fire-scaled";
+  ASSERT_TRUE(UseRelaxationMethod("fire-scaled", &m_.motion));
   s_ = State();
   InitMechanics(m_, s_);
   const double r = 0.5e-3;
@@ -306,7 +307,7 @@ TEST_F(RelaxationTest, AStalledFireRelaxationIsRestartedAndReachesTheSameEquilib
 }
 
 TEST_F(RelaxationTest, AFireRestartStopsTheSoilAndHalvesTheStep) {
-  m_.motion.relaxation = "fire";
+  ASSERT_TRUE(UseRelaxationMethod("fire", &m_.motion));
   for (int k = 0; k < 20; ++k) ASSERT_TRUE(StepMechanics(m_, s_, nullptr).ok());
   const double dt = s_.dt_mech, scale = s_.mech.fire_scale;
   double moving = 0.0;
