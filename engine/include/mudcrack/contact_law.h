@@ -17,6 +17,7 @@
 #ifndef MUDCRACK_CONTACT_LAW_H_
 #define MUDCRACK_CONTACT_LAW_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,9 @@ struct ContactForce {
   bool touching = false;            // contacts: the surfaces overlap (a force acts)
 };
 
+// The bond stage's arrays for one step (engine/src/step/bond_batch.h), for ComputeBonds.
+struct BondBatch;
+
 class ContactLaw {
  public:
   virtual ~ContactLaw() = default;
@@ -72,6 +76,12 @@ class ContactLaw {
   virtual bool bonded() const = 0;
   // One step: updates `h` and returns the forces. Never returns non-finite values for finite input.
   virtual ContactForce Compute(const ContactInput& in, ContactHistory& h) const = 0;
+  // Optional batched kernel of a bond law: this step's kinematics and update of the intact bonds
+  // [k0, k1) of `batch`, their history, stress and force written back; a bond that breaks is marked 2
+  // in batch.broken. Returns how many broke. The default takes the bonds one by one through Compute
+  // (engine/src/step/bond_batch.cpp); a law may override it with a faster path that gives the same
+  // results. Called concurrently for disjoint ranges.
+  virtual int64_t ComputeBonds(const BondBatch& batch, int32_t k0, int32_t k1) const;
 };
 
 struct ContactLawInfo {
@@ -84,6 +94,10 @@ struct ContactLawInfo {
 const std::vector<ContactLawInfo>& ContactLaws();
 // nullptr when no law has that name.
 const ContactLaw* FindContactLaw(const std::string& name);
+// The laws a model without one (Model::bond_law or friction_law null, as in hand-built test models)
+// uses: the paper's bond and the linear Coulomb contact.
+const ContactLaw* DefaultBondLaw();
+const ContactLaw* DefaultFrictionLaw();
 
 }  // namespace mudcrack
 

@@ -62,30 +62,42 @@ class CohesiveFrictionalLaw final : public ContactLaw {
   // with d_break ≥ 1 takes all the weight). No change when the damage did not grow.
   static void FoldModeAngle(double theta, double d_old, double d_new, double d_break, double* mean);
 
-  // The elastic trial of a step, shared by Compute and the bond stage's inlined fast path. Inputs: k_n,
-  // k_s [Pa/m], strength c = t [Pa], tanφ, the relative tolerance, D, the elastic normal displacement
-  // e_n = u_n − u_n^p [m] and |u_s − u_s^p|² [m²]. True (and σ_n) when the trial is admissible:
-  // F ≤ tol·c² (in tension the test is on the effective surface F̄, see above).
+  // The trial on a double or on the lanes of a GCC vector of doubles: both branches (tension e_n > 0,
+  // compression) evaluated and picked lane by lane, the same operations either way. Sets *may_yield
+  // (F > tol·c²; a bool or a lane mask) and *sigma_n, the elastic σ_n. Always inlined, so that the
+  // vector lanes stay in the caller's registers and instruction set.
+  template <class T, class Mask>
+  __attribute__((always_inline)) static void ElasticTrialOf(const T& kn, const T& ks, const T& strength, double tan_phi,
+                                                            double tol_rel, const T& damage, const T& en, const T& es2,
+                                                            T* sigma_n, Mask* may_yield) {
+    const T zero{};
+    const T& c = strength;
+    const T cut = c - c * tan_phi;
+    const T tol = tol_rel * c * c;
+    const T sbn = kn * en;
+    const T taub2 = ks * ks * es2;
+    const T m_raw = c - sbn * tan_phi;
+    const T mm = m_raw > zero ? m_raw : zero;
+    const T xi = 1.0 - damage;
+    const T ca = c * xi - sbn * tan_phi, cb = xi * cut;
+    const Mask tension = en > zero;
+    *sigma_n = tension ? xi * sbn : sbn;
+    *may_yield = tension ? (taub2 - mm * mm + cut * cut > tol) : (xi * xi * taub2 - ca * ca + cb * cb > tol);
+  }
+
+  // The elastic trial of a step, shared by Compute and the batched kernel's scalar and 4-lane paths
+  // (ElasticTrialOf). Inputs: k_n, k_s [Pa/m], strength c = t [Pa], tanφ, the relative tolerance, D,
+  // the elastic normal displacement e_n = u_n − u_n^p [m] and |u_s − u_s^p|² [m²]. True (and σ_n) when
+  // the trial is admissible: F ≤ tol·c² (in tension the test is on the effective surface F̄, see above).
   static bool ElasticTrial(double kn, double ks, double strength, double tan_phi, double tol_rel, double damage,
                            double en, double es2, double* sigma_n) {
-    const double c = strength;
-    const double cut = c - c * tan_phi;
-    const double tol = tol_rel * c * c;
-    const double sbn = kn * en;
-    const double taub2 = ks * ks * es2;
-    if (en > 0.0) {
-      const double mm = c - sbn * tan_phi > 0.0 ? c - sbn * tan_phi : 0.0;
-      if (taub2 - mm * mm + cut * cut > tol) return false;
-      *sigma_n = (1.0 - damage) * sbn;
-      return true;
-    }
-    const double xi = 1.0 - damage;
-    const double a = c * xi - sbn * tan_phi;
-    const double b = xi * cut;
-    if (xi * xi * taub2 - a * a + b * b > tol) return false;
-    *sigma_n = sbn;
-    return true;
+    bool may_yield;
+    ElasticTrialOf(kn, ks, strength, tan_phi, tol_rel, damage, en, es2, sigma_n, &may_yield);
+    return !may_yield;
   }
+  // The batched kernel (cohesive_frictional_lanes.cpp): elastic steps four bonds at a time in vector
+  // lanes, the rest and the lanes that may yield bond by bond, the same to the bit as bond by bond.
+  int64_t ComputeBonds(const BondBatch& batch, int32_t k0, int32_t k1) const override;
 
   static const ContactLaw* Instance();
 };

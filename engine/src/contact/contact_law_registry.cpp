@@ -22,4 +22,7 @@ const ContactLaw* FindContactLaw(const std::string& name) {
   return nullptr;
 }
 
+const ContactLaw* DefaultBondLaw() { return CohesiveFrictionalLaw::Instance(); }
+const ContactLaw* DefaultFrictionLaw() { return LinearCoulombLaw::Instance(); }
+
 }  // namespace mudcrack

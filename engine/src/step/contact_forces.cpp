@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "contact/linear_coulomb.h"
 #include "mudcrack/contact_law.h"
 #include "step/mechanics_init.h"
 
@@ -14,7 +13,7 @@ namespace mudcrack {
 void ComputeContactForces(const Model& m, State& s) {
   ContactState& c = s.contacts;
   MechanicsWork& w = s.mech;
-  const ContactLaw* law = m.friction_law != nullptr ? m.friction_law : LinearCoulombLaw::Instance();
+  const ContactLaw* law = m.friction_law != nullptr ? m.friction_law : DefaultFrictionLaw();
   const ParticleState& p = s.particles;
   const double dt = s.dt_mech;
   const int32_t nc = static_cast<int32_t>(c.i.size());

@@ -16,8 +16,8 @@ namespace {
 using testing_lattice::BuildLattice;
 using testing_lattice::SetConstantBondTables;
 
-// The paper's law behind another pointer: the bond stage then takes the law's own Compute for every
-// bond, neither the inlined elastic trial nor the 4-bond lanes.
+// The paper's law without its batched kernel: the bond stage then takes ContactLaw::ComputeBonds'
+// default, the law's own Compute for every bond, neither the inlined elastic trial nor the 4-bond lanes.
 class SameLawOneByOne final : public ContactLaw {
  public:
   const char* name() const override { return "cohesive-frictional (one by one)"; }
