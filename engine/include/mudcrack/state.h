@@ -170,6 +170,16 @@ struct State {
   MechanicsWork mech;              // derived, rebuilt on demand (not part of a checkpoint)
 };
 
+// The one constructor of a State for a model (MuJoCo's mj_makeData): every per-particle array sized
+// n_particles and every per-bond array n_bonds0, centres and radii at the model's initial values,
+// everything else zero. The stages the scene runs then initialise their parts (InitHydraulics, which
+// also sizes the hydraulic and shrinkage arrays, left empty without a water model; InitMechanics).
+State MakeState(const Model& m);
+// Gives every per-particle and per-bond array of s that has another length than the model's its
+// MakeState value (a checkpoint written before a field existed); arrays of the right length are left
+// alone. Defined with MakeState in engine/src/state.cpp.
+void ResizeState(const Model& m, State& s);
+
 }  // namespace mudcrack
 
 #endif  // MUDCRACK_STATE_H_

@@ -22,9 +22,9 @@ constexpr int64_t kVersion = 1;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
 
 // Fields added to version 1 after its first files: a checkpoint without one reads it as empty or 0
-// (mode_angle: the break-mode angles, sized by the bond stage; the unconverged-relaxation and FIRE-restart
-// counts; the water and time of the last mechanical update, without which the next update's breaks are
-// stamped at its end).
+// (mode_angle: the break-mode angles, sized by ResizeState on resume; the unconverged-relaxation and
+// FIRE-restart counts; the water and time of the last mechanical update, without which the next
+// update's breaks are stamped at its end).
 bool AddedLater(const char* name) {
   for (const char* later : {"bonds/mode_angle", "counters/unconverged_relaxations", "counters/fire_restarts",
                             "shrink/water_at_update", "shrink/time_at_update"})

@@ -83,8 +83,7 @@ Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s) {
   m->bond_i = pairs.i;
   m->bond_j = pairs.j;
   m->bond_type.assign(pairs.i.size(), BondType::kSoilSoil);  // grips are part of the specimen
-  s->particles.x = m->position0;
-  s->particles.radius = m->radius0;
+  *s = MakeState(*m);
   InitMechanics(*m, *s);
   return Status::Ok();
 }

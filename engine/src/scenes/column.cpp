@@ -104,33 +104,7 @@ Status BuildColumnScene(const CaseSpec& c, Model* m, State* s) {
   m->particle_density = c.motion.density;
 
   // state: fixed geometry, saturated water, no mechanical history
-  const int32_t np = m->n_particles, nb = m->n_bonds0();
-  ParticleState& p = s->particles;
-  p.x = m->position0;
-  p.radius = m->radius0;
-  p.v.assign(np, Vec3::Zero());
-  p.omega.assign(np, Vec3::Zero());
-  p.force.assign(np, Vec3::Zero());
-  p.torque.assign(np, Vec3::Zero());
-  p.mass.assign(np, 0.0);
-  p.inertia.assign(np, 0.0);
-  p.stiffness.assign(np, 0.0);
-  BondState& bs = s->bonds;
-  bs.broken.assign(nb, 0);
-  bs.gap0.assign(nb, 0.0);
-  bs.un_plastic.assign(nb, 0.0);
-  bs.us.assign(nb, Vec3::Zero());
-  bs.us_plastic.assign(nb, Vec3::Zero());
-  bs.plastic_n.assign(nb, 0.0);
-  bs.plastic_s.assign(nb, 0.0);
-  bs.damage.assign(nb, 0.0);
-  bs.normal_stress.assign(nb, 0.0);
-  bs.force.assign(nb, Vec3::Zero());
-  bs.normal.assign(nb, Vec3::Zero());
-  bs.kn.assign(nb, 0.0);
-  bs.strength.assign(nb, 0.0);
-  bs.softening.assign(nb, 0.0);
-  bs.area.assign(nb, 0.0);
+  *s = MakeState(*m);
   InitHydraulics(*m, *s);
   FindSurfaces(*m, *s);
   return Status::Ok();

@@ -108,8 +108,7 @@ Status BuildDryingScene(const CaseSpec& c, Model* m, State* s) {
     m->bond_type.push_back(pairs.type[k]);
   }
 
-  s->particles.x = m->position0;
-  s->particles.radius = m->radius0;
+  *s = MakeState(*m);
   InitHydraulics(*m, *s);
   InitMechanics(*m, *s);
   FindSurfaces(*m, *s);

@@ -161,8 +161,7 @@ Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s) {
     m->bond_j.push_back(pairs.j[k]);
     m->bond_type.push_back(pairs.type[k]);
   }
-  s->particles.x = m->position0;
-  s->particles.radius = m->radius0;
+  *s = MakeState(*m);
   InitMechanics(*m, *s);
   return Status::Ok();
 }

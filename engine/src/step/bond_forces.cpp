@@ -23,8 +23,6 @@ void ComputeBondForces(const Model& m, State& s) {
   const ContactLaw* law = m.bond_law != nullptr ? m.bond_law : DefaultBondLaw();
   const ParticleState& p = s.particles;
   BondState& b = s.bonds;
-  // a state built before the field existed (a scene or test that sizes the bond arrays itself)
-  if (b.mode_angle.size() != static_cast<size_t>(nb)) b.mode_angle.assign(nb, 0.0);
   const BondBatch a{&m, &b, law, s.dt_mech, 1.0 / m.bond.stiffness_ratio, m.bond.tan_friction,
                     m.bond.yield_tolerance, m.bond_i.data(), m.bond_j.data(), p.x.data(), p.v.data(),
                     p.omega.data(), p.radius.data(), b.broken.data(), b.gap0.data(), b.kn.data(),
