@@ -383,8 +383,8 @@ int main(int argc, char** argv) {
         m.friction_law = FindContactLaw("linear-coulomb");
         m.motion.gravity = Vec3::Zero();
         m.motion.local_damping = 0.7;
-        m.source.threads = threads;
-        m.source.loading.water_content_pct = 20;
+        m.threads = threads;
+        m.loading.water_content = 20 / 100.0;
         omp_set_num_threads(threads);
         State s;
         s.particles.x = m.position0;

@@ -1,6 +1,6 @@
 // ContactLaw: the interface every pair law implements (bonds and frictional contacts alike), and the
 // registry that names them. A law is a pure constitutive update for one pair and one step: the caller
-// (engine/src/step/bond_forces.cpp, contact_forces.cpp) does the kinematics — normal, opening, the shear
+// (engine/src/step/bond_batch.h, contact_forces.cpp) does the kinematics — normal, opening, the shear
 // increment from the relative velocity at the contact point, rotation of the history into the current
 // contact plane — and the law turns them into stresses and forces and updates the pair's history.
 //

@@ -104,6 +104,12 @@ struct CouplingParams {
   double sample_every = 900.0;     // [s]
 };
 
+// Mechanics-only (loading) scenes: the water content the bond tables are read at and the stop.
+struct LoadingParams {
+  double water_content = 21.3 / 100.0;   // w of every pair without a water model [-]
+  double max_displacement = 1.0 * 1e-3;  // the plate or grip travel that ends the run [m]
+};
+
 struct Model {
   std::string scene;               // registered scene name that built it
   int dimension = 3;               // 3: spheres, 2: discs in x–z
@@ -133,7 +139,9 @@ struct Model {
   FrictionParams friction;
   MotionParams motion;
   CouplingParams coupling;
-  double particle_density = 0.0;   // ρ used for mechanical inertia when no water model runs [kg/m³]
+  LoadingParams loading;
+  double particle_density = 1316.0;  // ρ used for mechanical inertia when no water model runs [kg/m³]
+  int threads = 0;                 // OpenMP threads of the mechanical loops (0: the runtime default)
   Vec3 box_lo{0, 0, 0}, box_hi{0, 0, 0};  // bounding box of the mould interior [m]
 
   const ContactLaw* bond_law = nullptr;      // from the contact-law registry (not owned)

@@ -40,15 +40,12 @@
 #include "step/mechanics.h"
 #include "step/shrinkage.h"
 #include "step/surfaces.h"
+#include "step/water_content.h"
 #include "util/stage_timer.h"
 
 namespace mudcrack {
 
 namespace {
-
-bool HasWater(const Model& m, const State& s) {
-  return m.run_hydraulics && m.n_soil > 0 && !s.hydraulics.water.empty();
-}
 
 // Mean w from the conserved total: (W0 − evaporated) / (Gs Σ Vs), O(1) given solids = Σ Vs.
 double MeanWFromTotals(const Model& m, const State& s, double solids) {

@@ -59,7 +59,7 @@ double Load(const Model& m, const State& s, const Drive& d) {
 
 Status RunLoading(const Model& m, State& s, RunContext& ctx) {
   const Drive drive = FindDrive(m);
-  const double max_disp = m.source.loading.max_displacement_mm * 1e-3;
+  const double max_disp = m.loading.max_displacement;
   if (ctx.finished) return Status::Ok();
   if (!ctx.started) {
     ctx.started = true;

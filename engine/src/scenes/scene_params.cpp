@@ -145,6 +145,12 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   cp.end_w = c.stop.end_w_pct / 100.0;
   cp.max_wall = c.stop.max_wall_s;
   cp.sample_every = c.output.sample_every_h * kSecondsPerHour;
+
+  // what the stages once read from Model::source: the mechanical loops' threads, the loading scenes'
+  // water content and stop
+  m->threads = c.threads;
+  m->loading.water_content = c.loading.water_content_pct / 100.0;
+  m->loading.max_displacement = c.loading.max_displacement_mm * 1e-3;
   return Status::Ok();
 }
 

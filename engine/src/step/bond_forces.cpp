@@ -8,8 +8,9 @@
 #include "step/bond_batch.h"
 #include "step/crack_analysis.h"
 #include "step/integration.h"
-#include "step/mechanics_init.h"
 #include "step/neighbor_search.h"
+#include "step/threads.h"
+#include "step/water_content.h"
 
 namespace mudcrack {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "mudcrack/contact_law.h"
-#include "step/mechanics_init.h"
+#include "step/threads.h"
 
 namespace mudcrack {
 

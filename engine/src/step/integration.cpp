@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "step/mechanics_init.h"
 #include "step/neighbor_search.h"
+#include "step/threads.h"
 
 namespace mudcrack {
 namespace {

@@ -17,7 +17,7 @@
 // global power P = Σ F*·v + T·ω, P > 0 mixes v ← (1−α) v + α |v|/|F*| F* (ω likewise) and, after 5 such
 // steps, grows the step ×1.1 (up to motion.fire_max_step critical steps) and α × 0.99; P ≤ 0 stops
 // every particle, halves the step and resets α = 0.1. The sums are block-wise, so still deterministic.
-// "fire-scaled" is FIRE on density-scaled masses (MassScaling::kMatchMedian, mechanics_init.h): every particle has the same critical
+// "fire-scaled" is FIRE on density-scaled masses (MassScaling::kMatchMedian, mass_properties.h): every particle has the same critical
 // step, and the mixing turns v towards the scaled acceleration F*/m_i (Jacobi-preconditioned FIRE), so
 // soft (wet) particles no longer creep at the step the stiffest (dry) particle allows. Scaled masses
 // follow a particle that stiffens within a relaxation: when this step's Δt would exceed the method's

@@ -16,14 +16,16 @@ namespace mudcrack {
 
 // Sizes and initialises the mechanical parts of the state (velocities, bond history, gap0, contacts,
 // neighbour list) for a freshly built model. Called once by every scene builder that runs mechanics.
+// (mechanics_init.cpp)
 void InitMechanics(const Model& m, State& s);
 
 // Masses and moments of inertia from the current radius and, for soil in hydraulic scenes, from solids
-// plus current water (otherwise Model::particle_density × volume).
+// plus current water (otherwise Model::particle_density × volume). (mass_properties.cpp)
 void UpdateMassProperties(const Model& m, State& s);
 
 // Refreshes each intact bond's cached stiffness, strength and softening from its current mean water
 // content and radii (physics.md §4). Called when w or radii changed, not every step.
+// (bond_parameters.cpp)
 void UpdateBondParameters(const Model& m, State& s);
 
 // One leap-frog DEM step of pseudo-time s.dt_mech: neighbour list (if needed), bond forces (with

@@ -8,7 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "step/mechanics_init.h"
+#include "step/adjacency.h"
+#include "step/bond_parameters.h"
+#include "step/threads.h"
 
 namespace mudcrack {
 namespace {

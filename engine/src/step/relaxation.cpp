@@ -8,12 +8,13 @@
 #include <limits>
 #include <vector>
 
+#include "step/adjacency.h"
 #include "step/bond_forces.h"
 #include "step/contact_forces.h"
 #include "step/integration.h"
 #include "step/mechanics.h"
-#include "step/mechanics_init.h"
 #include "step/neighbor_search.h"
+#include "step/threads.h"
 #include "util/stage_timer.h"
 
 namespace mudcrack {

@@ -59,8 +59,8 @@ inline void BuildLattice(int nx, int ny, int nz, double r, bool fixed_base, int 
   m->bond_type = pairs.type;
   m->box_lo = Vec3::Zero();
   m->box_hi = Vec3(2 * r * (nx - 1), 2 * r * (ny - 1), 2 * r * (nz - 1));
-  m->source.loading.water_content_pct = 21.3;
-  m->source.threads = 1;
+  m->loading.water_content = 21.3 / 100.0;
+  m->threads = 1;
 }
 
 }  // namespace testing_lattice

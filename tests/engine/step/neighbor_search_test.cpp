@@ -21,7 +21,7 @@ class NeighborSearchTest : public ::testing::Test {
     m_.dimension = 3;
     m_.run_hydraulics = false;
     m_.particle_density = 2000;
-    m_.source.threads = 2;
+    m_.threads = 2;
     SplitMix64 rng(5);
     const int n = 600;
     for (int i = 0; i < n; ++i) {

@@ -9,9 +9,9 @@
 #include "lattice.h"
 #include "mudcrack/relaxation_method.h"
 #include "sample/packing.h"
+#include "step/adjacency.h"
 #include "step/integration.h"
 #include "step/mechanics.h"
-#include "step/mechanics_init.h"
 
 namespace mudcrack {
 namespace {
@@ -178,7 +178,7 @@ void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settle
   m.motion.relax_max_steps = 200000;
   m.motion.fire_max_step = fire_max_step;
   m.motion.fire_restart_steps = fire_restart_steps;
-  m.source.threads = 1;
+  m.threads = 1;
   State s;
   InitMechanics(m, s);
   if (largest_step_ratio != nullptr) {
@@ -356,7 +356,7 @@ State RunBreakingLayer(int threads, int steps) {
   m.bond_type = pairs.type;
   SetConstantBondTables(&m, 1e6, 2e3, 2e-6);
   m.motion.gravity = Vec3(0, 0, -2e4);
-  m.source.threads = threads;
+  m.threads = threads;
   State s;
   InitMechanics(m, s);
   for (int k = 0; k < steps; ++k) EXPECT_TRUE(StepMechanics(m, s, nullptr).ok());
