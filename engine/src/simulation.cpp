@@ -1,5 +1,5 @@
 // Simulation: validates a case, builds its scene, owns the model, state, profile and run context, and
-// dispatches runs to the driver the scene needs; checkpoints save and restore the state.
+// dispatches runs to the driver the scene's registry row names; checkpoints save and restore the state.
 #include "mudcrack/simulation.h"
 
 #include <omp.h>
@@ -24,9 +24,6 @@ class Simulation::Impl {
   int threads = 0;
 
   void ApplyThreads() const { omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs()); }
-  // Drying and column scenes (and any scene that runs hydraulics) use the drying driver; the rest are
-  // mechanics-only loading scenes.
-  bool Drying() const { return model.run_hydraulics || model.scene == "drying" || model.scene == "column"; }
 };
 
 namespace {
@@ -49,6 +46,7 @@ Status BuildImpl(const CaseSpec& c, std::unique_ptr<Simulation::Impl>* out) {
   impl->threads = c.threads;
   impl->ApplyThreads();
   if (Status st = scene->build(c, &impl->model, &impl->state); !st.ok()) return st;
+  impl->model.driver = scene->driver;
   impl->ctx.cancel = &impl->cancel;
   impl->ctx.profile = &impl->profile;
   *out = std::move(impl);
@@ -86,7 +84,13 @@ Status Simulation::RunUntil(double time_s) {
   im.ApplyThreads();
   im.ctx.until_time = time_s;
   if (!im.ctx.started) im.ctx.wall_start = std::chrono::steady_clock::now();  // wall time of the whole run
-  return im.Drying() ? RunDrying(im.model, im.state, im.ctx) : RunLoading(im.model, im.state, im.ctx);
+  switch (im.model.driver) {
+    case DriverKind::kLoading:
+      return RunLoading(im.model, im.state, im.ctx);
+    case DriverKind::kDrying:
+      break;
+  }
+  return RunDrying(im.model, im.state, im.ctx);
 }
 
 void Simulation::Cancel() { impl_->cancel.store(true, std::memory_order_relaxed); }

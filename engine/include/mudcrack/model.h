@@ -104,6 +104,12 @@ struct CouplingParams {
   double sample_every = 900.0;     // [s]
 };
 
+// The driver that runs a model (engine/src/driver/), from its scene's registry row (mudcrack/scene.h).
+enum class DriverKind : uint8_t {
+  kDrying = 0,   // physical time by hydraulic steps, a relaxation on each radius change
+  kLoading = 1,  // prescribed boundary velocities in increments, a relaxation each, load–displacement
+};
+
 // Mechanics-only (loading) scenes: the water content the bond tables are read at and the stop.
 struct LoadingParams {
   double water_content = 21.3 / 100.0;   // w of every pair without a water model [-]
@@ -115,6 +121,7 @@ struct Model {
   int dimension = 3;               // 3: spheres, 2: discs in x–z
   bool run_hydraulics = true;      // stages this scene needs
   bool run_mechanics = true;
+  DriverKind driver = DriverKind::kDrying;  // set from the scene's registry row
 
   int32_t n_particles = 0;
   int32_t n_soil = 0;

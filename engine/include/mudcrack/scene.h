@@ -1,6 +1,7 @@
 // Scenes and presets. A scene turns a CaseSpec into a Model and an initial State (geometry, packing,
-// bonds, boundary conditions); scenes are registered by name. A preset is a named CaseSpec.
-// Registration is by one row in engine/src/scenes/scene_registry.cpp.
+// bonds, boundary conditions) and names the driver that runs it; scenes are registered by name, one row
+// in engine/src/scenes/scene_registry.cpp. A preset is a named CaseSpec, one row in
+// engine/src/scenes/presets.cpp.
 #ifndef MUDCRACK_SCENE_H_
 #define MUDCRACK_SCENE_H_
 
@@ -21,6 +22,7 @@ struct SceneInfo {
   const char* name;
   const char* description;
   SceneBuilder build;
+  DriverKind driver;  // the driver that runs its models (Simulation sets Model::driver from it)
 };
 
 // All registered scenes, in registry order.
@@ -31,6 +33,7 @@ const SceneInfo* FindScene(const std::string& name);
 struct PresetInfo {
   const char* name;
   const char* description;
+  CaseSpec (*build)();  // the complete case
 };
 const std::vector<PresetInfo>& Presets();
 // Fills *c with the named preset; NotFound (listing the names) when there is none.

@@ -1,6 +1,6 @@
 // RunContext: what a driver needs besides model and state — observers, the cancel flag, the stage
 // profile, the wall clock, and the physical time to stop at. Simulation (simulation.cpp) owns it and
-// dispatches to the driver the scene needs: RunDrying when hydraulics run, RunLoading otherwise.
+// dispatches to the driver its scene's registry row names (Model::driver): RunDrying or RunLoading.
 #ifndef MUDCRACK_DRIVER_RUN_CONTEXT_H_
 #define MUDCRACK_DRIVER_RUN_CONTEXT_H_
 

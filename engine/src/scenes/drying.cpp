@@ -215,27 +215,28 @@ CaseSpec Demo() {
   return c;
 }
 
+// A paper sample with the recommended speed knobs.
+CaseSpec WithSpeedKnobs(CaseSpec c) {
+  SetRecommendedSpeedKnobs(&c);
+  return c;
+}
+
 }  // namespace
 
-bool DryingPreset(const std::string& name, CaseSpec* c) {
-  if (name == "sr1" || name == "sr2") {
-    *c = Rectangular(name.c_str(), name == "sr1" ? 159.6 : 160.7);
-    SetRecommendedSpeedKnobs(c);
-  } else if (name == "sc1" || name == "sc2") {
-    *c = Circular(name.c_str(), name == "sc1" ? 156.7 : 158.3);
-    SetRecommendedSpeedKnobs(c);
-  } else if (name == "free-shrink") {
-    // the case's fine speed knobs: the free-shrinkage check (strain = α_sh Δw within 2 %) needs the
-    // mechanics to follow the radii closely
-    *c = Circular("free-shrink", 155.3);
-    c->bond.mould_strength_factor = 0.0;  // greased: no soil–mould bond …
-    c->contact.mould_friction = 0.0;      // … and no friction against the mould
-  } else if (name == "demo") {
-    *c = Demo();
-  } else {
-    return false;
-  }
-  return true;
+CaseSpec Sr1Preset() { return WithSpeedKnobs(Rectangular("sr1", 159.6)); }
+CaseSpec Sr2Preset() { return WithSpeedKnobs(Rectangular("sr2", 160.7)); }
+CaseSpec Sc1Preset() { return WithSpeedKnobs(Circular("sc1", 156.7)); }
+CaseSpec Sc2Preset() { return WithSpeedKnobs(Circular("sc2", 158.3)); }
+
+CaseSpec FreeShrinkPreset() {
+  // the case's fine speed knobs: the free-shrinkage check (strain = α_sh Δw within 2 %) needs the
+  // mechanics to follow the radii closely
+  CaseSpec c = Circular("free-shrink", 155.3);
+  c.bond.mould_strength_factor = 0.0;  // greased: no soil–mould bond …
+  c.contact.mould_friction = 0.0;      // … and no friction against the mould
+  return c;
 }
+
+CaseSpec DemoPreset() { return Demo(); }
 
 }  // namespace mudcrack

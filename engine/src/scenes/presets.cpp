@@ -1,5 +1,5 @@
-// Presets() and GetPreset(): the named, complete cases every front end offers (the CLI's --preset, the
-// service's Case.preset), each defined beside its scene.
+// The preset registry: one row per named, complete case every front end offers (the CLI's --preset,
+// the service's Case.preset), each built by a function defined beside its scene.
 #include "mudcrack/scene.h"
 #include "scenes/scenes.h"
 
@@ -7,31 +7,27 @@ namespace mudcrack {
 
 const std::vector<PresetInfo>& Presets() {
   static const std::vector<PresetInfo> kPresets = {
-      {"sr1", "rectangular 251 × 25 × 12.4 mm mould, w0 159.6 % (the paper's SR1)"},
-      {"sr2", "rectangular 251 × 25 × 12.4 mm mould, w0 160.7 % (SR2)"},
-      {"sc1", "circular Ø140 × 5 mm mould, w0 156.7 % (SC1)"},
-      {"sc2", "circular Ø140 × 5 mm mould, w0 158.3 % (SC2)"},
-      {"free-shrink", "greased circular Ø140 × 5 mm mould: no soil–mould bond or friction, w0 155.3 %"},
-      {"column", "vertical 12.4 mm lattice column, hydraulics only: constant D and top flux (verification)"},
-      {"demo", "small fast-drying strip that shows soil–mould detachment and a macro-crack in under a minute"},
-      {"three-point-bending", "notched beam 140 × 30 × 30 mm on a 100 mm span (Amarasiri et al. 2011)"},
-      {"bonded-bar-tension", "a bonded bar pulled apart by its end grips (mechanics check)"},
+      {"sr1", "rectangular 251 × 25 × 12.4 mm mould, w0 159.6 % (the paper's SR1)", Sr1Preset},
+      {"sr2", "rectangular 251 × 25 × 12.4 mm mould, w0 160.7 % (SR2)", Sr2Preset},
+      {"sc1", "circular Ø140 × 5 mm mould, w0 156.7 % (SC1)", Sc1Preset},
+      {"sc2", "circular Ø140 × 5 mm mould, w0 158.3 % (SC2)", Sc2Preset},
+      {"free-shrink", "greased circular Ø140 × 5 mm mould: no soil–mould bond or friction, w0 155.3 %",
+       FreeShrinkPreset},
+      {"column", "vertical 12.4 mm lattice column, hydraulics only: constant D and top flux (verification)",
+       ColumnPreset},
+      {"demo", "small fast-drying strip that shows soil–mould detachment and a macro-crack in under a minute",
+       DemoPreset},
+      {"three-point-bending", "notched beam 140 × 30 × 30 mm on a 100 mm span (Amarasiri et al. 2011)",
+       ThreePointBendingPreset},
+      {"bonded-bar-tension", "a bonded bar pulled apart by its end grips (mechanics check)", BondedBarTensionPreset},
   };
   return kPresets;
 }
 
 Status GetPreset(const std::string& name, CaseSpec* c) {
-  if (DryingPreset(name, c)) return Status::Ok();
-  if (name == "column") {
-    *c = ColumnPreset();
-    return Status::Ok();
-  }
-  if (name == "three-point-bending") {
-    *c = ThreePointBendingPreset();
-    return Status::Ok();
-  }
-  if (name == "bonded-bar-tension") {
-    *c = BondedBarTensionPreset();
+  for (const PresetInfo& p : Presets()) {
+    if (name != p.name) continue;
+    *c = p.build();
     return Status::Ok();
   }
   std::string names;

@@ -6,11 +6,14 @@ namespace mudcrack {
 
 const std::vector<SceneInfo>& Scenes() {
   static const std::vector<SceneInfo> kScenes = {
-      {"drying", "a clay layer drying in a rectangular or circular mould (hydraulics + mechanics)", BuildDryingScene},
-      {"column", "a vertical soil column, hydraulics only (verification against the series solution)", BuildColumnScene},
+      {"drying", "a clay layer drying in a rectangular or circular mould (hydraulics + mechanics)", BuildDryingScene,
+       DriverKind::kDrying},
+      {"column", "a vertical soil column, hydraulics only (verification against the series solution)", BuildColumnScene,
+       DriverKind::kDrying},
       {"three-point-bending", "notched beam on two supports loaded by a plate at mid-span (mechanics only)",
-       BuildThreePointBendingScene},
-      {"bonded-bar-tension", "a bonded prism pulled apart by its end grips (mechanics only)", BuildBondedBarTensionScene},
+       BuildThreePointBendingScene, DriverKind::kLoading},
+      {"bonded-bar-tension", "a bonded prism pulled apart by its end grips (mechanics only)", BuildBondedBarTensionScene,
+       DriverKind::kLoading},
   };
   return kScenes;
 }

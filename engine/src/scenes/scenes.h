@@ -28,10 +28,14 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m);
 // resolution 2 halves the particle size (8× the particles) and 0.5 doubles it [-].
 inline double RadiusScale(const CaseSpec& c) { return 1.0 / c.resolution; }
 
-// Each scene file also defines its presets (listed in presets.cpp): named, complete cases.
+// Each scene file also defines its presets (registered in presets.cpp): named, complete cases.
 CaseSpec ColumnPreset();             // column.cpp: "column"
-// drying.cpp: "sr1", "sr2", "sc1", "sc2", "free-shrink", "demo"; false when `name` is none of them.
-bool DryingPreset(const std::string& name, CaseSpec* c);
+CaseSpec Sr1Preset();                // drying.cpp: "sr1"
+CaseSpec Sr2Preset();                // drying.cpp: "sr2"
+CaseSpec Sc1Preset();                // drying.cpp: "sc1"
+CaseSpec Sc2Preset();                // drying.cpp: "sc2"
+CaseSpec FreeShrinkPreset();         // drying.cpp: "free-shrink"
+CaseSpec DemoPreset();               // drying.cpp: "demo"
 CaseSpec ThreePointBendingPreset();  // three_point_bending.cpp: "three-point-bending"
 CaseSpec BondedBarTensionPreset();   // bonded_bar_tension.cpp: "bonded-bar-tension"
 // werribee_clay.cpp: the Werribee clay bond tables (data §3.3) into c->bond
