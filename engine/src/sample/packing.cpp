@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <string>
 
@@ -34,7 +35,7 @@
 namespace mudcrack {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using std::numbers::pi;
 
 // Generation container in units of r_max.
 struct Region {
@@ -248,9 +249,9 @@ Status ValidateSpec(const PackingSpec& s) {
   if (box && s.dimension == 3 && s.shape == MouldShape::kBox && !(s.width >= 2.0 * s.r_max))
     return bad("width", "must be >= 2 r_max", s.width);
   // memory guard: ~10 million particles at most
-  const double vol = (s.dimension == 3 ? (s.shape == MouldShape::kBox ? len * s.width : kPi * len * len / 4) : len) *
+  const double vol = (s.dimension == 3 ? (s.shape == MouldShape::kBox ? len * s.width : pi * len * len / 4) : len) *
                      (s.height + 2 * s.r_max * s.boundary_layers);
-  const double per = s.dimension == 3 ? 4.0 / 3.0 * kPi * std::pow(s.r_min, 3) : kPi * s.r_min * s.r_min;
+  const double per = s.dimension == 3 ? 4.0 / 3.0 * pi * std::pow(s.r_min, 3) : pi * s.r_min * s.r_min;
   if (vol / per > 2e7) return bad("r_min", "gives more than 2e7 particles for this geometry", s.r_min);
   return Status::Ok();
 }
@@ -290,7 +291,7 @@ Status GeneratePacking(const PackingSpec& spec_in, Packing* out) {
   reg.zlo = -tb;
   const double base_area = spec.shape == MouldShape::kBox
                                ? (reg.xhi - reg.xlo) * (dim == 3 ? (reg.yhi - reg.ylo) : 1.0)
-                               : kPi * reg.radius * reg.radius;
+                               : pi * reg.radius * reg.radius;
   const double vol_target = base_area * (H - reg.zlo);
 
   // radii, count and seeding box
@@ -298,7 +299,7 @@ Status GeneratePacking(const PackingSpec& spec_in, Packing* out) {
   const double mean_rd = dim == 3 ? (std::pow(rhi, 4) - std::pow(rlo, 4)) / (4.0 * std::max(rhi - rlo, 1e-300))
                                   : (std::pow(rhi, 3) - std::pow(rlo, 3)) / (3.0 * std::max(rhi - rlo, 1e-300));
   const double mean_rdim = rhi - rlo > 1e-12 ? mean_rd : std::pow(rhi, dim);
-  const double v_mean = dim == 3 ? 4.0 / 3.0 * kPi * mean_rdim : kPi * mean_rdim;
+  const double v_mean = dim == 3 ? 4.0 / 3.0 * pi * mean_rdim : pi * mean_rdim;
   const double phi_fill = dim == 3 ? 0.68 : 0.88;  // a little above jamming: the excess is trimmed
   const double phi_seed = dim == 3 ? 0.50 : 0.72;
   const int64_t n = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(phi_fill * vol_target / v_mean)));
@@ -380,7 +381,7 @@ Status GeneratePacking(const PackingSpec& spec_in, Packing* out) {
       if (dim == 2) pk.position.back().y() = 0.0;
       pk.radius.push_back(r[i] * scale);
       pk.boundary.push_back(static_cast<uint8_t>(pass));
-      if (pass == 0) solid += dim == 3 ? 4.0 / 3.0 * kPi * std::pow(r[i] * scale, 3) : kPi * std::pow(r[i] * scale, 2);
+      if (pass == 0) solid += dim == 3 ? 4.0 / 3.0 * pi * std::pow(r[i] * scale, 3) : pi * std::pow(r[i] * scale, 2);
     }
   }
   if (spec.shape == MouldShape::kBox) {
@@ -392,7 +393,7 @@ Status GeneratePacking(const PackingSpec& spec_in, Packing* out) {
   }
   const double interior = spec.shape == MouldShape::kBox
                               ? spec.length * (dim == 3 ? spec.width : 1.0) * spec.height
-                              : kPi * spec.diameter * spec.diameter / 4 * spec.height;
+                              : pi * spec.diameter * spec.diameter / 4 * spec.height;
   pk.solid_fraction = solid / interior;
   pk.dem_steps = dem.steps();
   SortSpatially(&pk);
