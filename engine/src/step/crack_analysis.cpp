@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace mudcrack {
 namespace {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 constexpr int64_t kNotBroken = std::numeric_limits<int64_t>::max();
 
 // Mould interior in x–y (z ignored), from the model's box, or the soil's initial extent if unset.
@@ -112,7 +112,7 @@ double MeanWaterContent(const Model& m, const State& s) {
 }
 
 BreakMode ClassifyBreakMode(double mode_angle) {
-  if (!(mode_angle >= 0.0 && mode_angle <= kPi + 1e-12)) return BreakMode::kNone;
+  if (!(mode_angle >= 0.0 && mode_angle <= std::numbers::pi + 1e-12)) return BreakMode::kNone;
   if (mode_angle < kTensileModeAngle) return BreakMode::kTensile;
   if (mode_angle > kShearModeAngle) return BreakMode::kShear;
   return BreakMode::kMixed;
