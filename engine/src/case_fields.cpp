@@ -9,6 +9,7 @@
 #include "mudcrack/case_options.h"
 #include "mudcrack/contact_law.h"
 #include "mudcrack/hydraulic_law.h"
+#include "mudcrack/relaxation_method.h"
 #include "mudcrack/scene.h"
 #include "util/text.h"
 
@@ -68,7 +69,11 @@ std::vector<std::string> FidelityNames() { return OptionNames(kFidelityNames); }
 std::vector<std::string> MouldNames() { return OptionNames(kMouldNames); }
 std::vector<std::string> AlphaUnitNames() { return OptionNames(kAlphaUnitNames); }
 std::vector<std::string> HydraulicSchemeNames() { return OptionNames(kHydraulicSchemeNames); }
-std::vector<std::string> RelaxationNames() { return {"local-damping", "density-scaling", "fire", "fire-scaled"}; }
+std::vector<std::string> RelaxationNames() {
+  std::vector<std::string> names;
+  for (const RelaxationMethod& r : RelaxationMethods()) names.emplace_back(r.name);
+  return names;
+}
 
 // A mould's own sizes must be positive; the other mould's sizes need only be harmless.
 template <Mould kMould>

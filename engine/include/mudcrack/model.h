@@ -73,17 +73,27 @@ struct EvaporationParams {
   double top_area0 = 0.0;          // A_ss0 [m²]
 };
 
+// The two strategies of a relaxation method (a row of mudcrack/relaxation_method.h), chosen once per run.
+enum class Integrator : uint8_t {
+  kLocalDamping = 0,  // Cundall local damping
+  kFire = 1,          // FIRE (Bitzek et al. 2006)
+};
+enum class MassScaling : uint8_t {
+  kNone = 0,           // inertial masses are the physical ones
+  kRaiseToMedian = 1,  // soil masses raised (never lowered) to the median critical step
+  kMatchMedian = 2,    // every stiff soil particle's mass set to k t² (t² the median m/k)
+};
+
 struct MotionParams {
   double local_damping = 0.7;
   Vec3 gravity{0.0, 0.0, -9.81};   // [m/s²]
   double safety_factor = 0.3;
-  std::string relaxation = "local-damping";  // "local-damping" | "density-scaling" | "fire" | "fire-scaled"
+  Integrator integrator = Integrator::kLocalDamping;  // from motion.relaxation's registry row
+  MassScaling mass_scaling = MassScaling::kNone;      // likewise
   double fire_max_step = 1.0;      // FIRE's largest step / the critical step √(m/k) [-]
   double relax_tolerance = 1e-3;
   int64_t relax_max_steps = 20000;
   int64_t fire_restart_steps = 0;  // FIRE restart after this many steps without a new minimum ratio (0: off)
-
-  bool UsesFire() const { return relaxation == "fire" || relaxation == "fire-scaled"; }
 };
 
 struct CouplingParams {
@@ -95,6 +105,18 @@ struct CouplingParams {
   double sample_every = 900.0;     // [s]
 };
 
+// The driver that runs a model (engine/src/driver/), from its scene's registry row (mudcrack/scene.h).
+enum class DriverKind : uint8_t {
+  kDrying = 0,   // physical time by hydraulic steps, a relaxation on each radius change
+  kLoading = 1,  // prescribed boundary velocities in increments, a relaxation each, load–displacement
+};
+
+// Mechanics-only (loading) scenes: the water content the bond tables are read at and the stop.
+struct LoadingParams {
+  double water_content = 21.3 / 100.0;   // w of every pair without a water model [-]
+  double max_displacement = 1.0 * 1e-3;  // the plate or grip travel that ends the run [m]
+};
+
 struct Model {
   std::string scene;               // registered scene name that built it
   int dimension = 3;               // 3: spheres, 2: discs in x–z
@@ -102,6 +124,7 @@ struct Model {
   Fidelity fidelity = Fidelity::kDefault;  // the knob bundle already applied to the parameters below
   bool run_hydraulics = true;      // stages this scene needs
   bool run_mechanics = true;
+  DriverKind driver = DriverKind::kDrying;  // set from the scene's registry row
 
   int32_t n_particles = 0;
   int32_t n_soil = 0;
@@ -126,7 +149,9 @@ struct Model {
   FrictionParams friction;
   MotionParams motion;
   CouplingParams coupling;
-  double particle_density = 0.0;   // ρ used for mechanical inertia when no water model runs [kg/m³]
+  LoadingParams loading;
+  double particle_density = 1316.0;  // ρ used for mechanical inertia when no water model runs [kg/m³]
+  int threads = 0;                 // OpenMP threads of the mechanical loops (0: the runtime default)
   Vec3 box_lo{0, 0, 0}, box_hi{0, 0, 0};  // bounding box of the mould interior [m]
 
   const ContactLaw* bond_law = nullptr;      // from the contact-law registry (not owned)

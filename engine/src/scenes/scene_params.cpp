@@ -7,6 +7,7 @@
 #include "mudcrack/case_fields.h"
 #include "mudcrack/contact_law.h"
 #include "mudcrack/hydraulic_law.h"
+#include "mudcrack/relaxation_method.h"
 #include "scenes/scenes.h"
 #include "util/text.h"
 
@@ -149,7 +150,11 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   mp.local_damping = c.motion.local_damping;
   mp.gravity = Vec3(0.0, 0.0, -c.motion.gravity_m_per_s2);
   mp.safety_factor = c.motion.safety_factor;
-  mp.relaxation = c.motion.relaxation;
+  if (!UseRelaxationMethod(c.motion.relaxation, &mp)) {
+    std::string names;
+    for (const RelaxationMethod& r : RelaxationMethods()) names += std::string(names.empty() ? "" : ", ") + "\"" + r.name + "\"";
+    return Status::InvalidArgument("motion.relaxation: unknown method \"" + c.motion.relaxation + "\" (registered: " + names + ")");
+  }
   mp.fire_max_step = c.motion.fire_max_step;
   m->particle_density = c.motion.density;
 
@@ -169,6 +174,12 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   cp.end_w = c.stop.end_w_pct / 100.0;
   cp.max_wall = c.stop.max_wall_s;
   cp.sample_every = c.output.sample_every_h * kSecondsPerHour;
+
+  // what the stages once read from Model::source: the mechanical loops' threads, the loading scenes'
+  // water content and stop
+  m->threads = c.threads;
+  m->loading.water_content = c.loading.water_content_pct / 100.0;
+  m->loading.max_displacement = c.loading.max_displacement_mm * 1e-3;
   return Status::Ok();
 }
 

@@ -3,16 +3,12 @@
 #include "step/crack_analysis.h"
 
 #include <algorithm>
+#include <numbers>
 
 namespace mudcrack {
-namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-}  // namespace
 
 BreakMode ClassifyBreakMode(double mode_angle) {
-  if (!(mode_angle >= 0.0 && mode_angle <= kPi + 1e-12)) return BreakMode::kNone;
+  if (!(mode_angle >= 0.0 && mode_angle <= std::numbers::pi + 1e-12)) return BreakMode::kNone;
   if (mode_angle < kTensileModeAngle) return BreakMode::kTensile;
   if (mode_angle > kShearModeAngle) return BreakMode::kShear;
   return BreakMode::kMixed;

@@ -8,12 +8,13 @@
 #include <limits>
 #include <vector>
 
+#include "step/adjacency.h"
 #include "step/bond_forces.h"
 #include "step/contact_forces.h"
 #include "step/integration.h"
 #include "step/mechanics.h"
-#include "step/mechanics_init.h"
 #include "step/neighbor_search.h"
+#include "step/threads.h"
 #include "util/stage_timer.h"
 
 namespace mudcrack {
@@ -101,7 +102,7 @@ Status RelaxToEquilibrium(const Model& m, State& s, StageProfile* profile, Relax
   // minimum stop everything and restart FIRE. Why: past its minimum the ratio of a late sr1 relaxation
   // (paper size) drifted up again for 100–200 steps while α decayed towards 0 and the kinetic energy
   // grew, until the power turned negative; from a stop it fell below the tolerance within ~30 steps.
-  const int64_t restart_after = m.motion.UsesFire() ? m.motion.fire_restart_steps : 0;
+  const int64_t restart_after = m.motion.integrator == Integrator::kFire ? m.motion.fire_restart_steps : 0;
   double best = std::numeric_limits<double>::infinity();
   int64_t since_best = 0;
   Status st;
