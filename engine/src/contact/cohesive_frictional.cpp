@@ -211,7 +211,10 @@ double CohesiveFrictionalLaw::Yield(double sigma_n, double tau, double damage, d
   return tau * tau - a * a + b * b;
 }
 
-ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHistory& h) const {
+namespace {
+
+// The pair's material as the returns use it: stiffnesses, strength and cohesion, dilatancy, softening.
+Material MaterialOf(const ContactInput& in) {
   const BondParams& bp = *in.bond;
   Material m;
   m.kn = in.pair.kn;
@@ -223,7 +226,86 @@ ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHisto
   m.u0 = std::max(in.pair.softening, 1e-300);
   m.c0 = (m.c - m.t * m.tan_phi) * (m.c - m.t * m.tan_phi);
   m.tol = bp.yield_tolerance * m.c * m.c;
+  return m;
+}
 
+// The end of a step: σ_n, the integrity ξ, σ_s = ξ τ̄^tr·shear_scale along es, the yield-point stress
+// angle θ [rad], and the plastic increments δu_n^p and δu_s^p = dus_p_factor · es (a radial shear return).
+struct StepEnd {
+  double sigma_n = 0.0, xi = 1.0, shear_scale = 1.0, theta = 0.0;
+  double dun_p = 0.0, dus_p_factor = 0.0;
+};
+
+// A tension return that ended in tension (σ̄_n ≥ 0).
+StepEnd FromTensionReturn(const Material& m, const TensionReturn& tr, double taub_tr, double es_norm, double xi0) {
+  StepEnd e;
+  e.dun_p = tr.dl * 2.0 * m.psi * (m.c - tr.sbn * m.psi);
+  const double taub = taub_tr * tr.shear_scale;
+  const double dus_p_mag = tr.dl * 2.0 * taub;
+  const double dkappa = (std::abs(e.dun_p) + dus_p_mag) / m.u0;
+  e.xi = xi0 * std::exp(-dkappa);
+  e.dus_p_factor = es_norm > 0.0 ? dus_p_mag / es_norm : 0.0;
+  e.sigma_n = e.xi * tr.sbn;
+  e.shear_scale = tr.shear_scale;
+  e.theta = CohesiveFrictionalLaw::YieldAngle(tr.sbn, taub, m.c, m.t);  // σ = ξ σ̄: the angle is that of σ̄
+  return e;
+}
+
+// The compression branch: an outer Illinois iteration on ξ ∈ (0, ξ0] for h(ξ) = ξ − ξ0 exp(−Δκ(ξ)).
+StepEnd ReturnCompression(const Material& m, double sbn_tr, double taub_tr, double es_norm, double xi0) {
+  double a = 0.0, ha = -xi0;
+  double b = xi0;
+  CompressionAt cb = CompressionForXi(m, sbn_tr, taub_tr, b);
+  double hb = b - xi0 * std::exp(-cb.dkappa);
+  CompressionAt best = cb;
+  double best_xi = b;
+  int side = 0;
+  for (int it = 0; it < 200 && hb != 0.0; ++it) {
+    double x = (a * hb - b * ha) / (hb - ha);
+    if (!(x > a && x < b)) x = 0.5 * (a + b);
+    const CompressionAt cx = CompressionForXi(m, sbn_tr, taub_tr, x);
+    const double hx = x - xi0 * std::exp(-cx.dkappa);
+    best = cx;
+    best_xi = x;
+    if (std::abs(hx) <= 1e-15 * xi0 || b - a <= 1e-15 * xi0) break;
+    if ((hx > 0.0) == (hb > 0.0)) {
+      b = x;
+      hb = hx;
+      if (side == -1) ha *= 0.5;
+      side = -1;
+    } else {
+      a = x;
+      ha = hx;
+      if (side == 1) hb *= 0.5;
+      side = 1;
+    }
+  }
+  StepEnd e;
+  e.xi = best_xi;
+  e.dun_p = best.dl * 2.0 * m.psi * (m.c * e.xi - best.sn * m.psi);
+  const double dus_p_mag = best.dl * 2.0 * best.tau;
+  e.dus_p_factor = es_norm > 0.0 ? dus_p_mag / es_norm : 0.0;
+  e.sigma_n = best.sn;
+  // τ = ξ τ̄^tr / (1 + 2 ξ k_s δλ): as a fraction of ξ τ̄^tr
+  e.shear_scale = 1.0 / (1.0 + 2.0 * e.xi * m.ks * best.dl);
+  e.theta = CohesiveFrictionalLaw::YieldAngle(best.sn, best.tau, m.c, m.t);
+  return e;
+}
+
+// The plastic increments of a step into the history.
+void AddPlasticFlow(const StepEnd& e, const Vec3& es, ContactHistory& h) {
+  const Vec3 dus_p = e.dus_p_factor * es;
+  h.un_plastic += e.dun_p;
+  h.us_plastic += dus_p;
+  h.plastic_n += std::abs(e.dun_p);
+  h.plastic_s += dus_p.norm();
+}
+
+}  // namespace
+
+ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHistory& h) const {
+  const BondParams& bp = *in.bond;
+  const Material m = MaterialOf(in);
   ContactForce out;
   out.kn = m.kn * in.pair.area;
   out.ks = m.ks * in.pair.area;
@@ -235,23 +317,11 @@ ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHisto
   const double sbn_tr = m.kn * en;        // effective (undamaged) normal trial stress
   const double taub_tr = m.ks * es_norm;  // effective shear trial stress
 
-  double sigma_n, xi = xi0, shear_scale = 1.0;  // end-of-step σ_s = ξ τ̄^tr·shear_scale along es
-  double theta = 0.0;                            // yield-point stress angle of a plastic step [rad]
-  auto finish = [&](double dun_p, double dus_p_factor) {
-    // dus_p_factor: δu_s^p = dus_p_factor · es (the shear return is radial)
-    const Vec3 dus_p = dus_p_factor * es;
-    h.un_plastic += dun_p;
-    h.us_plastic += dus_p;
-    h.plastic_n += std::abs(dun_p);
-    h.plastic_s += dus_p.norm();
-  };
-
-  double sigma_trial = 0.0;
+  StepEnd end;
+  end.xi = xi0;
   const bool elastic =
-      ElasticTrial(m.kn, m.ks, m.c, m.tan_phi, bp.yield_tolerance, h.damage, en, es.squaredNorm(), &sigma_trial);
-  if (elastic) {
-    sigma_n = sigma_trial;
-  } else {
+      ElasticTrial(m.kn, m.ks, m.c, m.tan_phi, bp.yield_tolerance, h.damage, en, es.squaredNorm(), &end.sigma_n);
+  if (!elastic) {
     bool done = false;
     if (en > 0.0) {
       const TensionReturn tr = ReturnTension(m, sbn_tr, taub_tr);
@@ -264,65 +334,21 @@ ContactForce CohesiveFrictionalLaw::Compute(const ContactInput& in, ContactHisto
         return out;
       }
       if (tr.sbn >= 0.0) {
-        const double dun_p = tr.dl * 2.0 * m.psi * (m.c - tr.sbn * m.psi);
-        const double taub = taub_tr * tr.shear_scale;
-        const double dus_p_mag = tr.dl * 2.0 * taub;
-        const double dkappa = (std::abs(dun_p) + dus_p_mag) / m.u0;
-        xi = xi0 * std::exp(-dkappa);
-        finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0);
-        sigma_n = xi * tr.sbn;
-        shear_scale = tr.shear_scale;
-        theta = YieldAngle(tr.sbn, taub, m.c, m.t);  // σ = ξ σ̄: the angle is that of σ̄
+        end = FromTensionReturn(m, tr, taub_tr, es_norm, xi0);
         done = true;
       }
     }
-    if (!done) {
-      // compression branch: outer Illinois iteration on ξ ∈ (0, ξ0] for h(ξ) = ξ − ξ0 exp(−Δκ(ξ))
-      double a = 0.0, ha = -xi0;
-      double b = xi0;
-      CompressionAt cb = CompressionForXi(m, sbn_tr, taub_tr, b);
-      double hb = b - xi0 * std::exp(-cb.dkappa);
-      CompressionAt best = cb;
-      double best_xi = b;
-      int side = 0;
-      for (int it = 0; it < 200 && hb != 0.0; ++it) {
-        double x = (a * hb - b * ha) / (hb - ha);
-        if (!(x > a && x < b)) x = 0.5 * (a + b);
-        const CompressionAt cx = CompressionForXi(m, sbn_tr, taub_tr, x);
-        const double hx = x - xi0 * std::exp(-cx.dkappa);
-        best = cx;
-        best_xi = x;
-        if (std::abs(hx) <= 1e-15 * xi0 || b - a <= 1e-15 * xi0) break;
-        if ((hx > 0.0) == (hb > 0.0)) {
-          b = x;
-          hb = hx;
-          if (side == -1) ha *= 0.5;
-          side = -1;
-        } else {
-          a = x;
-          ha = hx;
-          if (side == 1) hb *= 0.5;
-          side = 1;
-        }
-      }
-      xi = best_xi;
-      const double dun_p = best.dl * 2.0 * m.psi * (m.c * xi - best.sn * m.psi);
-      const double dus_p_mag = best.dl * 2.0 * best.tau;
-      finish(dun_p, es_norm > 0.0 ? dus_p_mag / es_norm : 0.0);
-      sigma_n = best.sn;
-      // τ = ξ τ̄^tr / (1 + 2 ξ k_s δλ): as a fraction of ξ τ̄^tr
-      shear_scale = 1.0 / (1.0 + 2.0 * xi * m.ks * best.dl);
-      theta = YieldAngle(best.sn, best.tau, m.c, m.t);
-    }
+    if (!done) end = ReturnCompression(m, sbn_tr, taub_tr, es_norm, xi0);
+    AddPlasticFlow(end, es, h);
   }
   const double d_old = h.damage;
-  h.damage = std::clamp(1.0 - xi, h.damage, 1.0);
-  xi = 1.0 - h.damage;
-  if (!elastic) FoldModeAngle(theta, d_old, h.damage, bp.break_damage, &h.mode_angle);
+  h.damage = std::clamp(1.0 - end.xi, h.damage, 1.0);
+  const double xi = 1.0 - h.damage;
+  if (!elastic) FoldModeAngle(end.theta, d_old, h.damage, bp.break_damage, &h.mode_angle);
   // end-of-step shear stress vector: ξ k_s (u_s − u_s^p) along es
-  const Vec3 sigma_s = (xi * m.ks * shear_scale) * es;
-  out.sigma_n = sigma_n;
-  out.force = in.pair.area * (sigma_n * in.normal + sigma_s);
+  const Vec3 sigma_s = (xi * m.ks * end.shear_scale) * es;
+  out.sigma_n = end.sigma_n;
+  out.force = in.pair.area * (end.sigma_n * in.normal + sigma_s);
   if (h.damage >= bp.break_damage) out.broken = true;
   return out;
 }
