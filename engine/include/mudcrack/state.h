@@ -138,7 +138,7 @@ struct MechanicsWork {
   std::vector<double> inertial_inertia;  // density-scaled moment of inertia [kg·m²] (n_particles; empty: physical)
   std::vector<double> bond_stiffness;    // Σ (K_n + K_s) of the particle's intact bonds [N/m] (n_particles)
   double travel_bound = 0.0;             // upper bound of any particle's travel since the last check [m]
-  double fire_alpha = 0.1;               // FIRE mixing parameter α [-] (motion.relaxation == "fire")
+  double fire_alpha = 0.1;               // FIRE mixing parameter α [-] (Integrator::kFire)
   double fire_scale = 1.0;               // FIRE step as a multiple of the damped critical step [-]
   int64_t fire_positive = 0;             // FIRE: consecutive steps with positive power
   double unbalanced = 0.0;               // mean |net force| of free soil particles / force_scale, last step [-]
