@@ -69,7 +69,7 @@ Status Simulation::Resume(const CaseSpec& c, const std::string& checkpoint_path,
   std::unique_ptr<Impl> impl;
   if (Status st = BuildImpl(c, &impl); !st.ok()) return st;
   if (Status st = ReadCheckpoint(checkpoint_path, impl->model, &impl->state); !st.ok()) return st;
-  ResizeState(impl->model, impl->state);  // fields added since the checkpoint was written
+  ResizeState(impl->model, impl->state);  // arrays the checkpoint stored empty get the model's sizes
   if (impl->model.run_hydraulics) EnsureHydraulicWork(impl->model, impl->state);
   out->reset(new Simulation(std::move(impl)));
   return Status::Ok();
