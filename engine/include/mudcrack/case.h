@@ -1,6 +1,8 @@
 // CaseSpec: everything a researcher sets for one run, in the lab's units (mm, hours, percent water
-// content, kPa), exactly mirroring the `mudcrack.v1.Case` protobuf message field by field. The scene
-// builder converts it once into the SI Model; nothing downstream reads CaseSpec's units.
+// content, kPa), mirroring the `mudcrack.v1.Case` protobuf message field by field; the field table
+// (mudcrack/case_fields.h) lists every field once with its path, unit and allowed values. A scene
+// converts the case once into the SI Model (ModelParamsFromCase, engine/src/scenes/scene_params.cpp):
+// no stage reads CaseSpec; only the run writer reads Model::source, to record the case it ran.
 //
 // Field names here are the proto's snake_case names; validation errors name fields by the proto JSON
 // path (e.g. "hydraulics.alpha"), so a message points at the line a user must change.

@@ -158,7 +158,7 @@ struct Model {
   const ContactLaw* friction_law = nullptr;
   const HydraulicLaw* hydraulic_law = nullptr;  // from the hydraulic-law registry (not owned)
 
-  CaseSpec source;                 // the case this model was built from (for outputs and checkpoints)
+  CaseSpec source;                 // the case this model was built from: the run writer records it; no stage reads it
 
   bool IsSoil(int32_t i) const { return i < n_soil; }
   int32_t n_bonds0() const { return static_cast<int32_t>(bond_i.size()); }

@@ -7,17 +7,11 @@
 #include <vector>
 
 #include "driver/run_context.h"
-#include "mudcrack/observer.h"
+#include "recording_observer.h"
 #include "scenes/scenes.h"
 
 namespace mudcrack {
 namespace {
-
-class Collector : public Observer {
- public:
-  void OnSample(const Model&, const State&, const Sample& s) override { samples.push_back(s); }
-  std::vector<Sample> samples;
-};
 
 struct Curve {
   double modulus = 0.0;   // secant modulus up to 30 % of the peak stress [Pa]
@@ -44,7 +38,7 @@ class BondedBarTensionTest : public ::testing::Test {
     Model m;
     State s;
     EXPECT_TRUE(BuildBondedBarTensionScene(c, &m, &s).ok());
-    Collector col;
+    RecordingObserver col;
     RunContext ctx;
     ctx.observers.push_back(&col);
     EXPECT_TRUE(RunLoading(m, s, ctx).ok());

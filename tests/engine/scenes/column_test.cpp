@@ -8,6 +8,7 @@
 
 #include "../step/hydraulic_column.h"
 #include "scenes/scenes.h"
+#include "water_only_run.h"
 #include "step/hydraulics.h"
 #include "step/shrinkage.h"
 #include "step/surfaces.h"
@@ -31,13 +32,7 @@ class ColumnTest : public ::testing::Test {
     std::vector<double> errors;
     double t = 0.0;
     for (double target : times) {
-      while (t < target) {
-        const double dt = std::min({PrepareHydraulicStep(m, s), m.hydraulics.max_step, target - t});
-        ComputeEvaporationDemand(m, s, t, dt);
-        UpdateHydraulics(m, s, dt);
-        ApplyShrinkage(m, s);
-        t = dt == target - t ? target : t + dt;
-      }
+      RunWaterOnlyUntil(m, s, &t, target);
       double err = 0.0, norm = 0.0;
       for (int32_t i = 0; i < m.n_soil; ++i) {
         const double exact = ColumnSeriesSolution(s.particles.x[i].z(), t, theta0, q, d, l);

@@ -14,6 +14,7 @@
 #include "step/hydraulics.h"
 #include "step/shrinkage.h"
 #include "step/surfaces.h"
+#include "water_only_run.h"
 
 namespace mudcrack {
 namespace {
@@ -190,13 +191,7 @@ TEST_F(DryingSceneTest, OneDimensionalColumnOfTheRectangularSampleDeliversThePap
   std::vector<double> report;
   for (double target_h : {3.7, 5.8, 20.0, 46.1}) {
     const double target = target_h * 3600.0;
-    while (t < target) {
-      const double dt = std::min({PrepareHydraulicStep(m, s), m.hydraulics.max_step, target - t});
-      ComputeEvaporationDemand(m, s, t, dt);
-      UpdateHydraulics(m, s, dt);
-      ApplyShrinkage(m, s);
-      t = dt == target - t ? target : t + dt;
-    }
+    RunWaterOnlyUntil(m, s, &t, target);
     double w = 0.0, solids = 0.0;
     for (int32_t i = 0; i < m.n_soil; ++i) w += s.hydraulics.water[i], solids += m.solid_volume[i];
     report.push_back(100.0 * w / (m.soil.specific_gravity * solids));

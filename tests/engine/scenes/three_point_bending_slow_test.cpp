@@ -6,19 +6,11 @@
 #include <vector>
 
 #include "driver/run_context.h"
-#include "mudcrack/observer.h"
+#include "recording_observer.h"
 #include "scenes/scenes.h"
 
 namespace mudcrack {
 namespace {
-
-class Collector : public Observer {
- public:
-  void OnSample(const Model&, const State&, const Sample& s) override { samples.push_back(s); }
-  void OnBreak(const Model&, const State&, const BreakEvent& e) override { breaks.push_back(e); }
-  std::vector<Sample> samples;
-  std::vector<BreakEvent> breaks;
-};
 
 class ThreePointBendingSlowTest : public ::testing::Test {};
 
@@ -33,7 +25,7 @@ TEST_F(ThreePointBendingSlowTest, SphereBeamCracksFromTheNotchTipUpward) {
   Model m;
   State s;
   ASSERT_TRUE(BuildThreePointBendingScene(c, &m, &s).ok());
-  Collector col;
+  RecordingObserver col;
   RunContext ctx;
   ctx.observers.push_back(&col);
   ASSERT_TRUE(RunLoading(m, s, ctx).ok());

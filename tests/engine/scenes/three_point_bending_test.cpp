@@ -6,19 +6,11 @@
 #include <vector>
 
 #include "driver/run_context.h"
-#include "mudcrack/observer.h"
+#include "recording_observer.h"
 #include "scenes/scenes.h"
 
 namespace mudcrack {
 namespace {
-
-class Collector : public Observer {
- public:
-  void OnSample(const Model&, const State&, const Sample& s) override { samples.push_back(s); }
-  void OnBreak(const Model&, const State&, const BreakEvent& e) override { breaks.push_back(e); }
-  std::vector<Sample> samples;
-  std::vector<BreakEvent> breaks;
-};
 
 class ThreePointBendingTest : public ::testing::Test {
  protected:
@@ -36,7 +28,7 @@ class ThreePointBendingTest : public ::testing::Test {
   }
   Model m_;
   State s_;
-  Collector col_;
+  RecordingObserver col_;
 };
 
 TEST_F(ThreePointBendingTest, CrackGrowsFromTheNotchTipUpward) {

@@ -143,22 +143,22 @@ TEST_F(RelaxationTest, ARampWithTheLastBondParametersMovesThemAlongAndEndsOnTheN
   EXPECT_LT(gap, 0.02 * settle) << "largest difference " << gap << " m, largest settlement " << settle << " m";
 }
 
-// A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
-// relaxation method; returns the steps used and the mean settlement of the soil.
-void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3,
-                 double fire_max_step = 1.0, double* largest_step_ratio = nullptr, int64_t fire_restart_steps = 0) {
+// A packed layer without walls (a fixed base under it), particles of radius r_min to 0.7 mm [m].
+PackingSpec LayerSpec(double length, double width, double height, double r_min, uint64_t seed) {
   PackingSpec spec;
-  spec.length = 10e-3;
-  spec.width = 6e-3;
-  spec.height = 6e-3;
-  spec.r_min = 0.35e-3;
+  spec.length = length;
+  spec.width = width;
+  spec.height = height;
+  spec.r_min = r_min;
   spec.r_max = 0.7e-3;
   spec.walls = false;
-  spec.seed = 4;
-  static Packing pk;
-  if (pk.size() == 0) {
-    ASSERT_TRUE(GeneratePacking(spec, &pk).ok());
-  }
+  spec.seed = seed;
+  return spec;
+}
+
+// The packing as a dry bonded layer: every close pair bonded, density 2000 kg/m³; the bond tables,
+// loads and relaxation are the caller's.
+Model BondedLayer(const Packing& pk) {
   Model m;
   m.run_hydraulics = false;
   m.particle_density = 2000;
@@ -171,6 +171,18 @@ void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settle
   m.bond_i = pairs.i;
   m.bond_j = pairs.j;
   m.bond_type = pairs.type;
+  return m;
+}
+
+// A bonded packed layer (radius ratio 2) on a fixed base settling under gravity with the given
+// relaxation method; returns the steps used and the mean settlement of the soil.
+void SettleLayer(const std::string& relaxation, RelaxReport* rep, double* settlement, double tol = 1e-3,
+                 double fire_max_step = 1.0, double* largest_step_ratio = nullptr, int64_t fire_restart_steps = 0) {
+  static Packing pk;
+  if (pk.size() == 0) {
+    ASSERT_TRUE(GeneratePacking(LayerSpec(10e-3, 6e-3, 6e-3, 0.35e-3, 4), &pk).ok());
+  }
+  Model m = BondedLayer(pk);
   SetConstantBondTables(&m, 1e6, 1e6, 1e-4);  // strong: nothing breaks
   m.motion.gravity = Vec3(0, 0, -1000.0);
   ASSERT_TRUE(UseRelaxationMethod(relaxation, &m.motion)) << relaxation;
@@ -329,31 +341,12 @@ TEST_F(RelaxationTest, AFireRestartStopsTheSoilAndHalvesTheStep) {
 // fall and touch, so every stage (breaks, contacts, rebuilds) runs. Returns the state after `steps`.
 State RunBreakingLayer(int threads, int steps) {
   // big enough (> 1024 particles and bonds) for the loops to run on 2 threads
-  PackingSpec spec;
-  spec.length = 26e-3;
-  spec.width = 12e-3;
-  spec.height = 5e-3;
-  spec.r_min = 0.45e-3;
-  spec.r_max = 0.7e-3;
-  spec.walls = false;
-  spec.seed = 3;
   static Packing pk;
   if (pk.size() == 0) {
-    EXPECT_TRUE(GeneratePacking(spec, &pk).ok());
+    EXPECT_TRUE(GeneratePacking(LayerSpec(26e-3, 12e-3, 5e-3, 0.45e-3, 3), &pk).ok());
   }
-  Model m;
-  m.run_hydraulics = false;
-  m.particle_density = 2000;
-  m.n_particles = pk.size();
-  m.n_soil = pk.n_soil;
-  m.position0 = pk.position;
-  m.radius0 = pk.radius;
+  Model m = BondedLayer(pk);
   m.prescribed_velocity.assign(m.n_particles, Vec3::Zero());
-  BondPairs pairs;
-  FindBondPairs(pk, 0.05, &pairs);
-  m.bond_i = pairs.i;
-  m.bond_j = pairs.j;
-  m.bond_type = pairs.type;
   SetConstantBondTables(&m, 1e6, 2e3, 2e-6);
   m.motion.gravity = Vec3(0, 0, -2e4);
   m.threads = threads;
