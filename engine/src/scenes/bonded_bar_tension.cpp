@@ -26,13 +26,7 @@
 namespace mudcrack {
 
 Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s) {
-  *m = Model();
-  *s = State();
-  if (Status st = ModelParamsFromCase(c, m); !st.ok()) return st;
-  m->scene = "bonded-bar-tension";
-  m->run_hydraulics = false;
-  m->run_mechanics = true;
-  if (Status st = RequireBondTables(*m); !st.ok()) return st;
+  if (Status st = StartLoadingScene(c, "bonded-bar-tension", m, s); !st.ok()) return st;
 
   const GeometrySpec& g = c.geometry;
   PackingSpec spec;

@@ -183,8 +183,14 @@ Status ModelParamsFromCase(const CaseSpec& c, Model* m) {
   return Status::Ok();
 }
 
-Status RequireBondTables(const Model& m) {
-  if (m.bond.young_modulus.empty() || m.bond.tensile_strength.empty() || m.bond.softening.empty())
+Status StartLoadingScene(const CaseSpec& c, const char* scene, Model* m, State* s) {
+  *m = Model();
+  *s = State();
+  if (Status st = ModelParamsFromCase(c, m); !st.ok()) return st;
+  m->scene = scene;
+  m->run_hydraulics = false;
+  m->run_mechanics = true;
+  if (m->bond.young_modulus.empty() || m->bond.tensile_strength.empty() || m->bond.softening.empty())
     return Status::InvalidArgument("bond: young_modulus_kpa, tensile_strength_kpa and softening_um tables are required");
   return Status::Ok();
 }

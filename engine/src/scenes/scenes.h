@@ -25,8 +25,10 @@ Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s);   // b
 // top_area0 to the scene. Resolves the bond and contact laws and the hydraulic law in their registries.
 // InvalidArgument naming the field for an unknown law, option or α unit.
 Status ModelParamsFromCase(const CaseSpec& c, Model* m);
-// InvalidArgument unless the model has all three bond tables (the mechanics-only scenes need them).
-Status RequireBondTables(const Model& m);
+// The start every mechanics-only (loading) scene shares: an empty model and state, the case's SI
+// parameters, the scene's name, mechanics without water; InvalidArgument unless all three bond tables
+// are given.
+Status StartLoadingScene(const CaseSpec& c, const char* scene, Model* m, State* s);
 // Particle radius scale of a case: radii are the geometry's r_min/r_max divided by c.resolution, so
 // resolution 2 halves the particle size (8× the particles) and 0.5 doubles it [-].
 inline double RadiusScale(const CaseSpec& c) { return 1.0 / c.resolution; }

@@ -30,13 +30,7 @@
 namespace mudcrack {
 
 Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s) {
-  *m = Model();
-  *s = State();
-  if (Status st = ModelParamsFromCase(c, m); !st.ok()) return st;
-  m->scene = "three-point-bending";
-  m->run_hydraulics = false;
-  m->run_mechanics = true;
-  if (Status st = RequireBondTables(*m); !st.ok()) return st;
+  if (Status st = StartLoadingScene(c, "three-point-bending", m, s); !st.ok()) return st;
 
   const GeometrySpec& g = c.geometry;
   const double length = g.length_mm * 1e-3, width = g.width_mm * 1e-3, height = g.height_mm * 1e-3;
