@@ -248,6 +248,12 @@ std::string Interval::ToString() const {
   return s;
 }
 
+std::string UnitAndHint(const CaseField& f) {
+  std::string u(f.unit);
+  if (!f.hint.empty()) u.append(u.empty() ? "(" : " (").append(f.hint).append(")");
+  return u;
+}
+
 const std::vector<CaseField>& CaseFields() {
   static const std::vector<CaseField> table = MakeTable();
   return table;

@@ -17,6 +17,7 @@ std::string Numbers(const std::vector<double>& v) {
 
 // The kind of value a field holds and its default, as the reference shows them.
 struct Shown {
+  enum class Kind { kScalar, kText, kTable, kList } kind;
   std::string type, value;
 };
 
@@ -25,33 +26,32 @@ Shown Show(const CaseSpec& c, const CaseField& f) {
       [](const auto* v) -> Shown {
         using T = std::remove_cvref_t<decltype(*v)>;
         if constexpr (std::is_same_v<T, double>)
-          return {"number", FormatNumber(*v)};
+          return {Shown::Kind::kScalar, "number", FormatNumber(*v)};
         else if constexpr (std::is_same_v<T, int32_t> || std::is_same_v<T, int64_t> || std::is_same_v<T, uint64_t>)
-          return {"integer", std::to_string(*v)};
+          return {Shown::Kind::kScalar, "integer", std::to_string(*v)};
         else if constexpr (std::is_same_v<T, bool>)
-          return {"boolean", *v ? "true" : "false"};
+          return {Shown::Kind::kScalar, "boolean", *v ? "true" : "false"};
         else if constexpr (std::is_same_v<T, std::string>)
-          return {"text", v->empty() ? "\"\"" : "`" + *v + "`"};
+          return {Shown::Kind::kText, "text", v->empty() ? "\"\"" : "`" + *v + "`"};
         else if constexpr (std::is_same_v<T, CaseTable>)
-          return {"table {x, y}", v->x.empty() ? "(none)" : "x " + Numbers(v->x) + ", y " + Numbers(v->y)};
+          return {Shown::Kind::kTable, "table {x, y}", v->x.empty() ? "(none)" : "x " + Numbers(v->x) + ", y " + Numbers(v->y)};
         else
-          return {"list of numbers", Numbers(*v)};
+          return {Shown::Kind::kList, "list of numbers", Numbers(*v)};
       },
       FieldOf(c, f));
 }
 
 std::string Allowed(const CaseField& f, const Shown& shown) {
   if (!f.checked) return "any";
-  if (shown.type == "text") {
+  if (shown.kind == Shown::Kind::kText) {
     if (f.names == nullptr) return "any text";
     return std::string(f.empty_allowed ? "empty, or " : "") + QuotedList(f.names(), "`");
   }
-  std::string unit(f.unit);
-  if (!f.hint.empty()) unit += (unit.empty() ? "(" : " (") + std::string(f.hint) + ")";
+  const std::string unit = UnitAndHint(f);
   const std::string range = (f.range_for ? "within " : "") + f.range.ToString() + (unit.empty() ? "" : " " + unit);
-  if (shown.type == "table {x, y}")
+  if (shown.kind == Shown::Kind::kTable)
     return "x strictly increasing in " + f.x_range.ToString() + " " + std::string(f.x_unit) + "; y in " + range;
-  if (shown.type == "list of numbers") return "each in " + range;
+  if (shown.kind == Shown::Kind::kList) return "each in " + range;
   return range;
 }
 

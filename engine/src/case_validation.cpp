@@ -100,20 +100,13 @@ bool Finite(double v) { return std::isfinite(v); }
 // The range a row allows in this case.
 Interval RangeOf(const CaseSpec& c, const CaseField& f) { return f.range_for ? f.range_for(c) : f.range; }
 
-// What a message says after the range: the unit and the row's hint ("h (0: off)").
-std::string UnitOf(const CaseField& f) {
-  std::string u(f.unit);
-  if (!f.hint.empty()) u += (u.empty() ? "(" : " (") + std::string(f.hint) + ")";
-  return u;
-}
-
 // One field against its row: a number in its range, an integer in its range, a name from its list, a
 // table's shape and values, a list's entries.
 void CheckField(const CaseSpec& c, const CaseField& f, Checker& k) {
   if (!f.checked) return;
   const std::string path(f.path);
   const Interval range = RangeOf(c, f);
-  const std::string unit = UnitOf(f);
+  const std::string unit = UnitAndHint(f);
   std::visit(
       [&](const auto* v) {
         using T = std::remove_cvref_t<decltype(*v)>;

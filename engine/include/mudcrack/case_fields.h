@@ -59,6 +59,9 @@ struct CaseField {
   std::string_view description;   // what it means, for the reference
 };
 
+// What a message or the reference says after a row's range: its unit and hint ("h (0: off)").
+std::string UnitAndHint(const CaseField& f);
+
 // Every case field, in proto order.
 const std::vector<CaseField>& CaseFields();
 // The row with this path, or nullptr.

@@ -28,8 +28,6 @@ namespace mudcrack {
 
 namespace {
 
-constexpr int32_t kParallelMin = kHydraulicParallelMin;
-
 // The block [*lo, *hi) of n items that thread t of nt takes (contiguous, in order).
 inline void ThreadBlock(int32_t n, int32_t* lo, int32_t* hi) {
   const int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
@@ -131,7 +129,7 @@ double PrepareHydraulicStep(const Model& m, State& s) {
   double dt_diffusion = std::numeric_limits<double>::infinity();
   double dt_positivity = std::numeric_limits<double>::infinity();
 
-#pragma omp parallel if (n > kParallelMin) reduction(min : dt_diffusion, dt_positivity)
+#pragma omp parallel if (n > kHydraulicParallelMin) reduction(min : dt_diffusion, dt_positivity)
   {
     int32_t lo, hi;
     ThreadBlock(n, &lo, &hi);
@@ -207,7 +205,7 @@ void UpdateHydraulics(const Model& m, State& s, double dt) {
 
   // W* = W + Δt Σ_j Q_ij; bond b contributes c(θ_j − θ_i) to i and exactly its negative to j.
   // The residual limiter then caps the evaporation at the water above θr V.
-#pragma omp parallel if (n > kParallelMin)
+#pragma omp parallel if (n > kHydraulicParallelMin)
   {
     int32_t lo, hi;
     ThreadBlock(n, &lo, &hi);

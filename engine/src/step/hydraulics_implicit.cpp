@@ -25,7 +25,6 @@ namespace mudcrack {
 
 namespace {
 
-constexpr int32_t kParallelMin = kHydraulicParallelMin;
 // Fixed reduction block: sums do not depend on the thread count.
 constexpr int32_t kBlock = 1024;
 // Stop when max_i |r_i|/V_i ≤ this. A = diag(V) + Δt L is an M-matrix with A·1 = V, so
@@ -265,7 +264,7 @@ SolveResult Solve(ImplicitSystem& sys) {
 Status UpdateHydraulicsImplicit(const Model& m, State& s, double dt) {
   ImplicitSystem sys(m, s, dt);
   SolveResult result;
-#pragma omp parallel if (sys.n() > kParallelMin)
+#pragma omp parallel if (sys.n() > kHydraulicParallelMin)
   {
     sys.Setup();
     const SolveResult mine = Solve(sys);
