@@ -77,5 +77,7 @@ echo "                                      $BIN/mudcrack submit sr1 --set resol
 echo "quickstart: the paper's size to its first macro-crack in about 2 minutes on 2 cores (fidelity=quick, 0.5 pp from the reference):"
 echo "                                      $BIN/mudcrack submit sr1 --set fidelity=quick --set stop.end_time_h=16.2 --set threads=2 --watch"
 echo "quickstart: results beside the paper: docs/validation.md; what each speed knob costs: docs/speed-vs-error.md"
+echo "quickstart: your own case:           $BIN/mudcrack preset sr1 > my.json, edit it, $BIN/mudcrack validate my.json; every field, its unit and range: docs/case-file.md"
+echo "quickstart: the first macro-crack (time, w, where, which break) is in '$BIN/mudcrack results $JOB' above and in summary.json"
 echo "quickstart: to use the CLI yourself:  export MUDCRACK_SERVER=$MUDCRACK_SERVER MUDCRACK_TOKEN=\$(cat $DATA/quickstart.token)"
 echo "quickstart: to stop the daemon:       kill \$(cat $DATA/mudcrackd.pid)     (SIGTERM: running jobs checkpoint and requeue)"
