@@ -36,6 +36,7 @@ find_package(spdlog REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(NLopt CONFIG REQUIRED)  # derivative-free optimisers for `mudcrack calibrate`
 find_package(OpenSSL REQUIRED)
 find_path(HTTPLIB_INCLUDE_DIR httplib.h REQUIRED)  # cpp-httplib is header-only
 

@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "calibrate_command.h"
 #include "remote_client.h"
 #include "remote_commands.h"
 #include "run_commands.h"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(std::string(mudcrack::cli::ExitCodesHelp()) + "\n" + mudcrack::cli::RemoteExitCodesHelp());
   mudcrack::cli::AddRunCommands(app);
+  mudcrack::cli::AddCalibrateCommand(app);
   mudcrack::cli::AddRemoteCommands(app);
   // CLI11 would call an unknown command "a subcommand is required"
   if (argc > 1 && argv[1][0] != '-' &&

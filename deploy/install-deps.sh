@@ -20,6 +20,7 @@ PACKAGES=(
   nlohmann-json3-dev                # summary.json, --json output
   libcpp-httplib-dev                # read-only dashboard HTTP endpoint
   libpng-dev zlib1g-dev             # crack-map PNGs
+  libnlopt-dev libnlopt-cxx-dev     # calibration: derivative-free bounded optimisers (Subplex et al.)
   libssl-dev                        # token hashing (SHA-256), optional TLS
   python3-numpy python3-matplotlib  # report and study plots
   ccache                            # compiler cache (CMake uses it as the launcher when present)

@@ -6,7 +6,8 @@ target_include_directories(mudcrack_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mudcrack_engine
   PUBLIC Eigen3::Eigen mudcrack_options
-  PRIVATE OpenMP::OpenMP_CXX hdf5::hdf5 hdf5::hdf5_cpp PNG::PNG nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE OpenMP::OpenMP_CXX hdf5::hdf5 hdf5::hdf5_cpp PNG::PNG nlohmann_json::nlohmann_json Threads::Threads
+          NLopt::nlopt)
 target_compile_definitions(mudcrack_engine PRIVATE H5_USE_110_API)
 # engine internals are visible to the tests (they mirror engine/src/)
 add_library(mudcrack_engine_internal INTERFACE)

@@ -124,13 +124,50 @@ Json MicrocracksJson(const MicrocrackTally& tally) {
           {"mode_rule", BreakModeRule()}};
 }
 
-// Mechanics scenes: the peak load of the time series and the last sample's load.
-Json LoadingJson(const std::vector<Sample>& samples) {
+// first_break: the earliest break of each bond type (by time; breaks stamped along a radius ramp may
+// be recorded out of time order), null for a type that never broke.
+Json FirstBreakJson(const State& s) {
+  auto first = [&](BondType type) {
+    const BreakEvent* best = nullptr;
+    for (const BreakEvent& e : s.breaks)
+      if (e.type == type && (best == nullptr || e.time < best->time)) best = &e;
+    if (best == nullptr) return Json(nullptr);
+    return Json{{"time_h", best->time / 3600.0},
+                {"w_mean_pct", 100.0 * best->w_mean},
+                {"w_pct", 100.0 * best->w},
+                {"break_index", best - s.breaks.data()},
+                {"bond", best->bond}};
+  };
+  return {{"soil_soil", first(BondType::kSoilSoil)}, {"soil_boundary", first(BondType::kSoilBoundary)}};
+}
+
+// The specimen's nominal stress at a load F, by scene: the bar's tension over its cross-section
+// (F / (width · height); 2D: height · 1 m), the beam's flexural stress on the ligament under the notch
+// (3 F S / (2 b (h − a)²), S the span, b the width, h the height, a the notch; 2D: b = 1 m). NaN for
+// other scenes.
+double NominalStressPa(const Model& m, double load) {
+  const GeometrySpec& g = m.source.geometry;
+  const double b = m.dimension == 2 ? 1.0 : 1e-3 * g.width_mm, h = 1e-3 * g.height_mm;
+  if (m.scene == "bonded-bar-tension") return load / (b * h);
+  if (m.scene == "three-point-bending") {
+    const double ligament = h - 1e-3 * m.source.loading.notch_mm;
+    return 3.0 * load * 1e-3 * m.source.loading.span_mm / (2.0 * b * ligament * ligament);
+  }
+  return std::nan("");
+}
+
+// Mechanics scenes: the peak load of the time series, the specimen's nominal strength at it, and the last
+// sample's load.
+Json LoadingJson(const Model& m, const std::vector<Sample>& samples) {
   const auto peak = std::max_element(samples.begin(), samples.end(), [](const auto& a, const auto& b) {
     return std::abs(a.load) < std::abs(b.load);
   });
   return {{"peak_load_n", peak->load},
           {"displacement_at_peak_mm", 1e3 * peak->displacement},
+          {"peak_stress_kpa", Number(1e-3 * NominalStressPa(m, peak->load))},
+          {"stress_rule", m.scene == "three-point-bending"
+                              ? "flexural: 3 F S / (2 b (h - a)^2), S span, b width, h height, a notch"
+                              : "tension: F / (width height)"},
           {"final_load_n", samples.back().load},
           {"final_displacement_mm", 1e3 * samples.back().displacement}};
 }
@@ -195,8 +232,9 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   j["blocks"] = BlocksJson(s.crack_history, fin, depth_fraction);
   j["first_macro_crack"] = s.crack_history.rises.empty() ? Json(nullptr) : RiseJson(s.crack_history.rises[0]);
   j["first_macro_crack_criterion"] = MacroCrackCriterion(depth_fraction);
+  j["first_break"] = FirstBreakJson(s);
   j["microcracks"] = MicrocracksJson(tally);
-  if (loading_ && !samples_.empty()) j["loading"] = LoadingJson(samples_);
+  if (loading_ && !samples_.empty()) j["loading"] = LoadingJson(m, samples_);
   j["steps"] = StepsJson(m, s);
   j["wall_seconds"] = wall;
   AddStageTimes(profile_, &j);
