@@ -77,11 +77,18 @@ Status RunCalibration(const CalibrationSpec& spec, Evaluator* evaluator, const C
   std::unique_ptr<EvaluationLog> log;
   if (Status s = EvaluationLog::Open(csv.string(), spec, &log); !s.ok()) return s;
 
+  // The initial point's unit coordinates; a coordinate the optimiser leaves there maps back to the
+  // initial value exactly, not through the round-off of the log mapping.
+  std::vector<double> u0;
+  const std::vector<double> x0 = InitialPoint(spec);
+  for (size_t k = 0; k < spec.parameters.size(); ++k) u0.push_back(ToUnit(spec.parameters[k], x0[k]));
+
   double wall_spent = 0.0;
   Status failure;
   auto objective = [&](const std::vector<double>& u, bool* stop) -> double {
     std::vector<double> x;
-    for (size_t k = 0; k < spec.parameters.size(); ++k) x.push_back(FromUnit(spec.parameters[k], u[k]));
+    for (size_t k = 0; k < spec.parameters.size(); ++k)
+      x.push_back(u[k] == u0[k] ? x0[k] : FromUnit(spec.parameters[k], u[k]));
     const int index = static_cast<int>(outcome->evaluations.size());
     if (auto it = measured.find(x); it != measured.end()) {  // replayed from the log
       EvaluationRecord r = it->second;
@@ -122,9 +129,6 @@ Status RunCalibration(const CalibrationSpec& spec, Evaluator* evaluator, const C
     return r.objective;
   };
 
-  std::vector<double> u0;
-  const std::vector<double> x0 = InitialPoint(spec);
-  for (size_t k = 0; k < spec.parameters.size(); ++k) u0.push_back(ToUnit(spec.parameters[k], x0[k]));
   std::string message;
   const OptimizerStop stop = Minimize(spec.algorithm, u0, spec.initial_step, spec.budget.max_evaluations, objective, &message);
   if (outcome->stop_reason.empty())
