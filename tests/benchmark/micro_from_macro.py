@@ -2,7 +2,11 @@
 """Micro from macro: what the contact tables give as a specimen, on the bonded-bar tension scene.
 
 For each water content, `mudcrack run bonded-bar-tension --set loading.water_content_pct=W` pulls a bonded
-bar (40 x 10 x 10 mm, the paper's particle size, no gravity) apart, and this script reads:
+bar (40 x 10 x 10 mm, the paper's particle size, no gravity) apart, the grips at the preset's pseudo-rate
+scaled with the wave speed, 12.5 mm/s x sqrt(E*(W) / E*(21.3 %)) (at a fixed rate the soft, wet bar is
+loaded faster against its own wave transit and its load jumps to a rate plateau before any bond yields;
+the "quasi-static" column says how much: the load at 1 % of the peak's travel over the peak load), and
+this script reads:
   - the assembly's tensile strength (peak load / cross-section, summary.json loading.peak_stress_kpa) against
     the contact strength sigma_t0(W) of the bond table: the contact-to-specimen factor, measured;
   - the assembly's Young's modulus (initial slope of stress against strain, below 30 % of the peak) against
@@ -49,9 +53,11 @@ def main():
     length = g["length_mm"] * 1e-3
 
     rows = []
+    rate0 = case["loading"]["rate_mm_per_s"]
     for w in WATER_CONTENTS:
         out = os.path.join(a.runs_dir, f"bar-w{w}")
-        sets = SETS + (f"loading.water_content_pct={w}",)
+        rate = rate0 * math.sqrt(table("young_modulus_kpa", w) / table("young_modulus_kpa", 21.3))
+        sets = SETS + (f"loading.water_content_pct={w}", f"loading.rate_mm_per_s={rate:.6g}")
         sr.run_case(binary, "bonded-bar-tension", out, sets, threads=a.threads)
         run = sr.load_run(out)
         if not sr.ok(run):
@@ -63,6 +69,7 @@ def main():
         stiffness = float(np.sum(disp[early] * load[early]) / np.sum(disp[early] ** 2))
         modulus_kpa = stiffness * length / area / 1e3
         work = float(np.sum(0.5 * (load[1:] + load[:-1]) * np.diff(disp)))
+        early_load = float(np.interp(0.01 * disp[peak], disp[: peak + 1], load[: peak + 1]))
         strength = run["summary"]["loading"]["peak_stress_kpa"]
         contact = table("tensile_strength_kpa", w)
         ratio = strength / contact
@@ -71,10 +78,10 @@ def main():
                      sr.fmt(table("young_modulus_kpa", w), 0), sr.fmt(modulus_kpa, 0),
                      sr.fmt(modulus_kpa / table("young_modulus_kpa", w), 2), sr.fmt(table("softening_um", w), 1),
                      sr.fmt(work / area, 3), sr.fmt(target, 3), sr.fmt(target / ratio, 3),
-                     sr.fmt(target / ratio / contact, 2)])
+                     sr.fmt(target / ratio / contact, 2), sr.fmt(early_load / load[peak], 3)])
     header = ["w [%]", "contact σt0 [kPa]", "bar σt [kPa]", "bar / contact", "contact E* [kPa]", "bar E [kPa]",
               "bar / contact", "u0 [µm]", "G_f [J/m²]", "macro target σt [kPa]", "contact σt0 for it [kPa]",
-              "× today's table"]
+              "× today's table", "quasi-static: load at 1 % travel / peak"]
     text = sr.md_table(header, rows)
     print(text)
     if not a.no_write:
