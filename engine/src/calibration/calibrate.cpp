@@ -2,15 +2,14 @@
 // propose points, measure the new ones, log each, then write calibration.json and the plots.
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "calibration/calibration_report.h"
 #include "calibration/evaluation_log.h"
 #include "calibration/optimizer.h"
+#include "io/file_util.h"
 #include "mudcrack/calibration.h"
 
 namespace mudcrack {
@@ -19,26 +18,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kStoppedObjective = 1e300;  // returned to the optimiser for a point it will not use
-
-Status WriteFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) return Status::IoError("cannot write " + tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) return Status::IoError("cannot write " + path.string() + ": " + ec.message());
-  return Status::Ok();
-}
-
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The spec without its budget: a resumed calibration may be given more evaluations or time, nothing else.
 std::string WithoutBudget(const std::string& json) {
@@ -51,10 +30,10 @@ std::string WithoutBudget(const std::string& json) {
 // must match (apart from the budget) on a resume.
 Status CheckOrRecordSpec(const fs::path& dir, const CalibrationSpec& spec, bool resume) {
   const fs::path recorded = dir / "calibration_spec.json";
-  if (resume && fs::exists(recorded) && WithoutBudget(ReadText(recorded)) != WithoutBudget(spec.source_json))
+  if (resume && fs::exists(recorded) && WithoutBudget(ReadWholeFile(recorded.string())) != WithoutBudget(spec.source_json))
     return Status::InvalidArgument(dir.string() + " holds a calibration of another spec (only its budget may change "
                                    "on a resume): choose another output directory, or --fresh to start over");
-  return WriteFileAtomically(recorded, spec.source_json.empty() ? "{}\n" : spec.source_json);
+  return WriteFileAtomically(recorded.string(), spec.source_json.empty() ? "{}\n" : spec.source_json);
 }
 
 }  // namespace
@@ -140,9 +119,9 @@ Status RunCalibration(const CalibrationSpec& spec, Evaluator* evaluator, const C
   for (size_t k = 0; k < outcome->evaluations.size(); ++k)
     if (outcome->best < 0 || outcome->evaluations[k].objective < outcome->evaluations[outcome->best].objective)
       outcome->best = static_cast<int>(k);
-  if (Status s = WriteFileAtomically(dir / "calibration.json", CalibrationJson(spec, *outcome)); !s.ok()) return s;
-  if (Status s = WriteFileAtomically(dir / "calibration_objective.svg", ObjectivePlotSvg(spec, *outcome)); !s.ok()) return s;
-  if (Status s = WriteFileAtomically(dir / "calibration_targets.svg", TargetsPlotSvg(spec, *outcome)); !s.ok()) return s;
+  if (Status s = WriteFileAtomically((dir / "calibration.json").string(), CalibrationJson(spec, *outcome)); !s.ok()) return s;
+  if (Status s = WriteFileAtomically((dir / "calibration_objective.svg").string(), ObjectivePlotSvg(spec, *outcome)); !s.ok()) return s;
+  if (Status s = WriteFileAtomically((dir / "calibration_targets.svg").string(), TargetsPlotSvg(spec, *outcome)); !s.ok()) return s;
   return failure;
 }
 

@@ -10,6 +10,7 @@
 
 #include "calibration/observables.h"
 #include "io/case_json.h"
+#include "io/file_util.h"
 #include "mudcrack/calibration.h"
 #include "mudcrack/outputs.h"
 #include "mudcrack/simulation.h"
@@ -18,13 +19,6 @@ namespace mudcrack {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct RunJob {
   size_t experiment = 0;
@@ -100,9 +94,9 @@ class EngineEvaluator : public Evaluator {
     const std::string case_text = CaseToJsonObject(c).dump(2) + "\n";
     RunOutput out;
     std::error_code ec;
-    if (ReadFile(job.dir / "calibration_case.json") == case_text && fs::exists(job.dir / "summary.json")) {
-      out.summary = ReadFile(job.dir / "summary.json");
-      out.timeseries = ReadFile(job.dir / "timeseries.csv");
+    if (ReadWholeFile((job.dir / "calibration_case.json").string()) == case_text && fs::exists(job.dir / "summary.json")) {
+      out.summary = ReadWholeFile((job.dir / "summary.json").string());
+      out.timeseries = ReadWholeFile((job.dir / "timeseries.csv").string());
       const nlohmann::json j = nlohmann::json::parse(out.summary, nullptr, false);
       if (j.is_object() && j.value(nlohmann::json::json_pointer("/status/code"), std::string()) == "ok") return out;
     }
@@ -134,8 +128,8 @@ class EngineEvaluator : public Evaluator {
     watcher.join();
     if (!ran.ok()) return {"the run failed: " + ran.ToString(), "", ""};
     if (!writer->status().ok()) return {"its outputs could not be written: " + writer->status().ToString(), "", ""};
-    out.summary = ReadFile(job.dir / "summary.json");
-    out.timeseries = ReadFile(job.dir / "timeseries.csv");
+    out.summary = ReadWholeFile((job.dir / "summary.json").string());
+    out.timeseries = ReadWholeFile((job.dir / "timeseries.csv").string());
     return out;
   }
 

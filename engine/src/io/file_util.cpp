@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace mudcrack {
@@ -63,6 +65,13 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
     return Status::IoError(path + ": short write (disk full?)");
   }
   return ReplaceFile(tmp, path);
+}
+
+std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace mudcrack

@@ -1,5 +1,6 @@
-// File helpers for the output writers: making and checking an output directory, joining paths, and
-// replacing a file atomically (write a temporary beside it, then rename), each reporting a Status.
+// File helpers for the output writers: making and checking an output directory, joining paths,
+// replacing a file atomically (write a temporary beside it, then rename), each reporting a Status, and
+// reading a file back whole.
 #ifndef MUDCRACK_IO_FILE_UTIL_H_
 #define MUDCRACK_IO_FILE_UTIL_H_
 
@@ -21,6 +22,9 @@ std::string TemporaryPathFor(const std::string& path);
 // Writes `content` to `path` through a temporary file and a rename, so readers see the old file or
 // the new one, never a part.
 Status WriteFileAtomically(const std::string& path, const std::string& content);
+
+// The whole file as text; "" when it cannot be read.
+std::string ReadWholeFile(const std::string& path);
 
 // Renames `from` over `to` (same directory), removing `from` when the rename fails.
 Status ReplaceFile(const std::string& from, const std::string& to);
