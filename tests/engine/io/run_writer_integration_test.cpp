@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -131,6 +133,15 @@ TEST_F(DemoOutputsTest, ShortRealRunWritesOutputsThatAgree) {
   EXPECT_EQ(std::stoll(ts.back()[4]), ss);
   EXPECT_EQ(std::stoll(ts.back()[5]), sb);
   EXPECT_GT(ss + sb, 0) << "the demo breaks bonds within 0.04 h";
+  // first_break is the earliest row of each type in events.csv
+  for (const char* type : {"soil-soil", "soil-boundary"}) {
+    double first = INFINITY;
+    for (size_t r = 1; r < ev.size(); ++r)
+      if (ev[r][6] == type) first = std::min(first, std::stod(ev[r][0]));
+    const Json& fb = sum["first_break"][std::string(type) == "soil-soil" ? "soil_soil" : "soil_boundary"];
+    if (std::isinf(first)) EXPECT_TRUE(fb.is_null()) << type;
+    else EXPECT_NEAR(fb["time_h"].get<double>(), first, 1e-12 * first) << type;
+  }
   EXPECT_NEAR(sum["final"]["w_mean_pct"].get<double>(), std::stod(ts.back()[1]), 1e-9);
   EXPECT_LT(std::abs(sum["water"]["relative_balance_error"].get<double>()), 1e-12);
   EXPECT_EQ(sum["steps"]["mechanical"], s.counters.mechanical_steps);
