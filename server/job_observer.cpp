@@ -29,7 +29,9 @@ JobObserver::JobObserver(const JobRecord& job, Simulation* sim, MetadataStore* s
       breaks_seen_(before.breaks.size()),
       rises_seen_(before.crack_history.rises.size()),
       last_flush_(Clock::now()),
-      last_checkpoint_(Clock::now()) {
+      last_checkpoint_(Clock::now()),
+      boundary_mechanical_steps_(before.counters.mechanical_steps),
+      boundary_hydraulic_steps_(before.counters.hydraulic_steps) {
   job_.case_json.clear();
   for (const BreakEvent& e : before.breaks) batch_.cracks.Add(e);  // the breaks restored with a checkpoint
   batch_.first_break_index = static_cast<int64_t>(breaks_seen_);
@@ -39,6 +41,8 @@ JobObserver::JobObserver(const JobRecord& job, Simulation* sim, MetadataStore* s
 void JobObserver::OnSample(const Model& m, const State& s, const Sample& x) {
   CollectBreaks(s);
   CollectRises(s);
+  boundary_mechanical_steps_ = s.counters.mechanical_steps;
+  boundary_hydraulic_steps_ = s.counters.hydraulic_steps;
   batch_.samples.push_back(x);
   JobProgress& p = batch_.progress;
   p.has_sample = true;
@@ -71,7 +75,10 @@ void JobObserver::Flush() {
   }
   if (batch_.samples.empty() && batch_.breaks.empty() && !batch_.progress.has_sample) return;
   ServiceStatus st = store_->RecordProgress(job_.id, batch_);
-  if (!st.ok()) spdlog::warn("job {}: progress not stored: {}", job_.id, st.ToString());
+  if (!st.ok()) {
+    spdlog::warn("job {}: progress not stored: {}", job_.id, st.ToString());
+    if (store_failure_.empty()) store_failure_ = "results not stored: " + st.message;
+  }
   batch_.first_break_index += static_cast<int64_t>(batch_.breaks.size());
   batch_.first_rise_index += static_cast<int64_t>(batch_.rises.size());
   batch_.samples.clear();
@@ -88,7 +95,10 @@ bool JobObserver::Checkpoint(const State& s) {
     spdlog::warn("job {}: checkpoint failed: {}", job_.id, st.ToString());
     return false;
   }
-  store_->SetCheckpoint(job_.id, SimulationRunner::kCheckpointFile, s.time);
+  if (ServiceStatus stored = store_->SetCheckpoint(job_.id, SimulationRunner::kCheckpointFile, s.time); !stored.ok()) {
+    spdlog::warn("job {}: checkpoint not recorded in the store: {}", job_.id, stored.ToString());
+    return false;
+  }
   spdlog::debug("job {}: checkpoint at t = {:.4g} h", job_.id, s.time / 3600.0);
   return true;
 }

@@ -33,6 +33,15 @@ class JobObserver : public Observer {
   // Saves a checkpoint of the current state, after flushing, so the store never holds results past it.
   bool Checkpoint(const State& s);
 
+  // True when s is the state of the last sample (or the state the run started from): between two steps,
+  // where a checkpoint resumes bit-identically. A run cancelled in the middle of a relaxation is not.
+  bool AtStepBoundary(const State& s) const {
+    return s.counters.mechanical_steps == boundary_mechanical_steps_ && s.counters.hydraulic_steps == boundary_hydraulic_steps_;
+  }
+  // The first write of this run's results (progress or checkpoint) that failed, "" when none: a run
+  // whose results are not all stored must not be reported as done.
+  const std::string& store_failure() const { return store_failure_; }
+
   // Engine wall time of the job over all attempts so far [s].
   double wall_total() const { return batch_.progress.has_sample ? batch_.progress.wall_seconds : wall_before_; }
   const CrackStats& cracks() const { return batch_.cracks; }
@@ -61,6 +70,9 @@ class JobObserver : public Observer {
   bool has_last_ = false;
   Clock::time_point last_flush_;
   Clock::time_point last_checkpoint_;
+  int64_t boundary_mechanical_steps_ = 0;
+  int64_t boundary_hydraulic_steps_ = 0;
+  std::string store_failure_;
 };
 
 }  // namespace mudcrack::server

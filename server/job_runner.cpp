@@ -142,10 +142,16 @@ RunOutcome Outcome(int64_t id, const Status& st, const RunControl& control, Simu
   if (st.code() == Status::Code::kCancelled || (!st.ok() && control.cancelled())) {
     switch (control.reason()) {
       case RunControl::Reason::kShutdown:
-        // back to the queue from a fresh checkpoint of where it stopped, else from the previous one
+        // back to the queue from a fresh checkpoint of where it stopped, else from the previous one. A
+        // step cut in the middle (a relaxation) is not checkpointed: its resume would not continue the
+        // step, so the run would differ from an uninterrupted one
         out.kind = RunOutcome::Kind::kInterrupted;
-        if (progress->Checkpoint(sim->state()))
+        if (!progress->AtStepBoundary(sim->state())) {
+          spdlog::info("job {}: interrupted in the middle of a step; it resumes from its last checkpoint", id);
+          store->AppendLog(id, "interrupted", "stopped in the middle of a step; resumes from its last checkpoint, if any");
+        } else if (progress->Checkpoint(sim->state())) {
           spdlog::info("job {}: interrupted at t = {:.4g} h; checkpoint saved", id, sim->state().time / 3600.0);
+        }
         return out;
       case RunControl::Reason::kUserCancel:
         out.kind = RunOutcome::Kind::kCancelled;

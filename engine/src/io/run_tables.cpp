@@ -1,6 +1,7 @@
 // The run writer's tables: timeseries.csv and events.csv opened, appended a line at a time and flushed,
 // the events caught up with State::breaks, a resumed run's time series cut back to its checkpoint, and
 // the error channel every output reports to (contract in mudcrack/outputs.h).
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -36,9 +37,10 @@ void RunWriter::Impl::WriteLine(std::FILE** f, const char* name, const std::stri
   }
 }
 
-void RunWriter::Impl::FlushEvents(const State& s) {
+void RunWriter::Impl::FlushEvents(const State& s, size_t end) {
   if (s.breaks.size() < event_cursor_) event_cursor_ = 0;  // a different break list: never for one run
-  for (; event_cursor_ < s.breaks.size(); ++event_cursor_) {
+  end = std::min(end, s.breaks.size());
+  for (; event_cursor_ < end; ++event_cursor_) {
     const BreakEvent& e = s.breaks[event_cursor_];
     WriteLine(&events_, kEventsFile, EventRow(e, EffectiveBreakMode(s, e)));
     if (events_ != nullptr) ++event_rows_;

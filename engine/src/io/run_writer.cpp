@@ -45,6 +45,18 @@ void RunWriter::Impl::CrackMap(const Model& m, const State& s, const std::string
   maps_.push_back({file, target_w_pct, 100.0 * MeanWaterContent(m, s), s.time / 3600.0});
 }
 
+// The first target w of a snapshot labelled "w=<target>[,<target>…]%" (as Sample labels them), the
+// configured value itself; NaN for the initial and final snapshots.
+double RunWriter::Impl::SnapshotTarget(const std::string& label) const {
+  for (const Target& t : snapshot_targets_) {
+    const std::string head = "w=" + Pct(t.w_pct);
+    if (label.compare(0, head.size(), head) == 0 && label.size() > head.size() &&
+        (label[head.size()] == ',' || label[head.size()] == '%'))
+      return t.w_pct;
+  }
+  return std::nan("");
+}
+
 void RunWriter::Impl::Start(const Model& m, const State& s) {
   if (started_) return;
   started_ = true;
@@ -74,7 +86,7 @@ void RunWriter::Impl::Start(const Model& m, const State& s) {
     if (options_.resume) st = ResultFile::Reopen(Path(kResultFile), Path(kResultXdmfFile), m, s.time, &result_);
     if (st.ok()) {
       for (const SnapshotInfo& k : result_->snapshots())
-        snapshots_.push_back({k.label, std::nan(""), 100.0 * k.w_mean, k.time_s / 3600.0});
+        snapshots_.push_back({k.label, SnapshotTarget(k.label), 100.0 * k.w_mean, k.time_s / 3600.0});
     } else {
       if (st.code() != Status::Code::kNotFound) Report(kResultFile, st);
       result_.reset();
@@ -88,7 +100,7 @@ void RunWriter::Impl::Start(const Model& m, const State& s) {
     for (Target& t : map_targets_)
       if (!t.done && 100.0 * k.w_mean <= t.w_pct) {
         t.done = true;
-        maps_.push_back({CrackMapFileName(t.w_pct), t.w_pct, 100.0 * k.w_mean, k.time / 3600.0});
+        if (png_) maps_.push_back({CrackMapFileName(t.w_pct), t.w_pct, 100.0 * k.w_mean, k.time / 3600.0});
       }
   }
 }
@@ -117,10 +129,13 @@ void RunWriter::Impl::Sample(const Model& m, const State& s, const mudcrack::Sam
     }
 }
 
-void RunWriter::Impl::Break(const Model& m, const State& s) {
+void RunWriter::Impl::Break(const Model& m, const State& s, const BreakEvent& e) {
   Start(m, s);
   ScopeTimer timer(&writer_seconds_);
-  FlushEvents(s);
+  // up to e only: the driver stamps each break's time and w just before reporting it, so a later
+  // break of the same step is not final yet (it is written when reported, or at the next sample)
+  const bool in_list = !s.breaks.empty() && &e >= s.breaks.data() && &e < s.breaks.data() + s.breaks.size();
+  FlushEvents(s, in_list ? static_cast<size_t>(&e - s.breaks.data()) + 1 : s.breaks.size());
 }
 
 void RunWriter::Impl::Finish(const Model& m, const State& s, const Status& status) {
@@ -160,7 +175,7 @@ RunWriter::~RunWriter() = default;
 
 void RunWriter::OnStart(const Model& m, const State& s) { impl_->Start(m, s); }
 void RunWriter::OnSample(const Model& m, const State& s, const Sample& sample) { impl_->Sample(m, s, sample); }
-void RunWriter::OnBreak(const Model& m, const State& s, const BreakEvent& e) { impl_->Break(m, s); }
+void RunWriter::OnBreak(const Model& m, const State& s, const BreakEvent& e) { impl_->Break(m, s, e); }
 void RunWriter::OnFinish(const Model& m, const State& s, const Status& status) { impl_->Finish(m, s, status); }
 
 const Status& RunWriter::status() const { return impl_->status(); }

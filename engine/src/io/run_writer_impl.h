@@ -32,7 +32,7 @@ class RunWriter::Impl {
 
   void Start(const Model& m, const State& s);
   void Sample(const Model& m, const State& s, const mudcrack::Sample& sample);
-  void Break(const Model& m, const State& s);
+  void Break(const Model& m, const State& s, const BreakEvent& e);
   void Finish(const Model& m, const State& s, const Status& status);
 
   const Status& status() const { return first_error_; }
@@ -54,10 +54,13 @@ class RunWriter::Impl {
   std::string Path(const std::string& name) const { return JoinPath(dir_, name); }
   std::FILE* OpenTable(const char* name, const std::string& header);
   void WriteLine(std::FILE** f, const char* name, const std::string& line);
-  void FlushEvents(const State& s);
+  // writes the breaks not yet written, up to (not including) index `end` (all of them by default)
+  void FlushEvents(const State& s, size_t end = static_cast<size_t>(-1));
   void ResumeTimeseries(const Model& m, const State& s);
   void Snapshot(const Model& m, const State& s, const std::string& label, double target_w_pct);
   void CrackMap(const Model& m, const State& s, const std::string& file, double target_w_pct);
+  // a resumed run's kept snapshot: the target its label names (NaN: initial/final)
+  double SnapshotTarget(const std::string& label) const;
   // summary.json (run_summary.cpp): the whole document, and its sections that list this writer's files
   Json SummaryJson(const Model& m, const State& s, const Status& status);
   Json OutputsJson() const;

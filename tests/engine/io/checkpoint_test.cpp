@@ -6,6 +6,8 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 #include "io/hdf5_file.h"
@@ -143,7 +145,7 @@ class CheckpointTest : public ::testing::Test {
     const Status st = ReadCheckpoint(path, m_, &r);
     EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
     EXPECT_NE(st.message().find(says), std::string::npos) << st.message();
-    EXPECT_NE(st.message().find("this build reads version 2"), std::string::npos) << st.message();
+    EXPECT_NE(st.message().find("this build reads version 3"), std::string::npos) << st.message();
     EXPECT_EQ(st.message().find("mode_angle"), std::string::npos) << "refused by its version, not a field";
   }
   // Sets the root's format version attribute of the checkpoint at path.
@@ -353,7 +355,7 @@ TEST_F(CheckpointTest, FileCarriesTheFormatVersionThisBuildReads) {
   int64_t version = 0;
   ASSERT_TRUE(f->ReadAttribute("/", "version", &version).ok());
   EXPECT_EQ(version, CheckpointFormatVersion());
-  EXPECT_EQ(CheckpointFormatVersion(), 2) << "the crack history's layout is version 2";
+  EXPECT_EQ(CheckpointFormatVersion(), 3) << "the checksummed layout is version 3";
 }
 
 TEST_F(CheckpointTest, OlderFormatVersionIsRefusedNamingBothVersions) {
@@ -372,10 +374,18 @@ TEST_F(CheckpointTest, OlderFormatVersionIsRefusedNamingBothVersions) {
 }
 
 TEST_F(CheckpointTest, NewerFormatVersionIsRefusedNamingBothVersions) {
-  const std::string path = Path("v3.h5");
+  const std::string path = Path("v4.h5");
   ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
   SetVersion(path, CheckpointFormatVersion() + 1);
-  ExpectRefusedByVersion(path, "format version 3 is newer");
+  ExpectRefusedByVersion(path, "format version 4 is newer");
+}
+
+TEST_F(CheckpointTest, VersionTwoFileIsRefusedAsOlder) {
+  // a version-2 file has no checksum: it cannot be verified, so it is refused (the job reruns)
+  const std::string path = Path("v2.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  SetVersion(path, 2);
+  ExpectRefusedByVersion(path, "format version 2 is older");
 }
 
 TEST_F(CheckpointTest, CheckpointWithoutAFormatVersionIsRefused) {
@@ -436,6 +446,90 @@ TEST_F(CheckpointTest, BlockRiseNamingABreakTheFileDoesNotHoldIsRefused) {
   const Status st = ReadCheckpoint(path, m_, &r);
   EXPECT_EQ(st.code(), Status::Code::kIoError);
   EXPECT_NE(st.message().find("block rise 0"), std::string::npos) << st.message();
+}
+
+// The file's bytes, and the offset of `needle`'s bytes in them (npos when absent).
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+TEST_F(CheckpointTest, OneFlippedBitInADatasetIsRefusedAsDamaged) {
+  const std::string path = Path("flipped.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  std::string bytes = FileBytes(path);
+  // the particles' positions are stored contiguously, as they are in memory
+  const std::string x(reinterpret_cast<const char*>(s_.particles.x.front().data()), 3 * sizeof(double) * 4);
+  const size_t at = bytes.find(x);
+  ASSERT_NE(at, std::string::npos) << "the positions' bytes are in the file";
+  bytes[at + 17] ^= 0x01;  // the third position's mantissa: still a plausible double
+  WriteBytes(path, bytes);
+  State r;
+  r.time = -1.0;
+  const Status st = ReadCheckpoint(path, m_, &r);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("checkpoint is damaged: its checksum does not match"), std::string::npos) << st.message();
+  EXPECT_EQ(r.time, -1.0) << "the caller's state is left as it was";
+}
+
+TEST_F(CheckpointTest, RandomBytesOverAnyPartOfTheBodyAreNeverReadAsAState) {
+  // the probe of issue 25: random bytes over a stretch of the file; every variant is refused
+  const std::string path = Path("clean.h5");
+  ASSERT_TRUE(WriteCheckpoint(path, m_, s_).ok());
+  const std::string clean = FileBytes(path);
+  std::mt19937_64 rng(7);
+  int refused = 0, tried = 0;
+  for (size_t start = 2048; start + 512 < clean.size(); start += clean.size() / 40, ++tried) {
+    std::string bytes = clean;
+    for (size_t k = start; k < std::min(bytes.size(), start + 512); ++k) bytes[k] = static_cast<char>(rng());
+    const std::string damaged = Path("damaged.h5");
+    WriteBytes(damaged, bytes);
+    State r;
+    if (!ReadCheckpoint(damaged, m_, &r).ok()) ++refused;
+  }
+  EXPECT_GT(tried, 20);
+  EXPECT_EQ(refused, tried) << "a damaged checkpoint was read as a state";
+}
+
+TEST_F(CheckpointTest, EmptyParticleOrBondArrayIsRefusedWhereTheModelHasThem) {
+  for (int which = 0; which < 2; ++which) {
+    State s = s_;
+    if (which == 0) s.particles.v.clear();
+    else s.bonds.damage.clear();
+    const std::string path = Path("empty.h5");
+    ASSERT_TRUE(WriteCheckpoint(path, m_, s).ok());
+    State r;
+    const Status st = ReadCheckpoint(path, m_, &r);
+    EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+    EXPECT_NE(st.message().find(which == 0 ? "particles/v has 0 entries" : "bonds/damage has 0 entries"),
+              std::string::npos)
+        << st.message();
+  }
+}
+
+TEST_F(CheckpointTest, WriteOnAFullDiskFailsAndLeavesNoTemporaryFile) {
+  // a 64 KiB tmpfs filled to the last byte (needs root to mount; skipped elsewhere)
+  const std::filesystem::path mnt = dir_ / "full";
+  std::filesystem::create_directories(mnt);
+  const std::string cmd = "mount -t tmpfs -o size=64k tmpfs " + mnt.string() + " 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
+  {
+    std::ofstream fill(mnt / "fill", std::ios::binary);
+    const std::string block(4096, 'x');
+    while (fill.write(block.data(), block.size())) {
+    }
+  }
+  const Status st = WriteCheckpoint((mnt / "checkpoint.h5").string(), m_, s_);
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(mnt))
+    if (e.path().filename() != "fill") left.push_back(e.path().filename().string());
+  std::system(("umount " + mnt.string()).c_str());
+  EXPECT_FALSE(st.ok());
+  EXPECT_TRUE(left.empty()) << left.front();
 }
 
 TEST_F(CheckpointTest, GarbageAndMissingFilesAreErrorsNotCrashes) {
