@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <map>
@@ -169,7 +170,7 @@ ServiceStatus ParseHostPort(const std::string& addr, const std::string& field, s
   return ServiceStatus::Ok();
 }
 
-HttpEndpoint::HttpEndpoint(JobService* service) : service_(service) {}
+HttpEndpoint::HttpEndpoint(JobService* service, HttpLimits limits) : service_(service), limits_(limits) {}
 
 HttpEndpoint::~HttpEndpoint() { Stop(); }
 
@@ -180,9 +181,17 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
   if (!st.ok()) return st;
   http_ = std::make_unique<httplib::Server>();
   httplib::Server& s = *http_;
-  s.set_read_timeout(10, 0);
+  s.set_read_timeout(limits_.read_timeout_s, 0);
   s.set_write_timeout(10, 0);
   s.set_payload_max_length(64 * 1024);
+  // slow clients: enough workers, one request per connection (the guard's deadline covers it whole)
+  const int workers = std::max(1, limits_.workers);
+  s.new_task_queue = [workers] { return new httplib::ThreadPool(static_cast<size_t>(workers)); };
+  s.set_keep_alive_max_count(1);
+  s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response&) {
+    if (guard_) guard_->Served(req.remote_addr, req.remote_port);
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
   // httplib's default adds SO_REUSEPORT, which lets a second listener share the port; keep SO_REUSEADDR
   // only (a restart can bind again at once)
   s.set_socket_options([](socket_t sock) {
@@ -295,6 +304,7 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
     http_.reset();
     return ServiceStatus::Error(ErrorCode::kUnavailable, "cannot listen for HTTP on " + addr);
   }
+  guard_ = std::make_unique<HttpConnectionGuard>(port_, limits_);
   thread_ = std::thread([this] { http_->listen_after_bind(); });
   return ServiceStatus::Ok();
 }
@@ -302,6 +312,7 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
 void HttpEndpoint::Stop() {
   if (http_) http_->stop();
   if (thread_.joinable()) thread_.join();
+  guard_.reset();
   http_.reset();
 }
 

@@ -5,7 +5,9 @@
 //   GET /healthz            → "ok" (the only route without a token)
 // Every other route needs `Authorization: Bearer <token>` and answers with the caller's visibility
 // (401 without a valid token). JSON uses the proto field names and units; times are Unix ms plus an
-// ISO-8601 UTC copy (`*_time`) for tools that want one. Uses cpp-httplib; no gRPC.
+// ISO-8601 UTC copy (`*_time`) for tools that want one. Uses cpp-httplib; no gRPC. Slow clients are
+// bounded by HttpLimits (http_guard.h): a pool of workers, a read timeout, one request per connection,
+// a deadline for the whole request and a cap on the waiting connections of one address.
 #ifndef MUDCRACK_SERVER_HTTP_ENDPOINT_H_
 #define MUDCRACK_SERVER_HTTP_ENDPOINT_H_
 
@@ -13,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "http_guard.h"
 #include "job_service.h"
 #include "service_status.h"
 
@@ -27,7 +30,7 @@ ServiceStatus ParseHostPort(const std::string& addr, const std::string& field, s
 
 class HttpEndpoint {
  public:
-  explicit HttpEndpoint(JobService* service);
+  explicit HttpEndpoint(JobService* service, HttpLimits limits = {});
   ~HttpEndpoint();
 
   // Binds `addr` (port 0: any free port) and serves on a background thread.
@@ -40,7 +43,9 @@ class HttpEndpoint {
 
  private:
   JobService* service_;
+  HttpLimits limits_;
   std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<HttpConnectionGuard> guard_;
   std::thread thread_;
   int port_ = 0;
 };

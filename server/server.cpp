@@ -190,7 +190,7 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
   if (!st.ok()) return st;
 
   if (!o.http_listen.empty()) {
-    s->http_ = std::make_unique<HttpEndpoint>(s->service_.get());
+    s->http_ = std::make_unique<HttpEndpoint>(s->service_.get(), o.http_limits);
     st = s->http_->Start(o.http_listen);
     if (!st.ok()) return st;
   }

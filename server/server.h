@@ -10,6 +10,7 @@
 #include <mutex>
 #include <string>
 
+#include "http_guard.h"
 #include "job_runner.h"
 #include "job_service.h"
 #include "metadata_store.h"
@@ -33,6 +34,7 @@ struct ServerOptions {
   int cores = 0;                          // engine-thread budget of all running jobs (0: the machine's cores)
   int engine_threads = 0;                 // threads of a job whose case asks for 0 (0: cores / workers)
   std::string http_listen;                // dashboard HTTP endpoint ("" : off)
+  HttpLimits http_limits;                 // its workers and slow-client bounds (http_guard.h)
   std::string tls_cert;                   // PEM certificate chain; with tls_key turns TLS on
   std::string tls_key;                    // PEM private key
   std::string tls_client_ca;              // PEM CA: clients must present a certificate it signed

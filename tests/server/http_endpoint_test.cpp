@@ -3,8 +3,13 @@
 // line by line, tokens required, visibility as in gRPC.
 #include "http_endpoint.h"
 
+#include <arpa/inet.h>
 #include <httplib.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -28,6 +33,7 @@ class HttpEndpointTest : public ::testing::Test {
     o.data_dir = dir_.path();
     o.workers = 2;
     o.cores = 2;
+    o.http_limits.request_deadline_s = 3.0;  // the defaults otherwise: slow clients are cut off sooner
     o.runner_factory = [](MetadataStore* store, WatchHub* hub, const std::string&) {
       testing::FakeRunner::Options fo;
       fo.steps = 10;
@@ -174,6 +180,70 @@ TEST_F(HttpEndpointTest, BadQueryParametersAreClearErrors) {
   EXPECT_EQ(e["field_violations"][0]["field"], "state");
   EXPECT_EQ(Fetch("/api/v1/jobs?page_size=9999", alice_)->status, 400);
   EXPECT_EQ(Fetch("/api/v1/jobs?owner=bob", alice_)->status, 403);
+}
+
+// A client that sends the start of a request and then one header line every `every` (slowloris).
+class TricklingClient {
+ public:
+  explicit TricklingClient(int port) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    Send("GET /api/v1/jobs HTTP/1.1\r\nHost: localhost\r\n");
+  }
+  ~TricklingClient() { ::close(fd_); }
+  bool connected() const { return connected_; }
+  void Send(const std::string& text) { (void)::send(fd_, text.data(), text.size(), MSG_NOSIGNAL); }
+  // True once the server has closed the connection (a read gives end of file or an error).
+  bool ClosedByServer() const {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) return false;
+    char c;
+    return ::recv(fd_, &c, 1, MSG_DONTWAIT) <= 0;
+  }
+
+ private:
+  int fd_ = -1;
+  bool connected_ = false;
+};
+
+TEST_F(HttpEndpointTest, ClientsTricklingHeadersNeitherStopTheJobsListAndMetricsNorStayOpen) {
+  // the probe of issue 25 had eight such clients; 40 is more than the per-address cap and fewer than
+  // the workers
+  std::vector<std::unique_ptr<TricklingClient>> slow;
+  for (int k = 0; k < 40; ++k) {
+    slow.push_back(std::make_unique<TricklingClient>(server_->http_port()));
+    ASSERT_TRUE(slow.back()->connected());
+  }
+  std::atomic<bool> stop{false};
+  std::thread trickle([&] {
+    while (!stop) {
+      for (auto& c : slow) c->Send("X-Slow: 1\r\n");
+      std::this_thread::sleep_for(500ms);
+    }
+  });
+  std::this_thread::sleep_for(1s);
+  for (const char* path : {"/api/v1/jobs", "/metrics"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = Fetch(path, alice_);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(r) << path << ": no answer (" << httplib::to_string(r.error()) << ")";
+    EXPECT_EQ(r->status, 200) << path;
+    EXPECT_LT(took, 5.0) << path;
+  }
+  // every trickling connection is closed by the server once the request deadline (3 s here) has passed
+  EXPECT_TRUE(testing::WaitFor(
+      [&] {
+        for (const auto& c : slow)
+          if (!c->ClosedByServer()) return false;
+        return true;
+      },
+      8s));
+  stop = true;
+  trickle.join();
 }
 
 }  // namespace
