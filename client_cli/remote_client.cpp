@@ -1,4 +1,5 @@
 // RemoteClient: settings resolution, channel and context, error lines and exit codes.
+#include "display_text.h"
 #include "remote_client.h"
 
 #include <grpcpp/support/error_details.h>
@@ -158,14 +159,13 @@ std::string DescribeError(const grpc::Status& st) {
       if (!any.UnpackTo(&bad)) continue;
       for (const auto& v : bad.field_violations()) {
         if (!fields.empty()) fields += "; ";
-        fields += v.field().empty() ? v.description() : v.field() + ": " + v.description();
+        fields += v.field().empty() ? DisplayText(v.description(), 600)
+                                    : DisplayText(v.field(), 200) + ": " + DisplayText(v.description(), 600);
       }
     }
   }
-  std::string text = fields.empty() ? st.error_message() : fields;
-  for (char& c : text)
-    if (c == '\n') c = ' ';
-  return out + text;
+  // the server's text escaped (a NUL would end the printed line, an ESC drive the terminal)
+  return out + (fields.empty() ? DisplayText(st.error_message(), 2000) : fields);
 }
 
 int ExitCodeFor(const grpc::Status& st) {

@@ -1,5 +1,6 @@
 // How the remote commands show jobs: protobuf JSON for scripts, state names, durations and ages, the
 // one-line job summary, and the exit code of a final state (declarations in remote_parts.h).
+#include "display_text.h"
 #include "remote_parts.h"
 
 #include <google/protobuf/util/json_util.h>
@@ -90,7 +91,7 @@ std::string JobLine(const v1::Job& j) {
     s += "  blocks " + std::to_string(p.blocks());
     if (j.state() == v1::JOB_STATE_RUNNING) s += "  ETA " + Duration(p.eta_s());
   }
-  if (j.has_error() && !j.error().message().empty()) s += ": " + j.error().message();
+  if (j.has_error() && !j.error().message().empty()) s += ": " + DisplayText(j.error().message(), 2000);
   return s;
 }
 
@@ -117,7 +118,7 @@ void PrintFinal(const v1::Job& j) {
     line += " after " + Duration(p.wall_s()) + Fmt(": t %.4g h", p.time_h()) + Fmt(", w %.2f%%", p.w_mean_pct()) + ", " +
             std::to_string(p.microcracks_soil_soil()) + " soil–soil and " + std::to_string(p.microcracks_soil_boundary()) +
             " soil–mould micro-cracks, " + std::to_string(p.blocks()) + " blocks";
-  if (j.has_error() && !j.error().message().empty()) line += " (" + j.error().message() + ")";
+  if (j.has_error() && !j.error().message().empty()) line += " (" + DisplayText(j.error().message(), 2000) + ")";
   std::printf("%s\n", line.c_str());
 }
 

@@ -1,5 +1,6 @@
 // mudcrack jobs, show and cancel: the job list as a table, one job with its timing, progress and log,
 // and a cancel request (declarations in remote_parts.h).
+#include "display_text.h"
 #include "remote_parts.h"
 
 #include <cstdio>
@@ -42,17 +43,17 @@ void RunJobs(const JobsFlags& f) {
   }
   size_t wname = 4, wowner = 5;
   for (const v1::Job& j : all.jobs()) {
-    wname = std::max(wname, std::min<size_t>(24, j.name().size()));
-    wowner = std::max(wowner, j.owner().size());
+    wname = std::max(wname, std::min<size_t>(24, DisplayText(j.name()).size()));
+    wowner = std::max(wowner, DisplayText(j.owner()).size());
   }
   std::printf("%6s  %-*s  %-*s  %-9s  %8s  %5s  %9s  %7s  %7s\n", "JOB", static_cast<int>(wname), "NAME",
               static_cast<int>(wowner), "OWNER", "STATE", "PROGRESS", "AGE", "TIME_H", "W_%", "CRACKS");
   for (const v1::Job& j : all.jobs()) {
     const v1::Progress& p = j.progress();
-    std::string name = j.name().substr(0, 24);
+    std::string name = DisplayText(j.name()).substr(0, 24);  // escaped first: no control character reaches the terminal
     bool hp = j.has_progress();
     std::printf("%6s  %-*s  %-*s  %-9s  %7.1f%%  %5s  %9s  %7s  %7s\n", j.id().c_str(), static_cast<int>(wname), name.c_str(),
-                static_cast<int>(wowner), j.owner().c_str(), StateName(j.state()), 100.0 * p.fraction(),
+                static_cast<int>(wowner), DisplayText(j.owner()).c_str(), StateName(j.state()), 100.0 * p.fraction(),
                 Age(j.submit_time_ms()).c_str(), hp ? Fmt("%.3g", p.time_h()).c_str() : "-",
                 hp ? Fmt("%.1f", p.w_mean_pct()).c_str() : "-",
                 hp ? std::to_string(p.microcracks_soil_soil() + p.microcracks_soil_boundary()).c_str() : "-");
@@ -78,12 +79,13 @@ void RunShow(const ConnectionFlags& conn, const std::string& id, bool json) {
   }
   const v1::Progress& p = j.progress();
   std::printf("job        %s\n", j.id().c_str());
-  std::printf("name       %s\n", j.name().c_str());
-  std::printf("owner      %s\n", j.owner().c_str());
+  std::printf("name       %s\n", DisplayText(j.name()).c_str());
+  std::printf("owner      %s\n", DisplayText(j.owner()).c_str());
   std::printf("state      %s%s\n", StateName(j.state()),
               j.queue_position() > 0 ? (" (queue position " + std::to_string(j.queue_position()) + ")").c_str() : "");
-  if (j.has_error()) std::printf("error      %s\n", j.error().message().c_str());
-  std::printf("scene      %s%s\n", j.scene().c_str(), j.preset().empty() ? "" : (" (preset " + j.preset() + ")").c_str());
+  if (j.has_error()) std::printf("error      %s\n", DisplayText(j.error().message(), 2000).c_str());
+  std::printf("scene      %s%s\n", DisplayText(j.scene()).c_str(),
+              j.preset().empty() ? "" : (" (preset " + DisplayText(j.preset()) + ")").c_str());
   std::printf("threads    %d\n", j.threads());
   std::printf("particles  %lld\n", static_cast<long long>(j.particles()));
   std::printf("priority   %d\n", j.priority());
@@ -105,7 +107,8 @@ void RunShow(const ConnectionFlags& conn, const std::string& id, bool json) {
   std::printf("artefacts  %d files\n", r.artefacts_size());
   std::printf("log:\n");
   for (const v1::JobLogEntry& e : r.log())
-    std::printf("  %s  %-11s %s\n", Time(e.time_ms()).substr(0, 19).c_str(), e.kind().c_str(), e.message().c_str());
+    std::printf("  %s  %-11s %s\n", Time(e.time_ms()).substr(0, 19).c_str(), DisplayText(e.kind()).c_str(),
+                DisplayText(e.message(), 2000).c_str());
 }
 
 void RunCancel(const ConnectionFlags& conn, const std::string& id) {

@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "display_text.h"
 #include "proto_convert.h"
 
 namespace mudcrack::server {
@@ -139,8 +140,9 @@ int HttpCode(ErrorCode c) {
 
 void Reply(httplib::Response& res, const ServiceStatus& st, const json& body) {
   if (!st.ok()) {
-    json err = {{"code", ErrorCodeName(st.code)}, {"message", st.message}};
-    for (const FieldViolation& v : st.violations) err["field_violations"].push_back({{"field", v.field}, {"description", v.description}});
+    json err = {{"code", ErrorCodeName(st.code)}, {"message", DisplayText(st.message, 2000)}};
+    for (const FieldViolation& v : st.violations)
+      err["field_violations"].push_back({{"field", DisplayText(v.field, 200)}, {"description", DisplayText(v.description, 600)}});
     res.status = HttpCode(st.code);
     if (st.code == ErrorCode::kUnauthenticated) res.set_header("WWW-Authenticate", "Bearer");
     res.set_content(json{{"error", err}}.dump(), "application/json");

@@ -15,6 +15,7 @@
 #include <iostream>
 #include <thread>
 
+#include "log_format.h"
 #include "auth.h"
 #include "metadata_store.h"
 #include "server.h"
@@ -161,7 +162,7 @@ int main(int argc, char** argv) {
 
   auto logger = spdlog::stderr_color_mt("mudcrackd");
   spdlog::set_default_logger(logger);
-  spdlog::set_pattern("%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+  spdlog::set_formatter(mudcrack::server::SafeLogFormatter());  // user strings escaped and bounded
   spdlog::level::level_enum level = spdlog::level::from_str(log_level);
   if (level == spdlog::level::off && log_level != "off") {
     std::fprintf(stderr, "mudcrackd: --log-level: one of trace, debug, info, warn, error, off (got %s)\n", log_level.c_str());

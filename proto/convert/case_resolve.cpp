@@ -1,12 +1,17 @@
 // Resolving a case: the preset (or CaseSpec defaults) as the base, the case's own fields merged on top
 // at the JSON level (a present field wins even when 0 or false), then the "dotted.path=value"
-// overrides, then protobuf JSON -> Case -> CaseSpec. Problems are collected, not stopped at.
+// overrides, then protobuf JSON -> Case -> CaseSpec. Problems are collected, not stopped at; every
+// problem that comes back is bounded and escaped (DisplayText), so a hostile value cannot make the
+// error huge or forge lines, and malformed JSON names the field path where it broke.
 #include <google/protobuf/util/json_util.h>
+
+#include <algorithm>
 
 #include <nlohmann/json.hpp>
 
 #include "case_convert.h"
 #include "case_json_schema.h"
+#include "display_text.h"
 #include "mudcrack/scene.h"
 
 namespace mudcrack {
@@ -90,6 +95,81 @@ Status ResolveChecked(json user, const std::vector<std::string>& overrides, Case
   return Finish(base, base_ok, user, overrides, out, problems);
 }
 
+// The dotted path ("soil.w0_pct", "output.snapshot_w_pct[2]") of the value being read at byte `at` of
+// a JSON text: a scan of its keys, strings and brackets up to there ("" at the top level).
+std::string JsonPathAt(const std::string& text, size_t at) {
+  struct Frame {
+    bool object;
+    std::string key;
+    int index = 0;
+  };
+  std::vector<Frame> stack;
+  std::string last_string;
+  for (size_t i = 0; i < std::min(at, text.size()); ++i) {
+    const char ch = text[i];
+    if (ch == '"') {
+      size_t end = i + 1;
+      while (end < text.size() && text[end] != '"') end += text[end] == '\\' ? 2 : 1;
+      last_string = text.substr(i + 1, std::min(end, text.size()) - i - 1);
+      i = end;
+    } else if (ch == '{' || ch == '[') {
+      stack.push_back({ch == '{', "", 0});
+    } else if ((ch == '}' || ch == ']') && !stack.empty()) {
+      stack.pop_back();
+    } else if (ch == ':' && !stack.empty() && stack.back().object) {
+      stack.back().key = last_string;
+    } else if (ch == ',' && !stack.empty()) {
+      if (stack.back().object) stack.back().key.clear();
+      else ++stack.back().index;
+    }
+  }
+  std::string path;
+  for (const Frame& f : stack) {
+    if (f.object && !f.key.empty()) {
+      if (!path.empty()) path.push_back('.');
+      path.append(f.key);
+    } else if (!f.object) {
+      path.push_back('[');
+      path.append(std::to_string(f.index));
+      path.push_back(']');
+    }
+  }
+  return path;
+}
+
+// Malformed JSON: names the field path where the parser stopped, and says that JSON has no
+// Infinity or NaN when that is what it met.
+void LocateParseError(const std::string& text, std::vector<FieldViolation>* problems) {
+  try {
+    const json parsed = json::parse(text);
+    (void)parsed;
+  } catch (const json::parse_error& e) {
+    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    const std::string path = JsonPathAt(text, at);
+    for (FieldViolation& v : *problems) {
+      if (!v.field.empty()) continue;
+      v.field = path;
+      size_t k = std::min(at, text.size());
+      while (k < text.size() && (text[k] == '+' || text[k] == '-')) ++k;
+      const char c = k < text.size() ? static_cast<char>(text[k] | 0x20) : '\0';  // lower case
+      if (c == 'i' || c == 'n') v.description.append(" (JSON has no Infinity or NaN: give a finite number)");
+    }
+  } catch (const json::exception&) {
+  }
+}
+
+// Every problem escaped and bounded (a field path to 200 bytes, a description to 600), and st's
+// message rebuilt from them.
+Status Bounded(const Status& st, std::vector<FieldViolation>* problems) {
+  if (st.ok()) return st;
+  for (FieldViolation& v : *problems) {
+    v.field = DisplayText(v.field, 200);
+    v.description = DisplayText(v.description, 600);
+  }
+  const std::string text = problems->empty() ? DisplayText(st.message(), 1000) : FormatViolations(*problems);
+  return st.code() == Status::Code::kNotFound ? Status::NotFound(text) : Status::InvalidArgument(text);
+}
+
 }  // namespace
 
 std::string FormatViolations(const std::vector<FieldViolation>& problems) {
@@ -105,13 +185,16 @@ Status ResolveCase(const std::string& json_text, const std::vector<std::string>&
                    std::vector<FieldViolation>* problems) {
   problems->clear();
   json user;
-  if (!case_json::ParseText(json_text, &user, problems)) return Status::InvalidArgument(FormatViolations(*problems));
+  if (!case_json::ParseText(json_text, &user, problems)) {
+    LocateParseError(json_text, problems);
+    return Bounded(Status::InvalidArgument(FormatViolations(*problems)), problems);
+  }
   if (!user.is_object()) {
     case_json::CheckMessage(v1::Case::descriptor(), &user, "", problems);
-    return Status::InvalidArgument(FormatViolations(*problems));
+    return Bounded(Status::InvalidArgument(FormatViolations(*problems)), problems);
   }
   case_json::CheckMessage(v1::Case::descriptor(), &user, "", problems);
-  return ResolveChecked(std::move(user), overrides, out, problems);
+  return Bounded(ResolveChecked(std::move(user), overrides, out, problems), problems);
 }
 
 Status ResolveCase(const std::string& json_text, const std::vector<std::string>& overrides, CaseSpec* out) {
@@ -123,8 +206,8 @@ Status ResolvePreset(const std::string& preset, const std::vector<std::string>& 
                      std::vector<FieldViolation>* problems) {
   problems->clear();
   CaseSpec base;
-  if (!LoadPreset(preset, &base, problems)) return Status::NotFound(FormatViolations(*problems));
-  return Finish(base, true, json::object(), overrides, out, problems);
+  if (!LoadPreset(preset, &base, problems)) return Bounded(Status::NotFound(FormatViolations(*problems)), problems);
+  return Bounded(Finish(base, true, json::object(), overrides, out, problems), problems);
 }
 
 Status ResolvePreset(const std::string& preset, const std::vector<std::string>& overrides, CaseSpec* out) {
@@ -142,12 +225,13 @@ Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overr
   const auto printed = google::protobuf::util::MessageToJsonString(p, &text, options);
   if (!printed.ok()) {
     problems->push_back({"", "the case message could not be printed as JSON: " + printed.ToString()});
-    return Status::InvalidArgument(FormatViolations(*problems));
+    return Bounded(Status::InvalidArgument(FormatViolations(*problems)), problems);
   }
   json user;
-  if (!case_json::ParseText(text, &user, problems)) return Status::InvalidArgument(FormatViolations(*problems));
+  if (!case_json::ParseText(text, &user, problems))
+    return Bounded(Status::InvalidArgument(FormatViolations(*problems)), problems);
   case_json::CheckMessage(v1::Case::descriptor(), &user, "", problems);
-  return ResolveChecked(std::move(user), overrides, out, problems);
+  return Bounded(ResolveChecked(std::move(user), overrides, out, problems), problems);
 }
 
 Status ResolveCaseProto(const v1::Case& p, const std::vector<std::string>& overrides, CaseSpec* out) {

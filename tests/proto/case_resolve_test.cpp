@@ -163,7 +163,7 @@ TEST_F(CaseResolveTest, NonFiniteNumbersAreRefusedWithTheirPath) {
 TEST_F(CaseResolveTest, MalformedJsonGivesTheLineAndColumn) {
   const auto problems = Problems("{\n  \"soil\": {\"w0_pct\": 120,}\n}");
   ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0].field, "");
+  EXPECT_EQ(problems[0].field, "soil") << "the object where the parser stopped";
   EXPECT_NE(problems[0].description.find("line 2"), std::string::npos) << problems[0].description;
   EXPECT_NE(problems[0].description.find("column"), std::string::npos) << problems[0].description;
 }
@@ -309,6 +309,46 @@ TEST_F(CaseResolveTest, ResolveCaseProtoRefusesNonFiniteNumbersByPath) {
   EXPECT_FALSE(ResolveCaseProto(p, {}, &c, &problems).ok());
   EXPECT_NE(Find(problems, "hydraulics.n"), nullptr) << All(problems);
   EXPECT_NE(Find(problems, "output.crack_map_w_pct[0]"), nullptr) << All(problems);
+}
+
+// (a case with a problem in its fields is validated too, so the validator's messages, which quote the
+// scene in full, come back from ResolveCase)
+TEST(ResolveCase, AHugeValueIsEchoedCutShortWithItsLength) {
+  CaseSpec c;
+  std::vector<FieldViolation> problems;
+  const std::string text = json{{"preset", "demo"}, {"scene", std::string(100000, 'x')}, {"bogus", 1}}.dump();
+  const Status st = ResolveCase(text, {}, &c, &problems);
+  ASSERT_FALSE(st.ok());
+  EXPECT_LT(st.message().size(), 1000u) << st.message().substr(0, 200);
+  EXPECT_NE(st.message().find("bytes)"), std::string::npos) << st.message();
+  for (const FieldViolation& v : problems) EXPECT_LT(v.description.size(), 1000u);
+}
+
+TEST(ResolveCase, ControlCharactersInAValueAreEscapedInTheMessage) {
+  CaseSpec c;
+  std::vector<FieldViolation> problems;
+  const std::string text = json{{"preset", "demo"}, {"scene", std::string("a\nb") + '\0' + "c\x1b[31m"}, {"bogus", 1}}.dump();
+  const Status st = ResolveCase(text, {}, &c, &problems);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(std::count(st.message().begin(), st.message().end(), '\n'), 1) << "two problems, two lines";
+  EXPECT_EQ(st.message().find('\0'), std::string::npos);
+  EXPECT_EQ(st.message().find('\x1b'), std::string::npos);
+  EXPECT_NE(st.message().find("a\\nb\\0c\\x1b[31m"), std::string::npos) << st.message();
+}
+
+TEST(ResolveCase, InfinityOrNanInTheJsonNamesTheFieldPath) {
+  CaseSpec c;
+  std::vector<FieldViolation> problems;
+  for (const auto& [text, path] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"preset":"demo","soil":{"w0_pct": Infinity}})", "soil.w0_pct"},
+           {R"({"preset":"demo","soil":{"w0_pct": -inf}})", "soil.w0_pct"},
+           {R"({"preset":"demo","output":{"snapshot_w_pct":[140, NaN]}})", "output.snapshot_w_pct[1]"}}) {
+    const Status st = ResolveCase(text, {}, &c, &problems);
+    ASSERT_FALSE(st.ok()) << text;
+    ASSERT_EQ(problems.size(), 1u) << st.message();
+    EXPECT_EQ(problems[0].field, path) << st.message();
+    EXPECT_NE(problems[0].description.find("JSON has no Infinity or NaN"), std::string::npos) << st.message();
+  }
 }
 
 }  // namespace

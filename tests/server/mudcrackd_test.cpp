@@ -264,6 +264,55 @@ TEST_F(MudcrackdTest, WithTlsTheCliConnectsThroughTheServersCertificate) {
   EXPECT_EQ(StopDaemon(), 0);
 }
 
+TEST_F(MudcrackdTest, HostileStringsAreBoundedInErrorsAndEscapedInTheLogAndTheCliListings) {
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  // a 100 kB value: INVALID_ARGUMENT (exit 2) with a short message, not a metadata overflow
+  {
+    std::ofstream f(dir_ / "big.json");
+    f << "{\"preset\": \"column\", \"scene\": \"" << std::string(100000, 'x') << "\"}";
+  }
+  CommandResult big = Cli(alice, {"submit", dir_ / "big.json"});
+  EXPECT_EQ(big.code, 2) << big.err.substr(0, 300);
+  EXPECT_NE(big.err.find("INVALID_ARGUMENT"), std::string::npos) << big.err.substr(0, 300);
+  EXPECT_NE(big.err.find("bytes)"), std::string::npos) << big.err.substr(0, 300);
+  EXPECT_LT(big.err.size(), 4000u);
+  // a refused value with a newline that mimics a log line: the daemon logs the refusal on one line
+  CommandResult forged = Cli(alice, {"submit", "column", "--set", "scene=q\n2026-12-19 00:00:00.000 info job 998: finished: OK"});
+  EXPECT_EQ(forged.code, 2) << forged.err;
+  EXPECT_EQ(std::count(forged.err.begin(), forged.err.end(), '\n'), 1) << forged.err;
+  // a job name with a newline that mimics a log line, a NUL and a terminal escape
+  const std::string name = std::string("n\n2026-12-19 00:00:00.000 info job 999: finished: OK") + '\0' + "z\x1b[2J";
+  v1::SubmitJobRequest req;
+  req.set_preset("column");
+  req.add_overrides("stop.end_time_h=0.5");
+  req.set_name(name);
+  v1::Job job;
+  auto ctx = Ctx(alice);
+  const grpc::Status st = stub_->SubmitJob(ctx.get(), req, &job);
+  if (st.ok()) {
+    CommandResult jobs = Cli(alice, {"jobs"});
+    ASSERT_EQ(jobs.code, 0) << jobs.err;
+    EXPECT_EQ(jobs.out.find('\x1b'), std::string::npos) << "no raw escape reaches the terminal";
+    EXPECT_NE(jobs.out.find("n\\n2026"), std::string::npos) << jobs.out;
+    CommandResult one = Cli(alice, {"show", job.id()});
+    EXPECT_EQ(one.out.find('\x1b'), std::string::npos);
+    EXPECT_NE(one.out.find("\\0z\\x1b[2J"), std::string::npos) << "the NUL does not cut the line short: " << one.out;
+  } else {
+    // refused: the message names the field and is escaped
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_EQ(st.error_message().find('\n'), std::string::npos) << st.error_message();
+    EXPECT_EQ(st.error_message().find('\x1b'), std::string::npos) << st.error_message();
+  }
+  ASSERT_EQ(StopDaemon(), 0);
+  const std::string log = daemon_->err();
+  EXPECT_EQ(log.find("\n2026-12-19 00:00:00.000 info job 999"), std::string::npos) << "a forged log line";
+  EXPECT_EQ(log.find("\n2026-12-19 00:00:00.000 info job 998"), std::string::npos) << "a forged log line";
+  EXPECT_NE(log.find("q\\n2026-12-19 00:00:00.000 info job 998"), std::string::npos) << "the refusal, escaped";
+  EXPECT_EQ(log.find('\x1b'), std::string::npos);
+  EXPECT_EQ(log.find(std::string(1, '\0')), std::string::npos);
+}
+
 TEST_F(MudcrackdTest, SubmitWatchAndResultsOfTheColumnPresetThroughTheCli) {
   std::string alice = AddUser("alice");
   StartDaemon();
