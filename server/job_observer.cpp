@@ -77,7 +77,7 @@ void JobObserver::Flush() {
   ServiceStatus st = store_->RecordProgress(job_.id, batch_);
   if (!st.ok()) {
     spdlog::warn("job {}: progress not stored: {}", job_.id, st.ToString());
-    if (store_failure_.empty()) store_failure_ = "results not stored: " + st.message;
+    if (store_failure_.ok()) store_failure_ = ServiceStatus::Error(st.code, "results not stored: " + st.message);
   }
   batch_.first_break_index += static_cast<int64_t>(batch_.breaks.size());
   batch_.first_rise_index += static_cast<int64_t>(batch_.rises.size());

@@ -38,9 +38,9 @@ class JobObserver : public Observer {
   bool AtStepBoundary(const State& s) const {
     return s.counters.mechanical_steps == boundary_mechanical_steps_ && s.counters.hydraulic_steps == boundary_hydraulic_steps_;
   }
-  // The first write of this run's results (progress or checkpoint) that failed, "" when none: a run
-  // whose results are not all stored must not be reported as done.
-  const std::string& store_failure() const { return store_failure_; }
+  // The first write of this run's results to the store that failed (OK when none): a run whose results
+  // are not all stored must not be reported as done.
+  const ServiceStatus& store_failure() const { return store_failure_; }
 
   // Engine wall time of the job over all attempts so far [s].
   double wall_total() const { return batch_.progress.has_sample ? batch_.progress.wall_seconds : wall_before_; }
@@ -72,7 +72,7 @@ class JobObserver : public Observer {
   Clock::time_point last_checkpoint_;
   int64_t boundary_mechanical_steps_ = 0;
   int64_t boundary_hydraulic_steps_ = 0;
-  std::string store_failure_;
+  ServiceStatus store_failure_;
 };
 
 }  // namespace mudcrack::server

@@ -179,6 +179,21 @@ RunOutcome Outcome(int64_t id, const Status& st, const RunControl& control, Simu
   return out;
 }
 
+// A run that reached its end but whose results are not all stored (progress rows, the output files;
+// e.g. a full disk) is not done: it fails with the first write that failed.
+void FailIfResultsLost(const JobObserver& progress, const std::vector<std::unique_ptr<Observer>>& outputs, RunOutcome* out) {
+  ServiceStatus lost = progress.store_failure();
+  for (const auto& o : outputs) {
+    const auto* writer = dynamic_cast<const RunWriter*>(o.get());
+    if (lost.ok() && writer != nullptr && !writer->status().ok())
+      lost = ServiceStatus::Error(ErrorCode::kInternal, "output files not written: " + writer->status().message());
+  }
+  if (lost.ok()) return;
+  out->kind = RunOutcome::Kind::kFailed;
+  out->code = lost.code;
+  out->message = lost.message;
+}
+
 // The summary of what the run reached.
 RunSummary Summarize(const Status& st, const Simulation& sim, const JobObserver& progress) {
   RunSummary s;
@@ -272,6 +287,7 @@ RunOutcome SimulationRunner::Run(const JobRecord& job, RunControl& control) {
 
   RunOutcome out = Outcome(id, st, control, run.sim.get(), &progress, store_);
   if (out.kind == RunOutcome::Kind::kInterrupted) return out;
+  if (out.kind == RunOutcome::Kind::kSucceeded) FailIfResultsLost(progress, outputs, &out);
   out.has_summary = true;
   out.summary = Summarize(st, *run.sim, progress);
   spdlog::info("job {}: finished: {} (t = {:.4g} h, {:.1f} s wall)", id, st.ToString(), out.summary.time / 3600.0,

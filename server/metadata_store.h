@@ -14,7 +14,8 @@
 //  - Thread safe: one writer connection and one read-only connection, each behind its own mutex.
 //  - Job state changes are conditional (e.g. QUEUED → RUNNING only from QUEUED) and report whether they
 //    applied, so racing cancels and claims cannot both win.
-//  - Errors come back as ServiceStatus: kNotFound for unknown rows, kInternal for SQLite failures.
+//  - Errors come back as ServiceStatus: kNotFound for unknown rows, kResourceExhausted when the disk is
+//    full, kUnavailable when the file cannot be written, kInternal for other SQLite failures.
 #ifndef MUDCRACK_SERVER_METADATA_STORE_H_
 #define MUDCRACK_SERVER_METADATA_STORE_H_
 

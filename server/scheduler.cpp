@@ -179,7 +179,7 @@ void Scheduler::WorkerLoop(int worker) {
   }
 }
 
-void Scheduler::Record(const JobRecord& job, const RunOutcome& o) {
+ServiceStatus Scheduler::StoreOutcome(const JobRecord& job, const RunOutcome& o) {
   const RunSummary* summary = o.has_summary ? &o.summary : nullptr;
   ServiceStatus st;
   switch (o.kind) {
@@ -189,7 +189,6 @@ void Scheduler::Record(const JobRecord& job, const RunOutcome& o) {
     case RunOutcome::Kind::kFailed:
       st = store_->FinishJob(job.id, JobState::kFailed, o.code == ErrorCode::kOk ? ErrorCode::kInternal : o.code, o.message,
                              summary);
-      spdlog::warn("job {}: failed: {}", job.id, o.message);
       break;
     case RunOutcome::Kind::kCancelled:
       st = store_->FinishJob(job.id, JobState::kCancelled, ErrorCode::kCancelled, o.message, summary);
@@ -198,7 +197,25 @@ void Scheduler::Record(const JobRecord& job, const RunOutcome& o) {
       st = store_->RequeueJob(job.id, o.wall_total_s);
       break;
   }
-  if (!st.ok()) spdlog::error("job {}: outcome not stored: {}", job.id, st.ToString());
+  return st;
+}
+
+void Scheduler::Record(const JobRecord& job, const RunOutcome& o) {
+  // a job whose outcome cannot be stored (a full disk) must not stay RUNNING: retry with a growing
+  // pause (0.5 s doubling to 30 s) until it is stored or the daemon stops (then the next start
+  // recovers the job as interrupted)
+  if (o.kind == RunOutcome::Kind::kFailed) spdlog::warn("job {}: failed: {}", job.id, o.message);
+  ServiceStatus st = StoreOutcome(job, o);
+  for (double wait_s = 0.5; !st.ok(); wait_s = std::min(30.0, 2 * wait_s)) {
+    spdlog::error("job {}: outcome not stored: {}; retrying in {:.1f} s", job.id, st.ToString(), wait_s);
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait_for(lock, std::chrono::duration<double>(wait_s), [this] { return stopping_; });
+      if (stopping_) break;
+    }
+    st = StoreOutcome(job, o);
+    if (st.ok()) spdlog::info("job {}: outcome stored after a retry", job.id);
+  }
   {
     std::lock_guard<std::mutex> lock(mu_);
     switch (o.kind) {

@@ -75,6 +75,8 @@ class Scheduler {
  private:
   void WorkerLoop(int worker);
   void Record(const JobRecord& job, const RunOutcome& outcome);
+  // One try at writing the outcome to the store.
+  ServiceStatus StoreOutcome(const JobRecord& job, const RunOutcome& outcome);
   void PublishFromStore(int64_t id);
 
   SchedulerOptions options_;

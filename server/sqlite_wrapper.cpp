@@ -5,7 +5,7 @@
 namespace mudcrack::server::sql {
 
 [[noreturn]] void Fail(sqlite3* db, const std::string& what) {
-  throw StoreError(what + ": " + sqlite3_errmsg(db));
+  throw StoreError(what + ": " + sqlite3_errmsg(db), sqlite3_errcode(db) & 0xff);
 }
 
 void Exec(sqlite3* db, const char* sql) {
@@ -13,7 +13,7 @@ void Exec(sqlite3* db, const char* sql) {
   if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
     std::string msg = err != nullptr ? err : "unknown error";
     sqlite3_free(err);
-    throw StoreError(std::string("sqlite: ") + msg);
+    throw StoreError(std::string("sqlite: ") + msg, sqlite3_errcode(db) & 0xff);
   }
 }
 
@@ -31,6 +31,15 @@ sqlite3* OpenConnection(const std::string& path, bool read_only) {
   return db;
 }
 
-ServiceStatus Internal(const std::exception& e) { return ServiceStatus::Error(ErrorCode::kInternal, std::string("store: ") + e.what()); }
+ServiceStatus Internal(const std::exception& e) {
+  const auto* se = dynamic_cast<const StoreError*>(&e);
+  const int code = se != nullptr ? se->code : 0;
+  if (code == SQLITE_FULL)
+    return ServiceStatus::Error(ErrorCode::kResourceExhausted,
+                                std::string("the server's disk is full; try again when space is freed (store: ") + e.what() + ")");
+  if (code == SQLITE_IOERR || code == SQLITE_READONLY || code == SQLITE_CANTOPEN)
+    return ServiceStatus::Error(ErrorCode::kUnavailable, std::string("the server cannot write its store (store: ") + e.what() + ")");
+  return ServiceStatus::Error(ErrorCode::kInternal, std::string("store: ") + e.what());
+}
 
 }  // namespace mudcrack::server::sql

@@ -17,7 +17,8 @@
 namespace mudcrack::server::sql {
 
 struct StoreError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit StoreError(const std::string& what, int sqlite_code = 0) : std::runtime_error(what), code(sqlite_code) {}
+  int code;  // the SQLite result code (primary), 0 when not from SQLite
 };
 
 [[noreturn]] void Fail(sqlite3* db, const std::string& what);
@@ -26,7 +27,8 @@ void Exec(sqlite3* db, const char* sql);
 // Opens (creating) the file with foreign keys on, synchronous=NORMAL and a 5 s busy timeout;
 // read_only makes the connection query-only.
 sqlite3* OpenConnection(const std::string& path, bool read_only);
-// A caught failure as the store reports it: kInternal, "store: …".
+// A caught failure as the store reports it, "store: …": kResourceExhausted when the disk is full
+// (SQLITE_FULL), kUnavailable when the file cannot be written (an I/O error, read-only), else kInternal.
 ServiceStatus Internal(const std::exception& e);
 
 // A prepared statement; Bind* are 1-based, column readers 0-based.

@@ -264,6 +264,73 @@ TEST_F(MudcrackdTest, WithTlsTheCliConnectsThroughTheServersCertificate) {
   EXPECT_EQ(StopDaemon(), 0);
 }
 
+// A tmpfs of `mb` MiB mounted over `dir` for the test's lifetime (needs root; mounted() false elsewhere),
+// and a file that fills it to the last block and can be removed again.
+class SmallDisk {
+ public:
+  SmallDisk(const std::string& dir, int mb) : dir_(dir) {
+    fs::create_directories(dir);
+    mounted_ = std::system(("mount -t tmpfs -o size=" + std::to_string(mb) + "m tmpfs " + dir + " 2>/dev/null").c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) std::system(("umount -l " + dir_).c_str());
+  }
+  bool mounted() const { return mounted_; }
+  void Fill() {
+    std::ofstream f(fs::path(dir_) / "filler", std::ios::binary | std::ios::app);
+    const std::string block(65536, 'f');
+    while (f.write(block.data(), block.size())) f.flush();
+  }
+  void Free() { fs::remove(fs::path(dir_) / "filler"); }
+
+ private:
+  std::string dir_;
+  bool mounted_ = false;
+};
+
+TEST_F(MudcrackdTest, OnAFullDiskSubmitIsRefusedAndARunningJobFailsWithAReasonOnceSpaceReturns) {
+  SmallDisk disk(Data(), 24);
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  // submitting while the disk is full: RESOURCE_EXHAUSTED saying so, not INTERNAL
+  disk.Fill();
+  {
+    v1::SubmitJobRequest req;
+    req.set_preset("column");
+    v1::Job job;
+    auto ctx = Ctx(alice);
+    const grpc::Status st = stub_->SubmitJob(ctx.get(), req, &job);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << st.error_message();
+    EXPECT_NE(st.error_message().find("disk is full"), std::string::npos) << st.error_message();
+  }
+  disk.Free();
+  // a running job whose results cannot be stored: it ends FAILED with the reason once space returns,
+  // and the watch ends with it
+  // (result.h5 off: an HDF5 file whose writes failed on a full disk makes the library crash at the
+  // daemon's exit, in HDF5's own clean-up; reported separately, see docs/store.md)
+  const v1::Job job = Submit(alice, {"output.checkpoint_every_s=0.5", "output.hdf5=false"}, "demo");
+  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().time_h() > 0.01; }, 60s));
+  Subprocess watch;
+  ASSERT_TRUE(watch.Start({kBin + "/mudcrack", "watch", job.id()}, dir_ / "watch.out", dir_ / "watch.err",
+                          {"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice,
+                           "HOME=" + dir_.path()}));
+  disk.Fill();
+  EXPECT_TRUE(WaitFor([&] { return daemon_->err().find("not stored") != std::string::npos; }, 60s)) << daemon_->err();
+  std::this_thread::sleep_for(2s);
+  EXPECT_NE(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  disk.Free();
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 90s)) << daemon_->err();
+  const v1::Job end = Get(alice, job.id());
+  EXPECT_EQ(end.state(), v1::JOB_STATE_FAILED) << end.error().message();
+  EXPECT_NE(end.error().message().find("not"), std::string::npos) << end.error().message();
+  EXPECT_TRUE(watch.Wait(20s)) << "the watch ends with the job";
+  for (const auto& e : fs::recursive_directory_iterator(Data()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  const int code = StopDaemon();
+  EXPECT_EQ(code, 0) << daemon_->err().substr(daemon_->err().size() > 3000 ? daemon_->err().size() - 3000 : 0);
+}
+
 TEST_F(MudcrackdTest, HostileStringsAreBoundedInErrorsAndEscapedInTheLogAndTheCliListings) {
   std::string alice = AddUser("alice");
   StartDaemon();
