@@ -253,7 +253,7 @@ ServiceStatus JobService::Watch(const User& user, int64_t id, uint64_t resume_af
   JobRecord job;
   ServiceStatus st = Visible(user, id, &job);
   if (!st.ok()) return st;
-  *out = hub_->Subscribe(job, resume_after_seq, std::move(notify));
+  *out = hub_->Subscribe(job, resume_after_seq, std::move(notify), user.id);
   return ServiceStatus::Ok();
 }
 

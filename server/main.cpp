@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
   CLI::App* token = user->add_subcommand("token", "issue a new token for a user (the old one stops working)");
   token->add_option("NAME", name, "user name")->required();
   token->fallthrough();
-  CLI::App* remove = user->add_subcommand("remove", "delete a user (their jobs stay)");
+  CLI::App* remove = user->add_subcommand("remove", "delete a user: their queued jobs are cancelled, their open watches closed, and their jobs kept under the archived owner NAME~removed-ID (a new user of the same name starts with none)");
   remove->add_option("NAME", name, "user name")->required();
   remove->fallthrough();
 

@@ -134,6 +134,25 @@ ALTER TABLE jobs ADD COLUMN p_macro_x REAL NOT NULL DEFAULT 0;
 ALTER TABLE jobs ADD COLUMN p_macro_y REAL NOT NULL DEFAULT 0;
 ALTER TABLE jobs ADD COLUMN p_macro_z REAL NOT NULL DEFAULT 0;
 )sql",
+    // 2 → 3: user identity. users.id becomes AUTOINCREMENT (a new user never gets a removed user's id),
+    // and the jobs of users removed before this version, whose owner names no user any more, are
+    // archived under "<name>~removed" (a name no user can have) so that a user added again under that
+    // name does not inherit them; their queued jobs are cancelled (error code 9: CANCELLED).
+    R"sql(
+CREATE TABLE users_v3(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  name TEXT NOT NULL UNIQUE,
+  token_hash TEXT NOT NULL UNIQUE,          -- hex SHA-256 of the bearer token; the token is never stored
+  admin INTEGER NOT NULL DEFAULT 0,
+  created_ms INTEGER NOT NULL) STRICT;
+INSERT INTO users_v3(id, name, token_hash, admin, created_ms) SELECT id, name, token_hash, admin, created_ms FROM users;
+DROP TABLE users;
+ALTER TABLE users_v3 RENAME TO users;
+UPDATE jobs SET state = 5, error_code = 9, error_message = 'cancelled: its owner was removed',
+  end_ms = CAST((julianday('now') - 2440587.5) * 86400000 AS INTEGER), update_ms = CAST((julianday('now') - 2440587.5) * 86400000 AS INTEGER)
+  WHERE state = 1 AND owner NOT IN (SELECT name FROM users);
+UPDATE jobs SET owner = owner || '~removed' WHERE owner NOT IN (SELECT name FROM users) AND instr(owner, '~') = 0;
+)sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == MetadataStore::kSchemaVersion,
               "one migration per schema version");
@@ -192,9 +211,13 @@ ServiceStatus MetadataStore::Migrate() {
   }
   while (version < kSchemaVersion) {
     WriteTxn txn(writer_);
-    // re-read inside the lock: another process may have migrated meanwhile
-    Stmt s(writer_, "PRAGMA user_version");
-    int now = s.Step() ? static_cast<int>(s.Int(0)) : 0;
+    // re-read inside the lock: another process may have migrated meanwhile (the statement is finished
+    // before the step runs: a step may drop a table, which an open statement would lock)
+    int now = 0;
+    {
+      Stmt s(writer_, "PRAGMA user_version");
+      now = s.Step() ? static_cast<int>(s.Int(0)) : 0;
+    }
     if (now != version) {
       version = now;
       continue;

@@ -57,7 +57,7 @@ struct ProgressBatch {
 
 class MetadataStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   // Opens (creating or migrating) the store at `path`.
   static ServiceStatus Open(const std::string& path, std::unique_ptr<MetadataStore>* out);
@@ -73,6 +73,11 @@ class MetadataStore {
   // --- users
   ServiceStatus AddUser(const std::string& name, const std::string& token_hash, bool admin, User* out);
   ServiceStatus SetUserToken(const std::string& name, const std::string& token_hash);
+  // Removes the user and archives their identity, in one transaction: their queued jobs are cancelled
+  // ("cancelled: its owner was removed") and every job of theirs is re-owned by "<name>~removed-<id>",
+  // a name no user can have, so that a user added again under the name starts with no jobs. A job
+  // running at that moment runs to its end under the archived owner. Open watches of the user are
+  // closed by the daemon (Server's user sweep).
   ServiceStatus RemoveUser(const std::string& name);
   ServiceStatus FindUserByTokenHash(const std::string& token_hash, User* out);
   ServiceStatus ListUsers(std::vector<User>* out);

@@ -202,11 +202,25 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
                per_job, s->boot_id_);
   if (s->http_) spdlog::info("dashboard HTTP endpoint on {} (port {})", o.http_listen, s->http_->port());
   if (users.empty()) spdlog::warn("no users yet: add one with `mudcrackd user add NAME --data {}`", o.data_dir);
+  Server* raw = s.get();
+  s->sweeper_ = std::thread([raw] { raw->SweepRemovedUsers(); });
   *out = std::move(s);
   return ServiceStatus::Ok();
 }
 
 int Server::http_port() const { return http_ ? http_->port() : 0; }
+
+void Server::SweepRemovedUsers() {
+  std::unique_lock<std::mutex> lock(sweep_mu_);
+  while (!sweep_cv_.wait_for(lock, std::chrono::seconds(1), [this] { return sweep_stop_; })) {
+    std::vector<User> users;
+    if (!store_->ListUsers(&users).ok()) continue;
+    std::vector<int64_t> ids;
+    for (const User& u : users) ids.push_back(u.id);
+    if (const int n = hub_->CloseWatchersOfRemovedUsers(ids); n > 0)
+      spdlog::info("closed {} watch{} of removed users", n, n == 1 ? "" : "es");
+  }
+}
 
 void Server::Shutdown() {
   std::lock_guard<std::mutex> lock(shutdown_mu_);
@@ -216,6 +230,12 @@ void Server::Shutdown() {
   if (grpc_service_) grpc_service_->BeginShutdown();
   if (grpc_ && grpc_->GetHealthCheckService() != nullptr) grpc_->GetHealthCheckService()->SetServingStatus(false);
   if (scheduler_) scheduler_->Shutdown();
+  {
+    std::lock_guard<std::mutex> sweep(sweep_mu_);
+    sweep_stop_ = true;
+  }
+  sweep_cv_.notify_all();
+  if (sweeper_.joinable()) sweeper_.join();
   if (hub_) hub_->CloseAll();
   if (http_) http_->Stop();
   // watches are ended and unary calls take milliseconds; an idle client connection would otherwise

@@ -7,8 +7,10 @@
 
 #include <functional>
 #include <memory>
+#include <condition_variable>
 #include <mutex>
 #include <string>
+#include <thread>
 
 #include "http_guard.h"
 #include "job_runner.h"
@@ -91,6 +93,13 @@ class Server {
   std::unique_ptr<SimulationServiceImpl> grpc_service_;
   std::unique_ptr<grpc::Server> grpc_;
   std::unique_ptr<HttpEndpoint> http_;
+  // every second: closes the watches of users removed since (also by `mudcrackd user remove` from
+  // another process, which writes the store directly)
+  void SweepRemovedUsers();
+  std::mutex sweep_mu_;
+  std::condition_variable sweep_cv_;
+  bool sweep_stop_ = false;
+  std::thread sweeper_;
 };
 
 }  // namespace mudcrack::server

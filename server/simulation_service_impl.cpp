@@ -151,7 +151,10 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::JobEvent> {
       StartWrite(&event_);
       return;
     }
-    if (watcher_->closed()) FinishLocked(lock, grpc::Status(grpc::StatusCode::UNAVAILABLE, "mudcrackd is shutting down"));
+    if (watcher_->user_removed())
+      FinishLocked(lock, grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "your user was removed; the watch is closed"));
+    else if (watcher_->closed())
+      FinishLocked(lock, grpc::Status(grpc::StatusCode::UNAVAILABLE, "mudcrackd is shutting down"));
   }
 
   void FinishLocked(std::unique_lock<std::mutex>& lock, const grpc::Status& st) {

@@ -36,9 +36,33 @@ ServiceStatus MetadataStore::SetUserToken(const std::string& name, const std::st
 
 ServiceStatus MetadataStore::RemoveUser(const std::string& name) {
   return Write([&] {
-    Stmt s(writer_, "DELETE FROM users WHERE name = ?");
-    s.Bind(1, name).Run();
-    if (sqlite3_changes(writer_) == 0) return ServiceStatus::Error(ErrorCode::kNotFound, "no user '" + name + "'");
+    int64_t user_id = 0;
+    {
+      Stmt q(writer_, "SELECT id FROM users WHERE name = ?");
+      q.Bind(1, name);
+      if (!q.Step()) return ServiceStatus::Error(ErrorCode::kNotFound, "no user '" + name + "'");
+      user_id = q.Int(0);
+    }
+    const std::string message = "cancelled: its owner was removed";
+    std::vector<int64_t> queued;
+    {
+      Stmt q(writer_, "SELECT id FROM jobs WHERE owner = ? AND state = ?");
+      q.Bind(1, name).Bind(2, static_cast<int>(JobState::kQueued));
+      while (q.Step()) queued.push_back(q.Int(0));
+    }
+    const int64_t now = NowMs();
+    for (int64_t id : queued) {
+      Stmt c(writer_,
+             "UPDATE jobs SET state = ?, end_ms = ?, update_ms = ?, error_code = ?, error_message = ?, cancel_requested = 1 "
+             "WHERE id = ?");
+      c.Bind(1, static_cast<int>(JobState::kCancelled)).Bind(2, now).Bind(3, now);
+      c.Bind(4, static_cast<int>(ErrorCode::kCancelled)).Bind(5, message).Bind(6, id).Run();
+      sql::InsertLog(writer_, id, "finished", message);
+    }
+    Stmt a(writer_, "UPDATE jobs SET owner = ? WHERE owner = ?");
+    a.Bind(1, name + "~removed-" + std::to_string(user_id)).Bind(2, name).Run();
+    Stmt d(writer_, "DELETE FROM users WHERE id = ?");
+    d.Bind(1, user_id).Run();
     return ServiceStatus::Ok();
   });
 }

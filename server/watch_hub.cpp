@@ -1,6 +1,8 @@
 // WatchHub: per-job channels of watchers with merging queues (see watch_hub.h).
 #include "watch_hub.h"
 
+#include <set>
+
 #include <algorithm>
 
 namespace mudcrack::server {
@@ -40,9 +42,14 @@ void Watcher::Close() {
   closed_ = true;
 }
 
+bool Watcher::user_removed() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return user_removed_;
+}
+
 std::shared_ptr<Watcher> WatchHub::Subscribe(const JobRecord& current, uint64_t resume_after_seq,
-                                             std::function<void()> notify) {
-  auto w = std::make_shared<Watcher>(std::move(notify));
+                                             std::function<void()> notify, int64_t user_id) {
+  auto w = std::make_shared<Watcher>(std::move(notify), user_id);
   bool wake = false;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -126,6 +133,32 @@ void WatchHub::CloseAll() {
     channels_.clear();
   }
   for (auto& w : wake) w->notify_();
+}
+
+int WatchHub::CloseWatchersOfRemovedUsers(const std::vector<int64_t>& live_user_ids) {
+  const std::set<int64_t> live(live_user_ids.begin(), live_user_ids.end());
+  std::vector<std::shared_ptr<Watcher>> wake;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (auto& [id, ch] : channels_) {
+      auto& ws = ch.watchers;
+      for (auto it = ws.begin(); it != ws.end();) {
+        if ((*it)->user_id() == 0 || live.count((*it)->user_id()) != 0) {
+          ++it;
+          continue;
+        }
+        {
+          std::lock_guard<std::mutex> wl((*it)->mu_);
+          (*it)->closed_ = true;
+          (*it)->user_removed_ = true;
+        }
+        wake.push_back(*it);
+        it = ws.erase(it);
+      }
+    }
+  }
+  for (auto& w : wake) w->notify_();
+  return static_cast<int>(wake.size());
 }
 
 size_t WatchHub::watcher_count() const {

@@ -34,11 +34,15 @@ struct JobUpdate {
 
 class Watcher {
  public:
-  explicit Watcher(std::function<void()> notify) : notify_(std::move(notify)) {}
+  explicit Watcher(std::function<void()> notify, int64_t user_id = 0) : notify_(std::move(notify)), user_id_(user_id) {}
   // The next pending update; false when none is pending.
   bool Pop(JobUpdate* out);
-  // True once the hub closed this watcher (daemon shutting down); pending updates may remain.
+  // True once the hub closed this watcher (daemon shutting down, or its user removed); pending
+  // updates may remain.
   bool closed() const;
+  // True when it was closed because its user was removed (CloseWatchersOfRemovedUsers).
+  bool user_removed() const;
+  int64_t user_id() const { return user_id_; }
   // Progress updates merged into a newer one because the reader was behind.
   uint64_t merged() const;
 
@@ -49,7 +53,9 @@ class Watcher {
   void Close();
 
   std::function<void()> notify_;
+  const int64_t user_id_;  // the subscriber (0: not tied to a user)
   mutable std::mutex mu_;
+  bool user_removed_ = false;
   std::deque<JobUpdate> pending_;
   bool closed_ = false;
   uint64_t merged_ = 0;
@@ -63,12 +69,17 @@ class WatchHub {
   // has one (its final state when it ended recently, so a row read just before the job ended cannot
   // leave the watcher waiting forever), else `current` (the store's row) as a snapshot — unless its seq
   // is ≤ resume_after_seq. When that replay is final the watcher gets nothing more.
-  std::shared_ptr<Watcher> Subscribe(const JobRecord& current, uint64_t resume_after_seq, std::function<void()> notify);
+  // `user_id` is the subscriber's (User::id), for CloseWatchersOfRemovedUsers.
+  std::shared_ptr<Watcher> Subscribe(const JobRecord& current, uint64_t resume_after_seq, std::function<void()> notify,
+                                     int64_t user_id = 0);
   void Unsubscribe(int64_t job_id, const Watcher* w);
   // Publishes a job's new state or progress to its watchers. A final state ends the job's channel.
   void Publish(JobUpdate::Kind kind, const JobRecord& job);
   // Closes every watcher (shutdown); later subscriptions are closed at once.
   void CloseAll();
+  // Closes the watchers of users not in `live_user_ids` (removed since they subscribed); returns how
+  // many. Users are never given a removed user's id (users.id is AUTOINCREMENT, docs/store.md).
+  int CloseWatchersOfRemovedUsers(const std::vector<int64_t>& live_user_ids);
 
   size_t watcher_count() const;
   uint64_t merged_total() const;

@@ -242,6 +242,7 @@ TEST_F(MetadataStoreTest, ResetAfterACheckpointForgetsOnlyTheLaterBlockRises) {
 }
 
 TEST_F(MetadataStoreTest, VersionOneStoreIsMigratedToTheCrackHistoryKeepingItsJobs) {
+  ASSERT_TRUE(store_->AddUser("alice", "h1", false, nullptr).ok());  // (jobs of no user are archived by 2 → 3)
   JobRecord j = Insert("alice");
   store_.reset();
   // turn the file back into a version-1 store: no crack-history tables or progress columns
@@ -258,7 +259,7 @@ TEST_F(MetadataStoreTest, VersionOneStoreIsMigratedToTheCrackHistoryKeepingItsJo
     sqlite3_close(db);
   }
   ASSERT_TRUE(MetadataStore::Open(Path(), &store_).ok());
-  EXPECT_EQ(store_->SchemaVersion(), 2);
+  EXPECT_EQ(store_->SchemaVersion(), MetadataStore::kSchemaVersion);
   EXPECT_TRUE(std::filesystem::exists(Path() + ".v1.bak"));
   JobRecord back;
   ASSERT_TRUE(store_->GetJob(j.id, &back).ok());
@@ -270,6 +271,86 @@ TEST_F(MetadataStoreTest, VersionOneStoreIsMigratedToTheCrackHistoryKeepingItsJo
   CrackHistory h;
   ASSERT_TRUE(store_->GetCrackHistory(j.id, &h).ok());
   EXPECT_EQ(h.rises.size(), 1u);
+}
+
+TEST_F(MetadataStoreTest, RemovingAUserCancelsTheirQueuedJobsAndArchivesTheirIdentity) {
+  User alice;
+  ASSERT_TRUE(store_->AddUser("alice", "h1", false, &alice).ok());
+  const JobRecord queued = Insert("alice"), ran = Insert("alice"), other = Insert("bob");
+  bool applied = false;
+  ASSERT_TRUE(store_->MarkRunning(ran.id, 1, &applied).ok());
+  ASSERT_TRUE(store_->RemoveUser("alice").ok());
+  JobRecord q, r, o;
+  ASSERT_TRUE(store_->GetJob(queued.id, &q).ok());
+  ASSERT_TRUE(store_->GetJob(ran.id, &r).ok());
+  ASSERT_TRUE(store_->GetJob(other.id, &o).ok());
+  EXPECT_EQ(q.state, JobState::kCancelled);
+  EXPECT_EQ(q.error_message, "cancelled: its owner was removed");
+  EXPECT_EQ(r.state, JobState::kRunning) << "a running job runs to its end";
+  const std::string archived = "alice~removed-" + std::to_string(alice.id);
+  EXPECT_EQ(q.owner, archived);
+  EXPECT_EQ(r.owner, archived);
+  EXPECT_EQ(o.owner, "bob");
+  // a new alice owns nothing
+  ASSERT_TRUE(store_->AddUser("alice", "h2", false, nullptr).ok());
+  JobFilter f;
+  f.owner = "alice";
+  std::vector<JobRecord> jobs;
+  int64_t total = 0;
+  ASSERT_TRUE(store_->ListJobs(f, &jobs, &total).ok());
+  EXPECT_EQ(total, 0);
+}
+
+TEST_F(MetadataStoreTest, AUserAddedAfterARemovalNeverGetsTheRemovedUsersId) {
+  User a, b, c;
+  ASSERT_TRUE(store_->AddUser("a", "ha", false, &a).ok());
+  ASSERT_TRUE(store_->AddUser("b", "hb", false, &b).ok());
+  ASSERT_TRUE(store_->RemoveUser("b").ok());
+  ASSERT_TRUE(store_->AddUser("c", "hc", false, &c).ok());
+  EXPECT_GT(c.id, b.id);
+}
+
+TEST_F(MetadataStoreTest, VersionTwoStoreIsMigratedArchivingTheJobsOfUsersRemovedBeforeIt) {
+  ASSERT_TRUE(store_->AddUser("alice", "h1", false, nullptr).ok());
+  const JobRecord kept = Insert("alice"), orphan_queued = Insert("gone"), orphan_done = Insert("gone");
+  bool applied = false;
+  ASSERT_TRUE(store_->MarkRunning(orphan_done.id, 1, &applied).ok());
+  ASSERT_TRUE(store_->FinishJob(orphan_done.id, JobState::kSucceeded, ErrorCode::kOk, "", nullptr).ok());
+  store_.reset();
+  // back to a version-2 store: users.id without AUTOINCREMENT
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(Path().c_str(), &db), SQLITE_OK);
+    const char* sql =
+        "CREATE TABLE users_v2(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, token_hash TEXT NOT NULL UNIQUE, "
+        "admin INTEGER NOT NULL DEFAULT 0, created_ms INTEGER NOT NULL) STRICT;"
+        "INSERT INTO users_v2 SELECT * FROM users; DROP TABLE users; ALTER TABLE users_v2 RENAME TO users;"
+        "PRAGMA user_version = 2;";
+    char* err = nullptr;
+    ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+    sqlite3_close(db);
+  }
+  ASSERT_TRUE(MetadataStore::Open(Path(), &store_).ok());
+  EXPECT_EQ(store_->SchemaVersion(), 3);
+  EXPECT_TRUE(std::filesystem::exists(Path() + ".v2.bak"));
+  JobRecord k, q, d;
+  ASSERT_TRUE(store_->GetJob(kept.id, &k).ok());
+  ASSERT_TRUE(store_->GetJob(orphan_queued.id, &q).ok());
+  ASSERT_TRUE(store_->GetJob(orphan_done.id, &d).ok());
+  EXPECT_EQ(k.owner, "alice");
+  EXPECT_EQ(q.owner, "gone~removed");
+  EXPECT_EQ(q.state, JobState::kCancelled);
+  EXPECT_EQ(q.error_code, ErrorCode::kCancelled);
+  EXPECT_EQ(d.owner, "gone~removed");
+  EXPECT_EQ(d.state, JobState::kSucceeded);
+  // and a user "gone" added now starts with nothing
+  ASSERT_TRUE(store_->AddUser("gone", "h3", false, nullptr).ok());
+  JobFilter f;
+  f.owner = "gone";
+  std::vector<JobRecord> jobs;
+  int64_t total = 0;
+  ASSERT_TRUE(store_->ListJobs(f, &jobs, &total).ok());
+  EXPECT_EQ(total, 0);
 }
 
 TEST_F(MetadataStoreTest, SecondConnectionWritingConcurrentlyNeverSeesDatabaseLocked) {

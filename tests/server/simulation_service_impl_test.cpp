@@ -112,6 +112,47 @@ class SimulationServiceImplTest : public ::testing::Test {
   std::string alice_, bob_, admin_;
 };
 
+TEST_F(SimulationServiceImplTest, RemovingAUserEndsTheirWatchCancelsTheirQueuedJobAndANewUserOfTheNameInheritsNothing) {
+  server_.reset();
+  StartServer(5000, 2ms);  // jobs of about 10 s: two run (two workers), the third waits
+  const v1::Job a = SubmitPreset(alice_), b = SubmitPreset(alice_), c = SubmitPreset(alice_);
+  ASSERT_TRUE(WaitFor([&] { return Get(alice_, a.id()).state() == v1::JOB_STATE_RUNNING; }, 10s));
+  ASSERT_EQ(Get(alice_, c.id()).state(), v1::JOB_STATE_QUEUED);
+  auto ctx = Ctx(alice_, 60);
+  v1::WatchJobRequest wr;
+  wr.set_job_id(a.id());
+  auto reader = stub_->WatchJob(ctx.get(), wr);
+  v1::JobEvent ev;
+  ASSERT_TRUE(reader->Read(&ev));
+
+  ASSERT_TRUE(server_->store()->RemoveUser("alice").ok());
+  const auto t0 = std::chrono::steady_clock::now();
+  while (reader->Read(&ev)) {
+  }
+  const grpc::Status end = reader->Finish();
+  EXPECT_EQ(end.error_code(), grpc::StatusCode::UNAUTHENTICATED) << end.error_message();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s) << "the watch stops streaming";
+  // the queued job is cancelled and never runs
+  JobRecord queued;
+  ASSERT_TRUE(server_->store()->GetJob(std::stoll(c.id()), &queued).ok());
+  EXPECT_EQ(queued.state, JobState::kCancelled);
+  EXPECT_EQ(queued.error_message, "cancelled: its owner was removed");
+  EXPECT_EQ(queued.attempts, 0);
+
+  // alice again: a new user, none of the old one's jobs
+  const std::string alice2 = AddUser("alice", false);
+  v1::ListJobsRequest lr;
+  v1::ListJobsResponse list;
+  auto lctx = Ctx(alice2);
+  ASSERT_TRUE(stub_->ListJobs(lctx.get(), lr, &list).ok());
+  EXPECT_EQ(list.jobs_size(), 0);
+  grpc::Status got;
+  Get(alice2, a.id(), &got);
+  EXPECT_EQ(got.error_code(), grpc::StatusCode::NOT_FOUND);
+  // the admin still sees them, under the archived owner
+  EXPECT_EQ(Get(admin_, b.id()).owner().rfind("alice~removed-", 0), 0u) << Get(admin_, b.id()).owner();
+}
+
 TEST_F(SimulationServiceImplTest, HealthCheckAnswersServingOverLoopback) {
   EXPECT_TRUE(Healthy());
   auto health = grpc::health::v1::Health::NewStub(
