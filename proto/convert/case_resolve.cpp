@@ -137,8 +137,8 @@ std::string JsonPathAt(const std::string& text, size_t at) {
   return path;
 }
 
-// Malformed JSON: names the field path where the parser stopped, and says that JSON has no
-// Infinity or NaN when that is what it met.
+// Malformed JSON at an Infinity or NaN (which JSON does not have): names the field path where the
+// parser stopped and says so.
 void LocateParseError(const std::string& text, std::vector<FieldViolation>* problems) {
   try {
     const json parsed = json::parse(text);
@@ -146,13 +146,14 @@ void LocateParseError(const std::string& text, std::vector<FieldViolation>* prob
   } catch (const json::parse_error& e) {
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
     const std::string path = JsonPathAt(text, at);
+    size_t k = std::min(at, text.size());
+    while (k < text.size() && (text[k] == '+' || text[k] == '-')) ++k;
+    const char c = k < text.size() ? static_cast<char>(text[k] | 0x20) : '\0';  // lower case
+    if (c != 'i' && c != 'n') return;  // other syntax errors keep their line and column only
     for (FieldViolation& v : *problems) {
       if (!v.field.empty()) continue;
       v.field = path;
-      size_t k = std::min(at, text.size());
-      while (k < text.size() && (text[k] == '+' || text[k] == '-')) ++k;
-      const char c = k < text.size() ? static_cast<char>(text[k] | 0x20) : '\0';  // lower case
-      if (c == 'i' || c == 'n') v.description.append(" (JSON has no Infinity or NaN: give a finite number)");
+      v.description.append(" (JSON has no Infinity or NaN: give a finite number)");
     }
   } catch (const json::exception&) {
   }

@@ -163,7 +163,7 @@ TEST_F(CaseResolveTest, NonFiniteNumbersAreRefusedWithTheirPath) {
 TEST_F(CaseResolveTest, MalformedJsonGivesTheLineAndColumn) {
   const auto problems = Problems("{\n  \"soil\": {\"w0_pct\": 120,}\n}");
   ASSERT_EQ(problems.size(), 1u);
-  EXPECT_EQ(problems[0].field, "soil") << "the object where the parser stopped";
+  EXPECT_EQ(problems[0].field, "");
   EXPECT_NE(problems[0].description.find("line 2"), std::string::npos) << problems[0].description;
   EXPECT_NE(problems[0].description.find("column"), std::string::npos) << problems[0].description;
 }

@@ -30,6 +30,17 @@ class MetadataStoreTest : public ::testing::Test {
     return j;
   }
 
+  // Adds a user called `name` and returns how many jobs it owns.
+  int64_t JobsOfANewUserNamed(const std::string& name) {
+    EXPECT_TRUE(store_->AddUser(name, "token-of-new-" + name, false, nullptr).ok());
+    JobFilter f;
+    f.owner = name;
+    std::vector<JobRecord> jobs;
+    int64_t total = -1;
+    EXPECT_TRUE(store_->ListJobs(f, &jobs, &total).ok());
+    return total;
+  }
+
   TempDir dir_;
   std::unique_ptr<MetadataStore> store_;
 };
@@ -291,14 +302,7 @@ TEST_F(MetadataStoreTest, RemovingAUserCancelsTheirQueuedJobsAndArchivesTheirIde
   EXPECT_EQ(q.owner, archived);
   EXPECT_EQ(r.owner, archived);
   EXPECT_EQ(o.owner, "bob");
-  // a new alice owns nothing
-  ASSERT_TRUE(store_->AddUser("alice", "h2", false, nullptr).ok());
-  JobFilter f;
-  f.owner = "alice";
-  std::vector<JobRecord> jobs;
-  int64_t total = 0;
-  ASSERT_TRUE(store_->ListJobs(f, &jobs, &total).ok());
-  EXPECT_EQ(total, 0);
+  EXPECT_EQ(JobsOfANewUserNamed("alice"), 0) << "a new alice owns nothing";
 }
 
 TEST_F(MetadataStoreTest, AUserAddedAfterARemovalNeverGetsTheRemovedUsersId) {
@@ -343,14 +347,7 @@ TEST_F(MetadataStoreTest, VersionTwoStoreIsMigratedArchivingTheJobsOfUsersRemove
   EXPECT_EQ(q.error_code, ErrorCode::kCancelled);
   EXPECT_EQ(d.owner, "gone~removed");
   EXPECT_EQ(d.state, JobState::kSucceeded);
-  // and a user "gone" added now starts with nothing
-  ASSERT_TRUE(store_->AddUser("gone", "h3", false, nullptr).ok());
-  JobFilter f;
-  f.owner = "gone";
-  std::vector<JobRecord> jobs;
-  int64_t total = 0;
-  ASSERT_TRUE(store_->ListJobs(f, &jobs, &total).ok());
-  EXPECT_EQ(total, 0);
+  EXPECT_EQ(JobsOfANewUserNamed("gone"), 0) << "a user \"gone\" added now starts with nothing";
 }
 
 TEST_F(MetadataStoreTest, SecondConnectionWritingConcurrentlyNeverSeesDatabaseLocked) {

@@ -4,6 +4,7 @@
 // run_summary.cpp.
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "io/crack_map.h"
 #include "io/run_writer_impl.h"
@@ -134,7 +135,8 @@ void RunWriter::Impl::Break(const Model& m, const State& s, const BreakEvent& e)
   ScopeTimer timer(&writer_seconds_);
   // up to e only: the driver stamps each break's time and w just before reporting it, so a later
   // break of the same step is not final yet (it is written when reported, or at the next sample)
-  const bool in_list = !s.breaks.empty() && &e >= s.breaks.data() && &e < s.breaks.data() + s.breaks.size();
+  const std::less<const BreakEvent*> before;  // a total order, also for a pointer from elsewhere
+  const bool in_list = !s.breaks.empty() && !before(&e, s.breaks.data()) && before(&e, s.breaks.data() + s.breaks.size());
   FlushEvents(s, in_list ? static_cast<size_t>(&e - s.breaks.data()) + 1 : s.breaks.size());
 }
 
