@@ -142,10 +142,16 @@ RunOutcome Outcome(int64_t id, const Status& st, const RunControl& control, Simu
   if (st.code() == Status::Code::kCancelled || (!st.ok() && control.cancelled())) {
     switch (control.reason()) {
       case RunControl::Reason::kShutdown:
-        // back to the queue from a fresh checkpoint of where it stopped, else from the previous one
+        // back to the queue from a fresh checkpoint of where it stopped, else from the previous one. A
+        // step cut in the middle (a relaxation) is not checkpointed: its resume would not continue the
+        // step, so the run would differ from an uninterrupted one
         out.kind = RunOutcome::Kind::kInterrupted;
-        if (progress->Checkpoint(sim->state()))
+        if (!progress->AtStepBoundary(sim->state())) {
+          spdlog::info("job {}: interrupted in the middle of a step; it resumes from its last checkpoint", id);
+          store->AppendLog(id, "interrupted", "stopped in the middle of a step; resumes from its last checkpoint, if any");
+        } else if (progress->Checkpoint(sim->state())) {
           spdlog::info("job {}: interrupted at t = {:.4g} h; checkpoint saved", id, sim->state().time / 3600.0);
+        }
         return out;
       case RunControl::Reason::kUserCancel:
         out.kind = RunOutcome::Kind::kCancelled;
@@ -171,6 +177,21 @@ RunOutcome Outcome(int64_t id, const Status& st, const RunControl& control, Simu
     out.message = "engine: " + st.ToString();
   }
   return out;
+}
+
+// A run that reached its end but whose results are not all stored (progress rows, the output files;
+// e.g. a full disk) is not done: it fails with the first write that failed.
+void FailIfResultsLost(const JobObserver& progress, const std::vector<std::unique_ptr<Observer>>& outputs, RunOutcome* out) {
+  ServiceStatus lost = progress.store_failure();
+  for (const auto& o : outputs) {
+    const auto* writer = dynamic_cast<const RunWriter*>(o.get());
+    if (lost.ok() && writer != nullptr && !writer->status().ok())
+      lost = ServiceStatus::Error(ErrorCode::kInternal, "output files not written: " + writer->status().message());
+  }
+  if (lost.ok()) return;
+  out->kind = RunOutcome::Kind::kFailed;
+  out->code = lost.code;
+  out->message = lost.message;
 }
 
 // The summary of what the run reached.
@@ -266,6 +287,7 @@ RunOutcome SimulationRunner::Run(const JobRecord& job, RunControl& control) {
 
   RunOutcome out = Outcome(id, st, control, run.sim.get(), &progress, store_);
   if (out.kind == RunOutcome::Kind::kInterrupted) return out;
+  if (out.kind == RunOutcome::Kind::kSucceeded) FailIfResultsLost(progress, outputs, &out);
   out.has_summary = true;
   out.summary = Summarize(st, *run.sim, progress);
   spdlog::info("job {}: finished: {} (t = {:.4g} h, {:.1f} s wall)", id, st.ToString(), out.summary.time / 3600.0,

@@ -264,6 +264,122 @@ TEST_F(MudcrackdTest, WithTlsTheCliConnectsThroughTheServersCertificate) {
   EXPECT_EQ(StopDaemon(), 0);
 }
 
+// A tmpfs of `mb` MiB mounted over `dir` for the test's lifetime (needs root; mounted() false elsewhere),
+// and a file that fills it to the last block and can be removed again.
+class SmallDisk {
+ public:
+  SmallDisk(const std::string& dir, int mb) : dir_(dir) {
+    fs::create_directories(dir);
+    mounted_ = std::system(("mount -t tmpfs -o size=" + std::to_string(mb) + "m tmpfs " + dir + " 2>/dev/null").c_str()) == 0;
+  }
+  ~SmallDisk() {
+    if (mounted_) std::system(("umount -l " + dir_).c_str());
+  }
+  bool mounted() const { return mounted_; }
+  void Fill() {
+    std::ofstream f(fs::path(dir_) / "filler", std::ios::binary | std::ios::app);
+    const std::string block(65536, 'f');
+    while (f.write(block.data(), block.size())) f.flush();
+  }
+  void Free() { fs::remove(fs::path(dir_) / "filler"); }
+
+ private:
+  std::string dir_;
+  bool mounted_ = false;
+};
+
+TEST_F(MudcrackdTest, OnAFullDiskSubmitIsRefusedAndARunningJobFailsWithAReasonOnceSpaceReturns) {
+  SmallDisk disk(Data(), 24);
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  // submitting while the disk is full: RESOURCE_EXHAUSTED saying so, not INTERNAL
+  disk.Fill();
+  {
+    v1::SubmitJobRequest req;
+    req.set_preset("column");
+    v1::Job job;
+    auto ctx = Ctx(alice);
+    const grpc::Status st = stub_->SubmitJob(ctx.get(), req, &job);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << st.error_message();
+    EXPECT_NE(st.error_message().find("disk is full"), std::string::npos) << st.error_message();
+  }
+  disk.Free();
+  // a running job whose results cannot be stored: it ends FAILED with the reason once space returns,
+  // and the watch ends with it
+  // (result.h5 off: an HDF5 file whose writes failed on a full disk makes the library crash at the
+  // daemon's exit, in HDF5's own clean-up; reported separately, see docs/store.md)
+  const v1::Job job = Submit(alice, {"output.checkpoint_every_s=0.5", "output.hdf5=false"}, "demo");
+  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().time_h() > 0.01; }, 60s));
+  Subprocess watch;
+  ASSERT_TRUE(watch.Start({kBin + "/mudcrack", "watch", job.id()}, dir_ / "watch.out", dir_ / "watch.err",
+                          {"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice,
+                           "HOME=" + dir_.path()}));
+  disk.Fill();
+  EXPECT_TRUE(WaitFor([&] { return daemon_->err().find("not stored") != std::string::npos; }, 60s)) << daemon_->err();
+  std::this_thread::sleep_for(2s);
+  EXPECT_NE(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  disk.Free();
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 90s)) << daemon_->err();
+  const v1::Job end = Get(alice, job.id());
+  EXPECT_EQ(end.state(), v1::JOB_STATE_FAILED) << end.error().message();
+  EXPECT_NE(end.error().message().find("not"), std::string::npos) << end.error().message();
+  EXPECT_TRUE(watch.Wait(20s)) << "the watch ends with the job";
+  for (const auto& e : fs::recursive_directory_iterator(Data()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  const int code = StopDaemon();
+  EXPECT_EQ(code, 0) << daemon_->err().substr(daemon_->err().size() > 3000 ? daemon_->err().size() - 3000 : 0);
+}
+
+TEST_F(MudcrackdTest, HostileStringsAreBoundedInErrorsAndEscapedInTheLogAndTheCliListings) {
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  // a 100 kB value: INVALID_ARGUMENT (exit 2) with a short message, not a metadata overflow
+  {
+    std::ofstream f(dir_ / "big.json");
+    f << "{\"preset\": \"column\", \"scene\": \"" << std::string(100000, 'x') << "\"}";
+  }
+  CommandResult big = Cli(alice, {"submit", dir_ / "big.json"});
+  EXPECT_EQ(big.code, 2) << big.err.substr(0, 300);
+  EXPECT_NE(big.err.find("INVALID_ARGUMENT"), std::string::npos) << big.err.substr(0, 300);
+  EXPECT_NE(big.err.find("bytes)"), std::string::npos) << big.err.substr(0, 300);
+  EXPECT_LT(big.err.size(), 4000u);
+  // a refused value with a newline that mimics a log line: the daemon logs the refusal on one line
+  CommandResult forged = Cli(alice, {"submit", "column", "--set", "scene=q\n2026-12-19 00:00:00.000 info job 998: finished: OK"});
+  EXPECT_EQ(forged.code, 2) << forged.err;
+  EXPECT_EQ(std::count(forged.err.begin(), forged.err.end(), '\n'), 1) << forged.err;
+  // a job name with a newline that mimics a log line, a NUL and a terminal escape
+  const std::string name = std::string("n\n2026-12-19 00:00:00.000 info job 999: finished: OK") + '\0' + "z\x1b[2J";
+  v1::SubmitJobRequest req;
+  req.set_preset("column");
+  req.add_overrides("stop.end_time_h=0.5");
+  req.set_name(name);
+  v1::Job job;
+  auto ctx = Ctx(alice);
+  const grpc::Status st = stub_->SubmitJob(ctx.get(), req, &job);
+  if (st.ok()) {
+    CommandResult jobs = Cli(alice, {"jobs"});
+    ASSERT_EQ(jobs.code, 0) << jobs.err;
+    EXPECT_EQ(jobs.out.find('\x1b'), std::string::npos) << "no raw escape reaches the terminal";
+    EXPECT_NE(jobs.out.find("n\\n2026"), std::string::npos) << jobs.out;
+    CommandResult one = Cli(alice, {"show", job.id()});
+    EXPECT_EQ(one.out.find('\x1b'), std::string::npos);
+    EXPECT_NE(one.out.find("\\0z\\x1b[2J"), std::string::npos) << "the NUL does not cut the line short: " << one.out;
+  } else {
+    // refused: the message names the field and is escaped
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_EQ(st.error_message().find('\n'), std::string::npos) << st.error_message();
+    EXPECT_EQ(st.error_message().find('\x1b'), std::string::npos) << st.error_message();
+  }
+  ASSERT_EQ(StopDaemon(), 0);
+  const std::string log = daemon_->err();
+  EXPECT_EQ(log.find("\n2026-12-19 00:00:00.000 info job 999"), std::string::npos) << "a forged log line";
+  EXPECT_EQ(log.find("\n2026-12-19 00:00:00.000 info job 998"), std::string::npos) << "a forged log line";
+  EXPECT_NE(log.find("q\\n2026-12-19 00:00:00.000 info job 998"), std::string::npos) << "the refusal, escaped";
+  EXPECT_EQ(log.find('\x1b'), std::string::npos);
+  EXPECT_EQ(log.find(std::string(1, '\0')), std::string::npos);
+}
+
 TEST_F(MudcrackdTest, SubmitWatchAndResultsOfTheColumnPresetThroughTheCli) {
   std::string alice = AddUser("alice");
   StartDaemon();
