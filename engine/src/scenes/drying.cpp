@@ -181,7 +181,8 @@ CaseSpec Circular(const char* name, double w0_pct) {
 
 CaseSpec Demo() {
   // A strip 40 × 8 × 4 mm of ~1.1 mm particles (resolution 0.8: radii 0.56–0.88 mm; ~500 soil and
-  // ~500 mould particles), drying at 3 mm/h (17× the experiment) with the Werribee tables except:
+  // ~500 mould particles), drying at 3 mm/h (17× the experiment) with the estimated Werribee tables
+  // (docs/parameters.md §3.3; the demo is a showcase, not a validation, and keeps them) except:
   // bonds 3× more brittle (u0 × 0.3), so that damage localises into a crack in a sample this short,
   // and soil–mould bonds as strong as soil–soil ones (mould_strength_factor 1), so that the base still
   // restrains the strip after the first soil–mould bonds let go (with the paper's 0.5 a 40 mm strip
@@ -196,6 +197,7 @@ CaseSpec Demo() {
   c.geometry.height_mm = 4.0;
   c.resolution = 0.8;
   c.threads = 1;
+  SetEstimatedWerribeeClayBonds(&c);
   for (double& u0 : c.bond.softening_um.y) u0 *= 0.3;
   c.bond.mould_strength_factor = 1.0;
   c.evaporation.rate_mm_per_h = {{0.0}, {3.0}};

@@ -43,8 +43,10 @@ CaseSpec FreeShrinkPreset();         // drying.cpp: "free-shrink"
 CaseSpec DemoPreset();               // drying.cpp: "demo"
 CaseSpec ThreePointBendingPreset();  // three_point_bending.cpp: "three-point-bending"
 CaseSpec BondedBarTensionPreset();   // bonded_bar_tension.cpp: "bonded-bar-tension"
-// werribee_clay.cpp: the Werribee clay bond tables (docs/parameters.md §3.3) into c->bond
+// werribee_clay.cpp: the Werribee clay bond tables into c->bond: the estimates of docs/parameters.md §3.3,
+// and (SetWerribeeClayBonds, what the presets use) those with the factors calibrated on SR1 (docs/calibration.md)
 void SetWerribeeClayBonds(CaseSpec* c);
+void SetEstimatedWerribeeClayBonds(CaseSpec* c);  // the literature estimates, before calibration
 // werribee_clay.cpp: a length × width × height mm specimen of that clay at w = 21.3 %, loaded
 // mechanically (no water, no evaporation, no mould), into *c
 void SetWerribeeClaySpecimen(double length_mm, double width_mm, double height_mm, CaseSpec* c);

@@ -1,11 +1,31 @@
-// SetWerribeeClayBonds: the Werribee clay bond tables every preset starts from
-// (docs/parameters.md §3.3): w [%] → E* [kPa], σt0 = σs0 [kPa], u0 [µm]; and SetWerribeeClaySpecimen,
-// what the mechanical test presets (bending, tension) share.
+// The Werribee clay every preset starts from: SetEstimatedWerribeeClayBonds, the bond tables estimated
+// from the literature (docs/parameters.md §3.3): w [%] → E* [kPa], σt0 = σs0 [kPa], u0 [µm];
+// SetWerribeeClayBonds, those tables with the factors calibrated on SR1 (docs/calibration.md, "The SR1
+// calibration"), what the drying presets use; and SetWerribeeClaySpecimen, what the mechanical test
+// presets (bending, tension) share, on the estimated tables.
 #include "scenes/scenes.h"
 
 namespace mudcrack {
 
+namespace {
+
+// Evaluation e5 of docs/calibration/sr1-milestones.json (its calibration.csv holds them to the bit): the
+// contact strength table × 8 (the search's upper bound), the softening table × 2.5, soil–mould bonds at
+// 0.33 of the soil–soil strength. E*(w) and every other factor keep their estimates.
+constexpr double kCalibratedStrengthScale = 8.0;
+constexpr double kCalibratedSofteningScale = 2.5;
+constexpr double kCalibratedMouldStrengthFactor = 0.32987697769322355;
+
+}  // namespace
+
 void SetWerribeeClayBonds(CaseSpec* c) {
+  SetEstimatedWerribeeClayBonds(c);
+  for (double& y : c->bond.tensile_strength_kpa.y) y *= kCalibratedStrengthScale;
+  for (double& y : c->bond.softening_um.y) y *= kCalibratedSofteningScale;
+  c->bond.mould_strength_factor = kCalibratedMouldStrengthFactor;
+}
+
+void SetEstimatedWerribeeClayBonds(CaseSpec* c) {
   const std::vector<double> w = {13, 21.3, 26, 40, 60, 80, 100, 120, 127, 140, 150, 160};
   c->bond.young_modulus_kpa = {w, {36200, 24800, 20000, 10600, 4250, 1710, 688, 277, 201, 111, 71, 45}};
   c->bond.tensile_strength_kpa = {w, {217, 149, 120, 63.4, 25.5, 10.3, 4.13, 1.66, 1.21, 0.67, 0.42, 0.27}};
@@ -20,7 +40,10 @@ void SetWerribeeClaySpecimen(double length_mm, double width_mm, double height_mm
   c->geometry.r_min_mm = 0.45;
   c->geometry.r_max_mm = 0.70;
   c->geometry.boundary_layers = 1.0;  // unused: a specimen has no mould
-  SetWerribeeClayBonds(c);            // evaluated at the specimen's water content
+  // The estimated tables, not the calibrated ones: the SR1 calibration saw w from 160 % down to 117 %
+  // only, and its strength factor (× 8) carried to 21.3 % would put the beam at several times the
+  // strength docs/parameters.md §3.3 estimates, with no bending test to say otherwise (docs/calibration.md).
+  SetEstimatedWerribeeClayBonds(c);   // evaluated at the specimen's water content
   c->coupling.hydraulics = false;
   c->coupling.mechanics = true;
   c->evaporation.enabled = false;
