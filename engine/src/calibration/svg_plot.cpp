@@ -99,7 +99,15 @@ std::string Panel(const PlotPanel& p, double ox, double oy, double w, double h) 
          Px(Y(p.target)) + "\" stroke=\"#2ca02c\" stroke-dasharray=\"5,3\"/>\n";
   g += "<rect x=\"" + Px(ox + left) + "\" y=\"" + Px(oy + top) + "\" width=\"" + Px(pw) + "\" height=\"" + Px(ph) +
        "\" fill=\"none\" stroke=\"#444\"/>\n";
-  for (double t : Ticks(rx.lo, rx.hi)) {
+  // a log axis gets round values of x (1, 2, 5, 10 … or 2, 2.5, 3 … within a decade), placed at log10(x)
+  std::vector<double> xticks;
+  if (p.log_x) {
+    for (double v : Ticks(std::pow(10.0, rx.lo), std::pow(10.0, rx.hi)))
+      if (v > 0) xticks.push_back(std::log10(v));
+  } else {
+    xticks = Ticks(rx.lo, rx.hi);
+  }
+  for (double t : xticks) {
     const std::string label = p.log_x ? Num(std::pow(10.0, t)) : Num(t);
     g += "<line x1=\"" + Px(Xt(t)) + "\" x2=\"" + Px(Xt(t)) + "\" y1=\"" + Px(oy + top + ph) + "\" y2=\"" +
          Px(oy + top + ph + 4) + "\" stroke=\"#444\"/><text x=\"" + Px(Xt(t)) + "\" y=\"" + Px(oy + top + ph + 16) +
@@ -113,7 +121,7 @@ std::string Panel(const PlotPanel& p, double ox, double oy, double w, double h) 
        Escape(p.x_label) + (p.log_x ? " (log)" : "") + "</text>\n";
   g += "<text transform=\"translate(" + Px(ox + 14) + "," + Px(oy + top + ph / 2) +
        ") rotate(-90)\" text-anchor=\"middle\" font-size=\"11\">" + Escape(p.y_label) + "</text>\n";
-  double legend_y = oy + top + 12;
+  double legend_y = oy + top - 4;  // above the frame, under the title
   for (const PlotSeries& s : p.series) {
     std::string path;
     for (size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
