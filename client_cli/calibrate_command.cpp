@@ -53,9 +53,7 @@ CalibrationSpec LoadSpec(const CalibrateArgs& a) {
   std::vector<FieldViolation> problems;
   const std::string dir = std::filesystem::path(a.spec_path).parent_path().string();
   if (!ResolveCalibration(ss.str(), dir.empty() ? "." : dir, &spec, &problems).ok()) {
-    for (const FieldViolation& v : problems)
-      std::fprintf(stderr, "%s: %s%s\n", a.spec_path.c_str(), v.field.empty() ? "" : (v.field + ": ").c_str(),
-                   v.description.c_str());
+    PrintProblems(stderr, a.spec_path, problems);
     Fail(kExitUsage, a.spec_path + ": the calibration spec has " + std::to_string(problems.size()) +
                          (problems.size() == 1 ? " problem" : " problems"));
   }

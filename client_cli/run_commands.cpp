@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "case_convert.h"
+#include "display_text.h"
 #include "mudcrack/case.h"
 #include "mudcrack/case_fields.h"
 #include "mudcrack/outputs.h"
@@ -84,12 +85,19 @@ Status LoadCase(const std::string& arg, const std::vector<std::string>& override
   return s;
 }
 
+}  // namespace
+
+// Each problem on its own line, escaped and bounded (DisplayText: a value may hold anything).
 void PrintProblems(std::FILE* out, const std::string& source, const std::vector<FieldViolation>& problems) {
   for (const FieldViolation& v : problems) {
-    if (v.field.empty()) std::fprintf(out, "%s: %s\n", source.c_str(), v.description.c_str());
-    else std::fprintf(out, "%s: %s: %s\n", source.c_str(), v.field.c_str(), v.description.c_str());
+    const std::string description = DisplayText(v.description);
+    if (v.field.empty()) std::fprintf(out, "%s: %s\n", DisplayText(source).c_str(), description.c_str());
+    else
+      std::fprintf(out, "%s: %s: %s\n", DisplayText(source).c_str(), DisplayText(v.field).c_str(), description.c_str());
   }
 }
+
+namespace {
 
 std::string CountProblems(size_t n) { return std::to_string(n) + (n == 1 ? " problem" : " problems"); }
 

@@ -6,6 +6,11 @@
 #define MUDCRACK_CLIENT_CLI_RUN_COMMANDS_H_
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "mudcrack/case.h"
 
 namespace mudcrack::cli {
 
@@ -18,6 +23,9 @@ inline constexpr int kExitOutputsFailed = 4; // the run finished but some output
 
 // The exit-code table for --help.
 const char* ExitCodesHelp();
+
+// Prints each problem as "source: field: description", escaped and bounded; shared with `calibrate`.
+void PrintProblems(std::FILE* out, const std::string& source, const std::vector<FieldViolation>& problems);
 
 // Adds presets, preset, validate and run to `app`.
 void AddRunCommands(CLI::App& app);
