@@ -1,5 +1,5 @@
 // MeasureBondTension: over the intact bonds, the fraction in tension and the mean normal force of the
-// tensile and of the compressive ones (definitions in crack_analysis.h).
+// tensile and of the compressive ones, and the fraction in compression (definitions in crack_analysis.h).
 #include "step/crack_metrics.h"
 
 #include <algorithm>
@@ -34,6 +34,7 @@ void MeasureBondTension(const Model& m, const State& s, Sample* out) {
     }
   }
   out->tension_fraction = intact > 0 ? static_cast<double>(n_tension) / static_cast<double>(intact) : 0.0;
+  out->compression_fraction = intact > 0 ? static_cast<double>(n_compression) / static_cast<double>(intact) : 0.0;
   out->mean_tensile_force = n_tension > 0 ? f_tension / static_cast<double>(n_tension) : 0.0;
   out->mean_compressive_force = n_compression > 0 ? f_compression / static_cast<double>(n_compression) : 0.0;
 }

@@ -1,7 +1,8 @@
 // AnalyzeCracks and CrackAnalyzer: one Sample's crack and water statistics, gathered from the metrics'
 // files — micro-cracks (microcracks.cpp), soil blocks (soil_blocks.cpp), the top view and its crack
 // intensity factor (top_view.cpp), bond tension (bond_tension.cpp), the water content of the layer's
-// halves (water_profile.cpp) and edge curling (curling.cpp) — plus the mould outline they share.
+// halves (water_profile.cpp) and edge curling (curling.cpp) — plus the mould outline they share; and
+// the force network, crack pattern and void ratio of observables.h for the time series.
 // Definitions in crack_analysis.h.
 #include "step/crack_analysis.h"
 
@@ -10,6 +11,7 @@
 #include <limits>
 
 #include "step/crack_metrics.h"
+#include "step/observables.h"
 
 namespace mudcrack {
 namespace crack_metrics {
@@ -56,7 +58,54 @@ double MeanWaterContent(const Model& m, const State& s) {
   return vs > 0 ? w / (m.soil.specific_gravity * vs) : m.soil.w0;
 }
 
+namespace {
+
+const CrackPatternOptions kPatternOptions;
+
+// The time series' share of the force network (observables.h).
+void FillForceNetwork(const ForceNetwork& net, Sample* out) {
+  out->fabric_tension_anisotropy = net.all.tension.anisotropy;
+  out->fabric_tension_angle_deg = net.all.tension.angle_deg;
+  out->fabric_compression_anisotropy = net.all.compression.anisotropy;
+  out->fabric_compression_angle_deg = net.all.compression.angle_deg;
+  out->lip_tension_fraction = net.lip.tension.fraction;
+  out->lip_compression_fraction = net.lip.compression.fraction;
+  out->interior_tension_fraction = net.interior.tension.fraction;
+  out->interior_compression_fraction = net.interior.compression.fraction;
+}
+
+// Junction branches are followed branch_radii mean initial soil radii, in cells of the view.
+int BranchCells(const Model& m, const TopView& v) {
+  const double r_mean = 0.25 * DefaultLipDistance(m);
+  return v.cell > 0 ? std::max(2, static_cast<int>(std::lround(kPatternOptions.branch_radii * r_mean / v.cell))) : 2;
+}
+
+}  // namespace
+
 CrackAnalyzer::CrackAnalyzer(const CrackAnalysisOptions& options) : options_(options) {}
+
+const CrackPatternOptions& CrackAnalyzer::pattern_options() const { return kPatternOptions; }
+
+double CrackAnalyzer::InitialSampleVolume(const Model& m) {
+  if (volume_model_ == &m && volume_positions_ == m.position0.data() && volume_n_soil_ == m.n_soil)
+    return initial_volume_;
+  State initial;
+  initial.particles.x = m.position0;
+  initial.particles.radius = m.radius0;
+  const TopView& v = RasterizeTopView(m, initial);
+  double area = 0.0, thickness = 0.0;
+  MeasureSampleExtent(m, v, &area, &thickness);
+  initial_volume_ = area * thickness;
+  volume_model_ = &m;
+  volume_positions_ = m.position0.data();
+  volume_n_soil_ = m.n_soil;
+  return initial_volume_;
+}
+
+void CrackAnalyzer::MeasurePattern(const Model& m, const State& s, bool with_angles, CrackPattern* out) {
+  const TopView& v = RasterizeTopView(m, s);
+  MeasureCrackPattern(v, kPatternOptions, BranchCells(m, v), with_angles, out);
+}
 
 void CrackAnalyzer::Reset() {
   tally_state_ = nullptr;
@@ -66,11 +115,13 @@ void CrackAnalyzer::Reset() {
   blocks_broken_ss_ = -1;
   blocks_network_version_ = -1;
   blocks_ = 0;
+  volume_model_ = nullptr;
   network_model_ = nullptr;
   network_n_soil_ = -1;
 }
 
 void CrackAnalyzer::Analyze(const Model& m, const State& s, Sample* out) {
+  const double initial_volume = InitialSampleVolume(m);  // before the current top view: it rasterises
   crack_metrics::MeasureWaterProfile(m, s, out);
 
   // micro-cracks and blocks
@@ -84,7 +135,21 @@ void CrackAnalyzer::Analyze(const Model& m, const State& s, Sample* out) {
   out->crack_intensity =
       view.mould_cells > 0 ? static_cast<double>(view.cracked_cells) / static_cast<double>(view.mould_cells) : 0.0;
 
+  CrackPattern pattern;
+  MeasureCrackPattern(view, kPatternOptions, BranchCells(m, view), false, &pattern);
+  out->strip_cracks = static_cast<int64_t>(pattern.cracks.size());
+  out->soil_cells = static_cast<int64_t>(pattern.cell_area.size());
+  out->crack_width_mean = pattern.mean_width;
+  VoidRatio e;
+  MeasureVoidRatio(m, s, view, initial_volume, &e);
+  out->void_ratio_saturated = e.saturated;
+  out->void_ratio_particles = e.particles;
+  out->void_ratio_sample = e.sample;
+
   crack_metrics::MeasureBondTension(m, s, out);
+  ForceNetwork net;
+  MeasureForceNetwork(m, s, DefaultLipDistance(m), &net);
+  FillForceNetwork(net, out);
   crack_metrics::MeasureCurling(m, s, options_, out);
   out->evaporated = s.hydraulics.evaporated;
   out->evaporation_shortfall = s.hydraulics.shortfall;

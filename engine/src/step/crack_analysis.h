@@ -69,6 +69,9 @@
 
 namespace mudcrack {
 
+struct CrackPattern;         // observables.h
+struct CrackPatternOptions;  // observables.h
+
 // Fills the crack and water fields of *sample (w_mean, w_top, w_bottom, micro-crack counts, blocks,
 // crack_intensity, tension_fraction, mean forces, curling, evaporated, shortfall). Leaves time,
 // steps, wall time, progress and ETA to the caller. Uses default CrackAnalysisOptions and a
@@ -175,6 +178,14 @@ class CrackAnalyzer {
   // The top view of the current state and its cracked cells (buffers reused between calls).
   const TopView& RasterizeTopView(const Model& m, const State& s);
 
+  // V0 = A·H of the initial packing's top view (observables.h), cached per model [m³]. Rasterises the
+  // initial packing when the model changed, so call it before using the current top view.
+  double InitialSampleVolume(const Model& m);
+  // The crack pattern of the current state (observables.h); the intersection angles only when
+  // with_angles. Rasterises the top view.
+  void MeasurePattern(const Model& m, const State& s, bool with_angles, CrackPattern* out);
+  const CrackPatternOptions& pattern_options() const;
+
   // Forgets the incremental state (call before following another run).
   void Reset();
 
@@ -208,6 +219,11 @@ class CrackAnalyzer {
   int64_t blocks_broken_ss_ = -1;
   int64_t blocks_network_version_ = -1;
   int64_t blocks_ = 0;
+  // initial sample volume (InitialSampleVolume), valid for the model it was measured for
+  const Model* volume_model_ = nullptr;
+  const Vec3* volume_positions_ = nullptr;
+  int32_t volume_n_soil_ = -1;
+  double initial_volume_ = 0.0;
   // top view workspace
   TopView view_;
   std::vector<double> scratch_;

@@ -1,6 +1,8 @@
 // MeasureWaterProfile: the soil's mean water content, and that of the top and bottom halves of the
-// initial layer (by initial centre height), solids-weighted (definitions in crack_analysis.h).
+// initial layer (by initial centre height), solids-weighted (definitions in crack_analysis.h); and
+// MeasureDepthProfile, the same in bins of depth (observables.h).
 #include "step/crack_metrics.h"
+#include "step/observables.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,3 +45,38 @@ void MeasureWaterProfile(const Model& m, const State& s, Sample* out) {
 }
 
 }  // namespace mudcrack::crack_metrics
+
+namespace mudcrack {
+
+void MeasureDepthProfile(const Model& m, const State& s, int bins, DepthProfile* out) {
+  bins = std::max(1, bins);
+  out->z_mid.assign(bins, 0.0);
+  out->w.assign(bins, std::numeric_limits<double>::quiet_NaN());
+  out->thickness = 0.0;
+  const int32_t n = std::min<int32_t>(m.n_soil, static_cast<int32_t>(std::min(m.position0.size(), m.radius0.size())));
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+  for (int32_t i = 0; i < n; ++i) {
+    z_lo = std::min(z_lo, m.position0[i].z() - m.radius0[i]);
+    z_hi = std::max(z_hi, m.position0[i].z() + m.radius0[i]);
+  }
+  if (!(z_hi > z_lo)) return;
+  const double h = (z_hi - z_lo) / bins;
+  out->thickness = z_hi - z_lo;
+  for (int k = 0; k < bins; ++k) out->z_mid[k] = (k + 0.5) * h;
+  const double gs = m.soil.specific_gravity;
+  if (s.hydraulics.water.size() < static_cast<size_t>(n) || m.solid_volume.size() < static_cast<size_t>(n) ||
+      !(gs > 0)) {
+    for (double& w : out->w) w = m.soil.w0;
+    return;
+  }
+  std::vector<double> water(bins, 0.0), solids(bins, 0.0);
+  for (int32_t i = 0; i < n; ++i) {
+    const int k = std::clamp(static_cast<int>((m.position0[i].z() - z_lo) / h), 0, bins - 1);
+    water[k] += s.hydraulics.water[i];
+    solids[k] += m.solid_volume[i];
+  }
+  for (int k = 0; k < bins; ++k)
+    if (solids[k] > 0) out->w[k] = water[k] / (gs * solids[k]);
+}
+
+}  // namespace mudcrack
