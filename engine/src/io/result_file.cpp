@@ -11,6 +11,7 @@
 #include "io/hdf5_file.h"
 #include "io/tables.h"
 #include "step/crack_analysis.h"
+#include "step/observables.h"
 
 namespace mudcrack {
 namespace {
@@ -33,7 +34,7 @@ const Field kParticleFields[] = {
 };
 const Field kBondFields[] = {
     {"bonds/damage", "Float", 8, 1}, {"bonds/normal_stress", "Float", 8, 1}, {"bonds/force", "Float", 8, 1},
-    {"bonds/broken", "UChar", 1, 1}, {"/bonds/type", "UChar", 1, 1},
+    {"bonds/broken", "UChar", 1, 1}, {"bonds/near_lip", "UChar", 1, 1}, {"/bonds/type", "UChar", 1, 1},
 };
 
 std::string Dims(int64_t n, int components) {
@@ -260,6 +261,11 @@ Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string
     if (c < static_cast<int32_t>(s.bonds.broken.size())) broken[c] = s.bonds.broken[c];
   }
 
+  // force network groups (observables.h): 1 intact near a crack lip, 0 intact elsewhere, 2 broken or soil–boundary
+  std::vector<uint8_t> near_lip;
+  ForceNetwork net;
+  MeasureForceNetwork(m, s, DefaultLipDistance(m), &net, &near_lip);
+
   std::unique_ptr<H5File> f;
   Status st = H5File::Open(h5_path_, H5File::Mode::kReadWrite, &f);
   if (!st.ok()) return st;
@@ -282,6 +288,7 @@ Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string
   if (st.ok()) st = f->Write(g + "/bonds/normal_stress", stress.data(), {ub});
   if (st.ok()) st = f->Write(g + "/bonds/force", force.data(), {ub});
   if (st.ok()) st = f->Write(g + "/bonds/broken", broken.data(), {ub});
+  if (st.ok()) st = f->Write(g + "/bonds/near_lip", near_lip.data(), {ub});
   if (st.ok()) st = f->Close();
   if (!st.ok()) return st;
   snapshots_.push_back(info);

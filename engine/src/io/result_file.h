@@ -11,6 +11,8 @@
 //     particles/position (N,3) [m]  radius (N) [m]  velocity (N,3) [m/s]  displacement (N,3) [m]
 //     particles/w_pct (N) [%]  theta (N) [-]  saturation (N) [-]  surface (N) uint8 (0/1 top/2 crack)
 //     bonds/damage (B) [-]  normal_stress (B) [Pa, + tension]  force (B) |F| [N]  broken (B) uint8
+//     bonds/near_lip (B) uint8 (1 intact near a crack lip, 0 intact elsewhere, 2 broken or soil–boundary;
+//       step/observables.h)
 //   /timeseries/<column>  the timeseries.csv columns      (written at the end of the run)
 //   /events/<column>      the events.csv columns; type and mode as uint8 codes (see attributes)
 #ifndef MUDCRACK_IO_RESULT_FILE_H_

@@ -9,6 +9,7 @@
 #include "io/run_writer_impl.h"
 #include "io/tables.h"
 #include "mudcrack/simulation.h"
+#include "step/observables.h"
 
 namespace mudcrack {
 namespace {
@@ -135,6 +136,16 @@ Json LoadingJson(const std::vector<Sample>& samples) {
           {"final_displacement_mm", 1e3 * samples.back().displacement}};
 }
 
+// Mechanics scenes: the load–displacement curve of the time series (displacement [mm], load [N]).
+Json LoadCurveJson(const std::vector<Sample>& samples) {
+  Json d = Json::array(), f = Json::array();
+  for (const Sample& k : samples) {
+    d.push_back(Number(1e3 * k.displacement));
+    f.push_back(Number(k.load));
+  }
+  return {{"displacement_mm", d}, {"load_n", f}};
+}
+
 Json StepsJson(const Model& m, const State& s) {
   return {{"hydraulic", s.counters.hydraulic_steps},
           {"mechanical", s.counters.mechanical_steps},
@@ -196,7 +207,12 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   j["first_macro_crack"] = s.crack_history.rises.empty() ? Json(nullptr) : RiseJson(s.crack_history.rises[0]);
   j["first_macro_crack_criterion"] = MacroCrackCriterion(depth_fraction);
   j["microcracks"] = MicrocracksJson(tally);
-  if (loading_ && !samples_.empty()) j["loading"] = LoadingJson(samples_);
+  if (loading_ && !samples_.empty()) {
+    j["loading"] = LoadingJson(samples_);
+    j["loading"]["curve"] = LoadCurveJson(samples_);
+  }
+  j["observables"] = ObservablesJson(m, s);
+  j["observables_definitions"] = ObservablesDefinitions();
   j["steps"] = StepsJson(m, s);
   j["wall_seconds"] = wall;
   AddStageTimes(profile_, &j);
@@ -209,15 +225,101 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   return j;
 }
 
+// The observables of observables.h for one state: force network, depth profile, crack pattern (with
+// the intersection angles), void ratio.
+Json RunWriter::Impl::ObservablesJson(const Model& m, const State& s) {
+  auto tensor = [](const std::array<double, 6>& t) {
+    return Json{{"xx", t[0]}, {"yy", t[1]}, {"zz", t[2]}, {"xy", t[3]}, {"xz", t[4]}, {"yz", t[5]}};
+  };
+  auto fabric = [&](const ForceFabric& f) {
+    return Json{{"bonds", f.bonds},
+                {"fraction", f.fraction},
+                {"mean_force_n", f.mean_force},
+                {"anisotropy", f.anisotropy},
+                {"angle_deg", f.angle_deg},
+                {"tensor", tensor(f.tensor)}};
+  };
+  auto group = [&](const ForceGroup& g) {
+    return Json{{"intact", g.intact}, {"tension", fabric(g.tension)}, {"compression", fabric(g.compression)}};
+  };
+  const double v0 = analyzer_.InitialSampleVolume(m);  // before the current top view
+  ForceNetwork net;
+  MeasureForceNetwork(m, s, DefaultLipDistance(m), &net);
+  DepthProfile profile;
+  MeasureDepthProfile(m, s, kDepthBins, &profile);
+  Json z = Json::array(), w = Json::array();
+  for (size_t k = 0; k < profile.w.size(); ++k) {
+    z.push_back(1e3 * profile.z_mid[k]);
+    w.push_back(Number(100.0 * profile.w[k]));
+  }
+  CrackPattern pattern;
+  analyzer_.MeasurePattern(m, s, true, &pattern);
+  Json cracks = Json::array(), spacing = Json::array(), areas = Json::array(), angles = Json::array();
+  for (const StripCrack& c : pattern.cracks)
+    cracks.push_back({{"position_mm", 1e3 * c.position}, {"angle_deg", c.angle_deg}, {"width_mm", 1e3 * c.width}});
+  for (double d : pattern.spacing) spacing.push_back(1e3 * d);
+  for (double a : pattern.cell_area) areas.push_back(1e6 * a);
+  for (double a : pattern.intersection_angles_deg) angles.push_back(a);
+  VoidRatio e;
+  MeasureVoidRatio(m, s, analyzer_.RasterizeTopView(m, s), v0, &e);
+  const bool two_d = m.dimension == 2;
+  return {{"force_network",
+           {{"lip_distance_mm", 1e3 * net.lip_distance},
+            {"all", group(net.all)},
+            {"near_lips", group(net.lip)},
+            {"interiors", group(net.interior)}}},
+          {"water_profile", {{"bins", kDepthBins}, {"thickness_mm", 1e3 * profile.thickness}, {"z_mm", z}, {"w_pct", w}}},
+          {"crack_pattern",
+           {{"strip", pattern.strip},
+            {"long_axis", pattern.long_axis_y ? "y" : "x"},
+            {"strip_cracks", cracks},
+            {"spacing_mm", spacing},
+            {"soil_cells", static_cast<int64_t>(pattern.cell_area.size())},
+            {"cell_area_mm2", areas},
+            {two_d ? "crack_length_mm" : "crack_area_mm2", (two_d ? 1e3 : 1e6) * pattern.crack_area},
+            {"mean_width_mm", 1e3 * pattern.mean_width},
+            {"junctions", pattern.junctions},
+            {"intersection_angles_deg", angles}}},
+          {"void_ratio",
+           {{"saturated", e.saturated},
+            {"particles", e.particles},
+            {"sample", e.sample},
+            {"plan_area_mm2", 1e6 * e.plan_area},
+            {"thickness_mm", 1e3 * e.thickness}}}};
+}
+
+// The definitions behind "observables", in words (engine/src/step/observables.h).
+Json RunWriter::Impl::ObservablesDefinitions() {
+  return {{"force_network",
+           "intact soil-soil bonds; per sign of the normal stress (tension > 0), the fabric F_ab = sum |f| n_a n_b / "
+           "sum |f| (f the normal force, n the unit normal); in-plane (x-y, 2D x-z) anisotropy (l1 - l2)/(l1 + l2) and "
+           "direction of l1 from +x in (-90, 90] deg; near_lips: the bond's midpoint lies within lip_distance_mm (4 mean "
+           "initial radii) of a soil particle that lost a soil-soil bond; interiors: the others"},
+          {"water_profile", "soil particles in bins of equal height of the initial layer by initial centre height, "
+                            "bin 0 at the base; solids-weighted mean w per bin (null: empty)"},
+          {"crack_pattern",
+           "from the top view's cracked cells (those of the CIF): soil cells are 4-connected uncracked mould cells of at "
+           "least 0.2 % of the mould area; a strip (rectangular, long side >= 3 x short) has a crack crossing it where "
+           "a cracked run of the centre line (not at the mould's ends) has cracked runs on both quarter lines within one "
+           "width: position along the long axis, angle to it (90 across), width = run length x sin(angle); mean width "
+           "= 2 x cracked area / crack edge length; intersection angles between neighbouring branches at the junctions "
+           "of the thinned (Zhang-Suen) crack network, branches followed 6 mean radii"},
+          {"void_ratio", "saturated = Gs w; particles = sum V_i / sum Vs_i - 1; sample = (1 + e0) V / V0 - 1, V = plan "
+                         "area where soil is seen at the surface x mean surface height above the mould base, V0 the "
+                         "same of the initial packing"}};
+}
+
 // What was written: rows, snapshots and crack maps, and the targets the run never reached.
 Json RunWriter::Impl::OutputsJson() const {
   auto listed = [](const std::vector<Written>& v) {
     Json a = Json::array();
-    for (const Written& w : v)
+    for (const Written& w : v) {
       a.push_back({{"name", w.name},
                    {"target_w_pct", Number(w.target_w_pct)},
                    {"w_mean_pct", w.w_mean_pct},
                    {"time_h", w.time_h}});
+      if (!w.observables.is_null()) a.back()["observables"] = w.observables;
+    }
     return a;
   };
   Json missed = Json::array();

@@ -31,7 +31,7 @@ void RunWriter::Impl::Snapshot(const Model& m, const State& s, const std::string
     result_.reset();
     return;
   }
-  snapshots_.push_back({label, target_w_pct, 100.0 * w, s.time / 3600.0});
+  snapshots_.push_back({label, target_w_pct, 100.0 * w, s.time / 3600.0, ObservablesJson(m, s)});
 }
 
 void RunWriter::Impl::CrackMap(const Model& m, const State& s, const std::string& file, double target_w_pct) {

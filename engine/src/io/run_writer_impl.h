@@ -48,6 +48,7 @@ class RunWriter::Impl {
     double target_w_pct;  // NaN: initial/final
     double w_mean_pct;
     double time_h;
+    Json observables = nullptr;  // a snapshot's observables (run_summary.cpp's ObservablesJson)
   };
 
   void Report(const char* channel, const Status& st);
@@ -61,6 +62,10 @@ class RunWriter::Impl {
   // summary.json (run_summary.cpp): the whole document, and its sections that list this writer's files
   Json SummaryJson(const Model& m, const State& s, const Status& status);
   Json OutputsJson() const;
+  // the observables of observables.h for one state, and their definitions (run_summary.cpp)
+  Json ObservablesJson(const Model& m, const State& s);
+  static Json ObservablesDefinitions();
+  static constexpr int kDepthBins = 10;
   Json CaseJson(const Model& m) const;
 
   std::string dir_;

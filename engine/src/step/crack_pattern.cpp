@@ -212,7 +212,8 @@ void MeasureAngles(const TopView& v, int branch_cells, CrackPattern* out) {
       }
     }
     const double cx = sx / members.size(), cy = sy / members.size();
-    // branch starts: skeleton cells next to the cluster, one per group of touching ones
+    // branch starts: the skeleton cells next to the cluster, all marked so that no branch runs into
+    // another's start (two starts on one branch: the second finds its way taken and is a spur)
     ++stamp;
     for (size_t c : members) mark[c] = stamp;
     starts.clear();
@@ -222,13 +223,8 @@ void MeasureAngles(const TopView& v, int branch_cells, CrackPattern* out) {
         if (!set(x + dx8[k], y + dy8[k])) continue;
         const size_t d = static_cast<size_t>(y + dy8[k]) * nx + x + dx8[k];
         if (mark[d] == stamp) continue;
-        bool touches = false;
-        for (size_t s0 : starts) {
-          const int ddx = static_cast<int>(s0 % nx) - (x + dx8[k]), ddy = static_cast<int>(s0 / nx) - (y + dy8[k]);
-          touches = touches || (std::abs(ddx) <= 1 && std::abs(ddy) <= 1);
-        }
         mark[d] = stamp;
-        if (!touches) starts.push_back(d);
+        starts.push_back(d);
       }
     }
     // follow each branch
