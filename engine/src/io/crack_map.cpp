@@ -1,15 +1,22 @@
-// Crack maps: the analyzer's top view drawn as an RGB picture (see crack_map.h).
+// Crack maps: the continuum top view drawn as an RGB picture, with its legend (see crack_map.h).
 #include "io/crack_map.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
+
+#include "step/observables.h"
 
 namespace mudcrack {
 namespace {
 
 // Pixels per cell: small samples are scaled up so the picture is at least ~600 px on its long side.
 int ScaleFor(int nx, int ny) { return std::clamp(600 / std::max(1, std::max(nx, ny)), 1, 8); }
+
+// Height of the legend band under a top view `width` pixels wide [px].
+int LegendBandPx(int width) { return width >= 500 ? 28 : 20; }
 
 void FillBlock(RgbImage* image, int px, int py, int scale, Rgb c) {
   for (int dy = 0; dy < scale; ++dy)
@@ -35,34 +42,112 @@ Rgb SoilColour(const Model& m, double w, double shade) {
   return c;
 }
 
-void RenderTopView(const Model& m, const State& s, const TopView& v, RgbImage* image) {
+// --- labels: a 5 × 7 pixel font for the scale bar and the water content ---
+struct Glyph {
+  char c;
+  const char* rows[7];
+};
+constexpr Glyph kGlyphs[] = {
+    {'0', {" ### ", "#   #", "#  ##", "# # #", "##  #", "#   #", " ### "}},
+    {'1', {"  #  ", " ##  ", "  #  ", "  #  ", "  #  ", "  #  ", " ### "}},
+    {'2', {" ### ", "#   #", "    #", "   # ", "  #  ", " #   ", "#####"}},
+    {'3', {"#####", "   # ", "  #  ", "   # ", "    #", "#   #", " ### "}},
+    {'4', {"   # ", "  ## ", " # # ", "#  # ", "#####", "   # ", "   # "}},
+    {'5', {"#####", "#    ", "#### ", "    #", "    #", "#   #", " ### "}},
+    {'6', {"  ## ", " #   ", "#    ", "#### ", "#   #", "#   #", " ### "}},
+    {'7', {"#####", "    #", "   # ", "  #  ", " #   ", " #   ", " #   "}},
+    {'8', {" ### ", "#   #", "#   #", " ### ", "#   #", "#   #", " ### "}},
+    {'9', {" ### ", "#   #", "#   #", " ####", "    #", "   # ", " ##  "}},
+    {'.', {"     ", "     ", "     ", "     ", "     ", " ##  ", " ##  "}},
+    {'%', {"##   ", "##  #", "   # ", "  #  ", " #   ", "#  ##", "   ##"}},
+    {'=', {"     ", "     ", "#####", "     ", "#####", "     ", "     "}},
+    {'m', {"     ", "     ", "## # ", "# # #", "# # #", "#   #", "#   #"}},
+    {'w', {"     ", "     ", "#   #", "#   #", "# # #", "# # #", " # # "}},
+    {'t', {"  #  ", "  #  ", "#####", "  #  ", "  #  ", "  #  ", "   ##"}},
+    {'h', {"#    ", "#    ", "# ## ", "##  #", "#   #", "#   #", "#   #"}},
+};
+
+// Draws `text` with its top-left corner at (x, y), each font pixel k × k; returns the width drawn [px].
+int DrawText(RgbImage* image, int x, int y, int k, const std::string& text, Rgb colour) {
+  int cx = x;
+  for (char ch : text) {
+    for (const Glyph& g : kGlyphs)
+      if (g.c == ch)
+        for (int r = 0; r < 7; ++r)
+          for (int c = 0; c < 5; ++c)
+            if (g.rows[r][c] == '#')
+              for (int dy = 0; dy < k; ++dy)
+                for (int dx = 0; dx < k; ++dx) {
+                  const int px = cx + c * k + dx, py = y + r * k + dy;
+                  if (px >= 0 && py >= 0 && px < image->width && py < image->height) image->Set(px, py, colour);
+                }
+    cx += 6 * k;
+  }
+  return cx - x;
+}
+
+// The scale bar's length: the largest of 1, 2, 5 × 10^n mm not over a quarter of the picture's width.
+double ScaleBarMm(double width_mm) {
+  double best = 0.1;
+  for (double decade = 0.1; decade <= 1000.0; decade *= 10.0)
+    for (double f : {1.0, 2.0, 5.0})
+      if (f * decade <= 0.25 * width_mm) best = f * decade;
+  return best;
+}
+
+std::string Fixed(double v, int decimals) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
+// The band under the map: a scale bar with its length, and the mean water content and time.
+void DrawLegend(const Model& m, const State& s, double cell, int scale, int band_top, RgbImage* image) {
+  const int k = image->width >= 500 ? 2 : 1;  // font pixel
+  const int y = band_top + 6;
+  const double bar_mm = ScaleBarMm(image->width / static_cast<double>(scale) * cell * 1e3);
+  const int bar_px = std::max(1, static_cast<int>(std::lround(bar_mm * 1e-3 / cell * scale)));
+  for (int dy = 0; dy < 3 * k; ++dy)
+    for (int dx = 0; dx < bar_px; ++dx)
+      if (8 + dx < image->width) image->Set(8 + dx, y + 2 * k + dy, kLabelColour);
+  DrawText(image, 8 + bar_px + 4 * k, y, k, Fixed(bar_mm, bar_mm < 1.0 ? 1 : 0) + " mm", kLabelColour);
+  const std::string label = "w = " + Fixed(100.0 * MeanWaterContent(m, s), 1) + " %   t = " + Fixed(s.time / 3600.0, 1) + " h";
+  const int width = static_cast<int>(label.size()) * 6 * k;
+  DrawText(image, std::max(0, image->width - width - 8), y, k, label, kLabelColour);
+}
+
+// The map's own top view: cells of at most kMapCell, for a 1 mm crack to span several.
+constexpr double kMapCell = 0.25e-3;  // [m]
+
+void RenderTopView(const Model& m, const State& s, const CrackAnalyzer& analyzer, RgbImage* image) {
+  CrackAnalysisOptions o = analyzer.options();
+  double r_min = std::numeric_limits<double>::infinity();
+  for (int32_t i = 0; i < m.n_soil && i < static_cast<int32_t>(m.radius0.size()); ++i) r_min = std::min(r_min, m.radius0[i]);
+  if (std::isfinite(r_min) && r_min > 0) o.cell_radii = std::min(o.cell_radii, kMapCell / r_min);
+  CrackAnalyzer fine(o);
+  const TopView& v = fine.RasterizeTopView(m, s);
+  BondCover cover;
+  CoverBonds(m, s, v, &cover);
+  // a wall gap counts once it is as large as a grain's footprint
+  double r_mean = 0.0;
+  for (int32_t i = 0; i < m.n_soil && i < static_cast<int32_t>(m.radius0.size()); ++i) r_mean += m.radius0[i];
+  r_mean = m.n_soil > 0 ? r_mean / m.n_soil : 0.0;
+  const int64_t grain_cells = static_cast<int64_t>(std::ceil(4.0 * r_mean * r_mean / (v.cell * v.cell)));
+  std::vector<int32_t> soil;
+  ContinuumSoil(v, cover, grain_cells, &soil);
   const int scale = ScaleFor(v.nx, v.ny);
-  image->Resize(v.nx * scale, v.ny * scale, kBackgroundColour);
-  // light from the north-west, a little above the horizon; a flat surface gets shade 1
-  const double lx = -1.0, ly = 1.0, lz = 1.5, ln = std::sqrt(lx * lx + ly * ly + lz * lz);
-  const double flat = lz / ln;
-  auto h_at = [&](int ix, int iy, double fallback) {
-    if (ix < 0 || iy < 0 || ix >= v.nx || iy >= v.ny) return fallback;
-    const double h = v.height[static_cast<size_t>(iy) * v.nx + ix];
-    return std::isfinite(h) ? h : fallback;
-  };
+  const int band = LegendBandPx(v.nx * scale);
+  image->Resize(v.nx * scale, v.ny * scale + band, kBackgroundColour);
   for (int iy = 0; iy < v.ny; ++iy) {
     const double y = v.CellCentreY(iy);
     for (int ix = 0; ix < v.nx; ++ix) {
       const size_t c = static_cast<size_t>(iy) * v.nx + ix;
       const double x = v.CellCentreX(ix);
       Rgb colour = kBackgroundColour;
-      if (v.in_mould[c] && v.cracked[c]) {
-        colour = kCrackColour;
+      if (v.in_mould[c] && soil[c] != -1) {
+        colour = SoilColour(m, soil[c] >= 0 ? ParticleW(m, s, soil[c]) : MeanWaterContent(m, s), 1.0);
       } else if (v.in_mould[c]) {
-        // relief shading from the height gradient, darker where one looks down into a hollow
-        const double h = v.height[c];
-        const double hx = (h_at(ix + 1, iy, h) - h_at(ix - 1, iy, h)) / (2 * v.cell);
-        const double hy = (h_at(ix, iy + 1, h) - h_at(ix, iy - 1, h)) / (2 * v.cell);
-        const double lambert = std::max(0.0, (-hx * lx - hy * ly + lz) / (ln * std::sqrt(hx * hx + hy * hy + 1.0)));
-        double shade = std::clamp(0.75 + 0.25 * lambert / flat, 0.55, 1.1);
-        if (v.crack_depth > 0) shade *= 1.0 - 0.3 * std::clamp((v.surface[c] - h) / v.crack_depth, 0.0, 1.0);
-        colour = SoilColour(m, ParticleW(m, s, v.owner[c]), shade);
+        colour = kCrackColour;
       } else {
         // outside the mould: its outline, 1.5 cells wide, else background
         double d;
@@ -78,6 +163,7 @@ void RenderTopView(const Model& m, const State& s, const TopView& v, RgbImage* i
       FillBlock(image, ix * scale, (v.ny - 1 - iy) * scale, scale, colour);
     }
   }
+  DrawLegend(m, s, v.cell, scale, v.ny * scale, image);
 }
 
 // 2D slices: the x–z section, every disc drawn (boundary discs in the mould colour), voids inside
@@ -139,11 +225,10 @@ void RenderSideView(const Model& m, const State& s, const TopView& v, RgbImage* 
 }  // namespace
 
 void RenderCrackMap(const Model& m, const State& s, CrackAnalyzer* analyzer, RgbImage* image) {
-  const TopView& v = analyzer->RasterizeTopView(m, s);
   if (m.dimension == 2)
-    RenderSideView(m, s, v, image);
+    RenderSideView(m, s, analyzer->RasterizeTopView(m, s), image);
   else
-    RenderTopView(m, s, v, image);
+    RenderTopView(m, s, *analyzer, image);
 }
 
 Status WriteCrackMap(const std::string& path, const Model& m, const State& s, CrackAnalyzer* analyzer) {

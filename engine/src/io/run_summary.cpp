@@ -261,7 +261,12 @@ Json RunWriter::Impl::ObservablesJson(const Model& m, const State& s) {
   for (double a : pattern.cell_area) areas.push_back(1e6 * a);
   for (double a : pattern.intersection_angles_deg) angles.push_back(a);
   VoidRatio e;
-  MeasureVoidRatio(m, s, analyzer_.RasterizeTopView(m, s), v0, &e);
+  const TopView& view = analyzer_.RasterizeTopView(m, s);
+  MeasureVoidRatio(m, s, view, v0, &e);
+  BondCover cover;
+  CoverBonds(m, s, view, &cover);
+  double across_broken = 0.0, across_intact = 0.0;
+  ShareOfCrackedCells(view, cover, &across_broken, &across_intact);
   const bool two_d = m.dimension == 2;
   return {{"force_network",
            {{"lip_distance_mm", 1e3 * net.lip_distance},
@@ -279,7 +284,9 @@ Json RunWriter::Impl::ObservablesJson(const Model& m, const State& s) {
             {two_d ? "crack_length_mm" : "crack_area_mm2", (two_d ? 1e3 : 1e6) * pattern.crack_area},
             {"mean_width_mm", 1e3 * pattern.mean_width},
             {"junctions", pattern.junctions},
-            {"intersection_angles_deg", angles}}},
+            {"intersection_angles_deg", angles},
+            {"cif_share_across_broken_bonds", across_broken},
+            {"cif_share_across_intact_bonds", across_intact}}},
           {"void_ratio",
            {{"saturated", e.saturated},
             {"particles", e.particles},
@@ -295,15 +302,19 @@ Json RunWriter::Impl::ObservablesDefinitions() {
            "sum |f| (f the normal force, n the unit normal); in-plane (x-y, 2D x-z) anisotropy (l1 - l2)/(l1 + l2) and "
            "direction of l1 from +x in (-90, 90] deg; near_lips: the bond's midpoint lies within lip_distance_mm (4 mean "
            "initial radii) of a soil particle that lost a soil-soil bond; interiors: the others"},
-          {"water_profile", "soil particles in bins of equal height of the initial layer by initial centre height, "
-                            "bin 0 at the base; solids-weighted mean w per bin (null: empty)"},
+          {"water_profile", "soil particles binned by initial centre height, bins of equal height over the range of the "
+                            "initial centres (bin 0 at the base); z_mm: bin centres above the initial layer's base "
+                            "(lowest z0 - r0); solids-weighted mean w per bin (null: empty)"},
           {"crack_pattern",
            "from the top view's cracked cells (those of the CIF): soil cells are 4-connected uncracked mould cells of at "
            "least 0.2 % of the mould area; a strip (rectangular, long side >= 3 x short) has a crack crossing it where "
            "a cracked run of the centre line (not at the mould's ends) has cracked runs on both quarter lines within one "
            "width: position along the long axis, angle to it (90 across), width = run length x sin(angle); mean width "
            "= 2 x cracked area / crack edge length; intersection angles between neighbouring branches at the junctions "
-           "of the thinned (Zhang-Suen) crack network, branches followed 6 mean radii"},
+           "of the thinned (Zhang-Suen) crack network, branches followed 6 mean radii; cif_share_across_broken_bonds / "
+           "_intact_bonds: of the CIF's cracked cells, the shares under the bridge (the band between the two grains, "
+           "step/observables.h) of a broken / intact soil-soil bond between two surface particles (an intact one: a "
+           "pore the CIF counts, not a crack)"},
           {"void_ratio", "saturated = Gs w; particles = sum V_i / sum Vs_i - 1; sample = (1 + e0) V / V0 - 1, V = plan "
                          "area where soil is seen at the surface x mean surface height above the mould base, V0 the "
                          "same of the initial packing"}};

@@ -12,9 +12,10 @@
 //    (2D: +z), in (−90°, 90°]. Groups: all bonds; bonds near a crack lip — the bond's midpoint lies
 //    within lip_distance (default 4 mean initial soil radii, two grain diameters) of a soil particle
 //    that has lost a soil–soil bond; and the others (block interiors).
-//  * depth profile: the soil particles binned by initial centre height over the initial layer (the
-//    range of z0 ± r0 of the soil, bins of equal height, bin 0 at the base), solids-weighted mean w per
-//    bin (NaN for an empty bin).
+//  * depth profile: the soil particles binned by initial centre height z0, bins of equal height over
+//    the range of the initial centres (the lowest centre opens bin 0, the highest closes the last),
+//    solids-weighted mean w per bin (NaN for an empty bin); bin centres as heights above the initial
+//    layer's base (the lowest z0 − r0).
 //  * crack pattern, from the top view's cracked cells (the same cells as the CIF):
 //    - soil cells: 4-connected components of the mould cells that are not cracked, of at least
 //      min_cell_fraction of the mould area (smaller ones are crumbs); their areas.
@@ -38,6 +39,15 @@
 //    volume — A the plan area of the mould cells where soil is seen at the surface (not below the crack
 //    depth), H the mean local-surface height over them above the mould base — V0 the same measure of
 //    the initial packing, e0 = Σ V0_i / Σ Vs_i − 1.
+//  * continuum view (continuum_view.cpp): a soil particle is at the surface when its top lies within
+//    the crack depth of the local surface over its centre. Each soil–soil bond between two surface
+//    particles covers the band between them (its bridge): the cells that project onto the plan segment
+//    joining their centres within a half-width of it — intact: max(min(r_i, r_j), 0.55 L), L the pair's
+//    plan distance (so the pore amid four bonded grains of a square is covered, and a bridge reaches no
+//    further sideways than the grains' stamped discs); broken: 0.55 (r_i + r_j). The continuum's soil: mould cells where a surface grain is seen (the top view's owner,
+//    not below the crack depth) or that an intact bond's bridge covers, and the closed pores left
+//    between them; open (dark) only where such a gap crosses a broken bond's bridge or is a gap of at
+//    least a grain's footprint at the mould wall — where bonds broke or the layer left the wall.
 #ifndef MUDCRACK_STEP_OBSERVABLES_H_
 #define MUDCRACK_STEP_OBSERVABLES_H_
 
@@ -81,9 +91,9 @@ void FabricOf(const std::vector<Vec3>& n, const std::vector<double>& f, bool two
 
 // --- water content against depth (water_profile.cpp) ---
 struct DepthProfile {
-  std::vector<double> z_mid;  // bin centres above the layer's initial base [m]
+  std::vector<double> z_mid;  // bin centres above the layer's initial base (lowest z0 − r0) [m]
   std::vector<double> w;      // solids-weighted mean w per bin [-] (NaN: empty)
-  double thickness = 0.0;     // initial layer thickness [m]
+  double thickness = 0.0;     // initial layer thickness, highest z0 + r0 − lowest z0 − r0 [m]
 };
 void MeasureDepthProfile(const Model& m, const State& s, int bins, DepthProfile* out);
 
@@ -128,6 +138,22 @@ struct VoidRatio {
 void MeasureSampleExtent(const Model& m, const TopView& v, double* plan_area, double* thickness);
 // The void ratios; v is the current top view, initial_volume V0 = A·H of the initial packing [m³].
 void MeasureVoidRatio(const Model& m, const State& s, const TopView& v, double initial_volume, VoidRatio* out);
+
+// --- continuum view (continuum_view.cpp) ---
+struct BondCover {
+  std::vector<int32_t> intact_owner;  // per cell: the higher particle of an intact bridge over it, −1: none
+  std::vector<uint8_t> broken;        // per cell: 1 when a broken bond's bridge covers it
+};
+void CoverBonds(const Model& m, const State& s, const TopView& v, BondCover* out);
+// Per cell: the soil particle the continuum shows there, −1 where it is open (or outside the mould),
+// kPoreCell for soil whose colour no grain in its row gives. Open: a region (8-connected) of cells with
+// no grain seen and no intact bridge that crosses a broken bond's bridge, or touches the mould's edge
+// with at least min_wall_gap_cells cells (the layer left the wall); smaller closed pores are soil.
+inline constexpr int32_t kPoreCell = -2;
+void ContinuumSoil(const TopView& v, const BondCover& cover, int64_t min_wall_gap_cells,
+                   std::vector<int32_t>* soil_owner);
+// Of the top view's cracked cells (the CIF's), the shares under a broken and under an intact bond's bridge.
+void ShareOfCrackedCells(const TopView& v, const BondCover& cover, double* across_broken, double* across_intact);
 
 }  // namespace mudcrack
 

@@ -54,15 +54,19 @@ void MeasureDepthProfile(const Model& m, const State& s, int bins, DepthProfile*
   out->w.assign(bins, std::numeric_limits<double>::quiet_NaN());
   out->thickness = 0.0;
   const int32_t n = std::min<int32_t>(m.n_soil, static_cast<int32_t>(std::min(m.position0.size(), m.radius0.size())));
-  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+  // the layer: z0 ± r0 of the soil; the bins: the range of the initial centres
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo, c_lo = z_lo, c_hi = -z_lo;
   for (int32_t i = 0; i < n; ++i) {
-    z_lo = std::min(z_lo, m.position0[i].z() - m.radius0[i]);
-    z_hi = std::max(z_hi, m.position0[i].z() + m.radius0[i]);
+    const double z = m.position0[i].z();
+    z_lo = std::min(z_lo, z - m.radius0[i]);
+    z_hi = std::max(z_hi, z + m.radius0[i]);
+    c_lo = std::min(c_lo, z);
+    c_hi = std::max(c_hi, z);
   }
   if (!(z_hi > z_lo)) return;
-  const double h = (z_hi - z_lo) / bins;
   out->thickness = z_hi - z_lo;
-  for (int k = 0; k < bins; ++k) out->z_mid[k] = (k + 0.5) * h;
+  const double h = c_hi > c_lo ? (c_hi - c_lo) / bins : 0.0;
+  for (int k = 0; k < bins; ++k) out->z_mid[k] = c_lo - z_lo + (k + 0.5) * h;
   const double gs = m.soil.specific_gravity;
   if (s.hydraulics.water.size() < static_cast<size_t>(n) || m.solid_volume.size() < static_cast<size_t>(n) ||
       !(gs > 0)) {
@@ -71,7 +75,7 @@ void MeasureDepthProfile(const Model& m, const State& s, int bins, DepthProfile*
   }
   std::vector<double> water(bins, 0.0), solids(bins, 0.0);
   for (int32_t i = 0; i < n; ++i) {
-    const int k = std::clamp(static_cast<int>((m.position0[i].z() - z_lo) / h), 0, bins - 1);
+    const int k = h > 0 ? std::clamp(static_cast<int>((m.position0[i].z() - c_lo) / h), 0, bins - 1) : 0;
     water[k] += s.hydraulics.water[i];
     solids[k] += m.solid_volume[i];
   }

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "lattice_sample.h"
+#include "step/observables.h"
 
 namespace mudcrack {
 namespace {
@@ -48,24 +50,68 @@ TEST_F(CrackMapTest, IntactSampleShowsNoCrackPixels) {
   EXPECT_GT(img.width, img.height) << "the 40 × 6 mould is drawn wide";
 }
 
-TEST_F(CrackMapTest, CrackedSampleShowsItsCrackAsAStripeOfCrackPixels) {
+TEST_F(CrackMapTest, CrackedSampleShowsItsCrackAsAStripeOfCrackPixelsAsWideAsTheGap) {
   OpenCutAt(20 * kH, 2 * kH);
   RgbImage img;
   const int64_t n = CrackPixels(&img);
   EXPECT_GT(n, 0);
-  // the crack pixels fill whole columns across the mould, near the middle of the picture
-  CrackAnalyzer a;
-  const TopView& v = a.RasterizeTopView(m_, s_);
-  const int scale = img.width / v.nx;
-  int64_t expected = 0;
-  for (uint8_t c : v.cracked) expected += c;
-  EXPECT_EQ(n, expected * scale * scale) << "each cracked cell is one block of crack pixels";
+  // every crack pixel lies in the gap, near the middle of the picture
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
       if (img.At(x, y) == kCrackColour) {
         EXPECT_GT(x, img.width * 0.4);
         EXPECT_LT(x, img.width * 0.6);
       }
+  // across the middle row the dark run is the uncovered width between the halves' stamped discs
+  // (radius 1.15 × 0.75 h on either side), in the map's 0.25 mm cells; the picture is 43.25 mm wide
+  const double width_mm = 1e3 * ((20.5 * kH + 2 * kH - 1.15 * 0.75 * kH) - (19.5 * kH + 1.15 * 0.75 * kH));
+  const double px_per_mm = img.width / 43.25;
+  int64_t row = 0;
+  for (int x = 0; x < img.width; ++x) row += img.At(x, (img.height - 20) / 2) == kCrackColour;
+  EXPECT_NEAR(row, width_mm * px_per_mm, 2 * 0.25 * px_per_mm) << "to two map cells";
+}
+
+TEST_F(CrackMapTest, ShrunkenButBondedGrainsShowNoDarkPores) {
+  // one layer of grains shrunk to 0.2 h on their lattice sites, every bond intact: the continuum
+  // stays soil, where the old rule saw the bare base between them
+  m_ = Model();
+  s_ = State();
+  testing::MakeLattice(40, 6, 1, kH, 0.75 * kH, &m_, &s_);
+  m_.soil.shrinkage_limit = 0.13;
+  for (int32_t i = 0; i < m_.n_soil; ++i) s_.particles.radius[i] = 0.2 * kH;
+  RgbImage img;
+  EXPECT_EQ(CrackPixels(&img), 0);
+  // while the top view sees the bare base between them, every such cell under an intact bond's bridge
+  CrackAnalyzer a;
+  const TopView& v = a.RasterizeTopView(m_, s_);
+  BondCover cover;
+  CoverBonds(m_, s_, v, &cover);
+  int64_t bare = 0, bridged = 0;
+  for (size_t c = 0; c < v.owner.size(); ++c)
+    if (v.in_mould[c] && v.owner[c] < 0) {
+      ++bare;
+      bridged += cover.intact_owner[c] >= 0;
+    }
+  EXPECT_GT(bare, 100);
+  EXPECT_GT(bridged, 0.9 * bare);
+}
+
+TEST_F(CrackMapTest, TheLegendHasAScaleBarOfItsStatedLengthAndTheWaterContent) {
+  RgbImage img;
+  CrackPixels(&img);
+  // the longest run of label pixels in a row is the scale bar: 10 mm of the 43.25 mm picture
+  int longest = 0, label = 0;
+  for (int y = 0; y < img.height; ++y) {
+    int run = 0;
+    for (int x = 0; x < img.width; ++x) {
+      const bool on = img.At(x, y) == kLabelColour;
+      label += on;
+      run = on ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  EXPECT_NEAR(longest, img.width * 10.0 / 43.25, 2.0);
+  EXPECT_GT(label, longest * 3 + 200) << "the bar's text and the water content";
 }
 
 TEST_F(CrackMapTest, DrierSoilIsLighter) {

@@ -285,7 +285,7 @@ TEST_F(RunWriterTest, EveryDatasetTheXdmfNamesExistsWithItsShape) {
   EXPECT_EQ(sum["outputs"]["snapshots"].size(), 4u);
   const std::regex grid("<Grid Name=\"(particles|bonds) [^\"]*\" GridType=\"Uniform\">");
   EXPECT_EQ(std::distance(std::sregex_iterator(xmf.begin(), xmf.end(), grid), std::sregex_iterator()), 8);
-  EXPECT_EQ(items, 4 * (2 + 8) + 4 * (2 + 5)) << "topology, geometry and attributes of every grid";
+  EXPECT_EQ(items, 4 * (2 + 8) + 4 * (2 + 6)) << "topology, geometry and attributes of every grid";
   // times increase through the collection
   const std::regex time("<Time Value=\"([^\"]+)\"/>");
   std::vector<double> times;

@@ -31,8 +31,9 @@ TEST_F(WaterProfileTest, WaterContentOfTopAndBottomHalvesByInitialHeight) {
 }
 
 TEST(WaterDepthProfile, TenBinsOfALinearGradientGiveItsValueAtEachLayer) {
-  // ten layers at z0 = (iz + 1.5) h, radius 0.75 h: the layer spans [0.75 h, 11.25 h], bins of 1.05 h
-  // hold one layer each; w = 0.2 + 1.4 (z0 − 1.5 h)/(9 h), from 20 % at the base to 160 % at the top
+  // ten layers at z0 = (iz + 1.5) h, radius 0.75 h: the layer spans [0.75 h, 11.25 h], the centres
+  // [1.5 h, 10.5 h] in bins of 0.9 h, one layer each; w = 0.2 + 1.4 (z0 − 1.5 h)/(9 h), from 20 % at
+  // the base to 160 % at the top
   constexpr double h = 1e-3;
   Model m;
   State s;
@@ -45,7 +46,7 @@ TEST(WaterDepthProfile, TenBinsOfALinearGradientGiveItsValueAtEachLayer) {
   ASSERT_EQ(p.w.size(), 10u);
   EXPECT_NEAR(p.thickness, 10.5 * h, 1e-15);
   for (int k = 0; k < 10; ++k) {
-    EXPECT_NEAR(p.z_mid[k], (k + 0.5) * 1.05 * h, 1e-15);
+    EXPECT_NEAR(p.z_mid[k], 0.75 * h + (k + 0.5) * 0.9 * h, 1e-15);
     EXPECT_NEAR(p.w[k], w_of((k + 1.5) * h), 1e-12) << "bin " << k;
   }
   // twenty bins: every other one is empty (NaN), the others hold one layer
