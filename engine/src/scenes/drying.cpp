@@ -13,6 +13,11 @@
 // Presets (parameters: docs/parameters.md):
 //  * sr1, sr2: rectangular 251 × 25 × 12.4 mm, w0 159.6 / 160.7 %, the rectangular E(t) (docs/parameters.md §2).
 //  * sc1, sc2: circular Ø140 × 5 mm, w0 156.7 / 158.3 %, the circular E(t).
+//    sr2 and sc2 take their twin's E(t) unchanged: the paper gives w(t) for SR1 and SC1 only, and the
+//    E(t) tables are fitted to those. Their rooms were more humid (Table 2: SR2 35.6–64.3 % RH against
+//    SR1's 29.3–42.5 %, SC2 34.8–47.9 % against SC1's 27.5–36.6 %, all at about 22 °C), so by Dalton's
+//    law (E ∝ 1 − RH at one temperature) they probably dried about 22 % (SR2) and 14 % (SC2) slower;
+//    that is not applied. The snapshot water contents are the twins' (the paper's figures).
 //  * free-shrink: the greased circular mould (no soil–mould bond, no mould friction), w0 155.3 %.
 //  * demo: a small, coarse, fast-drying rectangular strip that cracks within a minute on 2 cores.
 // Bond tables E*(w), σt(w), u0(w): docs/parameters.md §3.3 (estimates, the paper's Fig. 9 is not published).
@@ -153,8 +158,9 @@ CaseSpec Rectangular(const char* name, double w0_pct) {
   // left the paper's size at 24.95 % (2.4 g short); with the held demand resolution 0.5 reaches 20 %
   // at 88.5 h and 18.9 % at 94.1 h, with w(t) unchanged to 46.1 h (docs/validation.md)
   c.evaporation.rate_mm_per_h = {{0, 5.8, 10, 20, 30, 46.1, 60}, {0.17314, 0.17379, 0.195, 0.18964, 0.17, 0.06906, 0.05}};
-  c.output.snapshot_w_pct = {149.4, 143.6, 124.2, 117.6, 100.7, 96.5, 41.5};
-  c.output.crack_map_w_pct = {124.2, 117.6, 100.7, 41.5};
+  // the water contents of the paper's SR1 snapshots (its Figs. 14–18)
+  c.output.snapshot_w_pct = {133.9, 124.2, 117.6, 100.7, 96.5, 41.5, 18.9};
+  c.output.crack_map_w_pct = {133.9, 124.2, 117.6, 100.7, 96.5, 41.5, 18.9};
   c.stop.end_w_pct = 18.9;
   c.stop.end_time_h = 150.0;  // a bound, should the delivered flux stall
   return c;
@@ -173,8 +179,9 @@ CaseSpec Circular(const char* name, double w0_pct) {
   SetWerribeeClayBonds(&c);
   // fitted to the paper's circular (t, w) pairs (docs/parameters.md §2): 135 % at 3.4 h, 47 % at 20 h, 15.1 % final
   c.evaporation.rate_mm_per_h = {{0, 8, 20, 38.8}, {0.16424, 0.16424, 0.08727, 0.0}};
-  c.output.snapshot_w_pct = {135.0, 126.8, 124.0, 115.3, 71.6, 47.0};
-  c.output.crack_map_w_pct = {126.8, 115.3, 71.6, 47.0};
+  // the water contents of the paper's SC1 snapshots (its Figs. 20–23)
+  c.output.snapshot_w_pct = {128.2, 126.8, 115.3, 71.6, 47.0, 15.1};
+  c.output.crack_map_w_pct = {128.2, 126.8, 115.3, 71.6, 47.0, 15.1};
   c.stop.end_time_h = 40.0;
   return c;
 }
