@@ -264,7 +264,8 @@ Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string
   // force network groups (observables.h): 1 intact near a crack lip, 0 intact elsewhere, 2 broken or soil–boundary
   std::vector<uint8_t> near_lip;
   ForceNetwork net;
-  MeasureForceNetwork(m, s, DefaultLipDistance(m), &net, &near_lip);
+  CrackAnalyzer analyzer;
+  MeasureForceNetwork(m, s, analyzer.RasterizeTopView(m, s), DefaultLipDistance(m), &net, &near_lip);
 
   std::unique_ptr<H5File> f;
   Status st = H5File::Open(h5_path_, H5File::Mode::kReadWrite, &f);

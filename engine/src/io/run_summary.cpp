@@ -244,7 +244,7 @@ Json RunWriter::Impl::ObservablesJson(const Model& m, const State& s) {
   };
   const double v0 = analyzer_.InitialSampleVolume(m);  // before the current top view
   ForceNetwork net;
-  MeasureForceNetwork(m, s, DefaultLipDistance(m), &net);
+  MeasureForceNetwork(m, s, analyzer_.RasterizeTopView(m, s), DefaultLipDistance(m), &net);
   DepthProfile profile;
   MeasureDepthProfile(m, s, kDepthBins, &profile);
   Json z = Json::array(), w = Json::array();
@@ -300,8 +300,9 @@ Json RunWriter::Impl::ObservablesDefinitions() {
   return {{"force_network",
            "intact soil-soil bonds; per sign of the normal stress (tension > 0), the fabric F_ab = sum |f| n_a n_b / "
            "sum |f| (f the normal force, n the unit normal); in-plane (x-y, 2D x-z) anisotropy (l1 - l2)/(l1 + l2) and "
-           "direction of l1 from +x in (-90, 90] deg; near_lips: the bond's midpoint lies within lip_distance_mm (4 mean "
-           "initial radii) of a soil particle that lost a soil-soil bond; interiors: the others"},
+           "direction of l1 from +x in (-90, 90] deg; near_lips: the bond's midpoint lies, in plan, within lip_distance_mm "
+           "(4 mean initial radii; a square window) of a cracked cell of the top view (a visible crack, the CIF's cells, "
+           "a gap at the mould wall included); interiors: the others"},
           {"water_profile", "soil particles binned by initial centre height, bins of equal height over the range of the "
                             "initial centres (bin 0 at the base); z_mm: bin centres above the initial layer's base "
                             "(lowest z0 - r0); solids-weighted mean w per bin (null: empty)"},

@@ -148,7 +148,7 @@ void CrackAnalyzer::Analyze(const Model& m, const State& s, Sample* out) {
 
   crack_metrics::MeasureBondTension(m, s, out);
   ForceNetwork net;
-  MeasureForceNetwork(m, s, DefaultLipDistance(m), &net);
+  MeasureForceNetwork(m, s, view, DefaultLipDistance(m), &net);
   FillForceNetwork(net, out);
   crack_metrics::MeasureCurling(m, s, options_, out);
   out->evaporated = s.hydraulics.evaporated;

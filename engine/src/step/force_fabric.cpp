@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 
 #include "step/observables.h"
 
@@ -62,42 +61,36 @@ struct GroupSum {
   }
 };
 
-// Lip particles (soil that lost a soil–soil bond) hashed on a grid of `cell`, for "within d of one".
-class LipGrid {
- public:
-  LipGrid(const Model& m, const State& s, double d) : d2_(d * d), cell_(d > 0 ? d : 1.0) {
-    const size_t nb = m.bond_i.size();
-    for (size_t b = 0; b < nb; ++b) {
-      if (b >= s.bonds.broken.size() || !s.bonds.broken[b] || m.bond_type[b] != BondType::kSoilSoil) continue;
-      for (int32_t p : {m.bond_i[b], m.bond_j[b]})
-        if (p < static_cast<int32_t>(s.particles.x.size())) grid_[Key(s.particles.x[p])].push_back(p);
+// Cells within `d` of a cracked cell of the view (a square window of ±⌈d / cell⌉ cells): separable
+// running maxima of the cracked mask, along x then along y.
+std::vector<uint8_t> LipMask(const TopView& v, double d) {
+  const int nx = v.nx, ny = v.ny;
+  const size_t n = static_cast<size_t>(nx) * ny;
+  std::vector<uint8_t> a(n, 0), b(n, 0);
+  if (v.cracked.size() != n || v.in_mould.size() != n || !(v.cell > 0)) return a;
+  for (size_t c = 0; c < n; ++c) a[c] = v.in_mould[c] && v.cracked[c];
+  const int k = std::max(0, static_cast<int>(std::ceil(d / v.cell)));
+  auto sweep = [&](const std::vector<uint8_t>& in, std::vector<uint8_t>* out, bool along_x) {
+    const int len = along_x ? nx : ny, lines = along_x ? ny : nx;
+    for (int l = 0; l < lines; ++l) {
+      auto at = [&](int i) { return along_x ? static_cast<size_t>(l) * nx + i : static_cast<size_t>(i) * nx + l; };
+      int last = -1000000000;  // index of the last set cell at or before i
+      for (int i = 0; i < len; ++i) {
+        if (in[at(i)]) last = i;
+        (*out)[at(i)] = i - last <= k;
+      }
+      last = 1000000000;
+      for (int i = len - 1; i >= 0; --i) {
+        if (in[at(i)]) last = i;
+        if (last - i <= k) (*out)[at(i)] = 1;
+      }
     }
-    // a particle may be listed twice (two broken bonds): harmless for a distance test
-  }
-  bool Empty() const { return grid_.empty(); }
-  bool Near(const State& s, const Vec3& q) const {
-    const int64_t cx = Index(q.x()), cy = Index(q.y()), cz = Index(q.z());
-    for (int64_t dz = -1; dz <= 1; ++dz)
-      for (int64_t dy = -1; dy <= 1; ++dy)
-        for (int64_t dx = -1; dx <= 1; ++dx) {
-          const auto it = grid_.find(Pack(cx + dx, cy + dy, cz + dz));
-          if (it == grid_.end()) continue;
-          for (int32_t p : it->second)
-            if ((s.particles.x[p] - q).squaredNorm() <= d2_) return true;
-        }
-    return false;
-  }
-
- private:
-  int64_t Index(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
-  static uint64_t Pack(int64_t x, int64_t y, int64_t z) {
-    const uint64_t m = (1u << 21) - 1;
-    return (static_cast<uint64_t>(x) & m) | ((static_cast<uint64_t>(y) & m) << 21) | ((static_cast<uint64_t>(z) & m) << 42);
-  }
-  uint64_t Key(const Vec3& q) const { return Pack(Index(q.x()), Index(q.y()), Index(q.z())); }
-  double d2_, cell_;
-  std::unordered_map<uint64_t, std::vector<int32_t>> grid_;
-};
+  };
+  sweep(a, &b, true);
+  if (ny > 1) sweep(b, &a, false);
+  else a = b;
+  return a;
+}
 
 }  // namespace
 
@@ -118,7 +111,7 @@ void FabricOf(const std::vector<Vec3>& n, const std::vector<double>& f, bool two
   *compression = out.compression;
 }
 
-void MeasureForceNetwork(const Model& m, const State& s, double lip_distance, ForceNetwork* out,
+void MeasureForceNetwork(const Model& m, const State& s, const TopView& view, double lip_distance, ForceNetwork* out,
                          std::vector<uint8_t>* near_lip) {
   *out = ForceNetwork();
   out->lip_distance = lip_distance;
@@ -127,17 +120,21 @@ void MeasureForceNetwork(const Model& m, const State& s, double lip_distance, Fo
   if (near_lip != nullptr) near_lip->assign(nb, 2);
   if (b.normal_stress.size() != nb || b.force.size() != nb || b.normal.size() != nb) return;
   const bool two_d = m.dimension == 2;
-  const LipGrid lips(m, s, lip_distance);
+  const std::vector<uint8_t> lips = LipMask(view, lip_distance);
+  auto near = [&](const Vec3& q) {
+    const int ix = static_cast<int>(std::floor((q.x() - view.x0) / view.cell));
+    const int iy = view.ny == 1 ? 0 : static_cast<int>(std::floor((q.y() - view.y0) / view.cell));
+    return ix >= 0 && iy >= 0 && ix < view.nx && iy < view.ny && lips[static_cast<size_t>(iy) * view.nx + ix];
+  };
   GroupSum all, lip, interior;
   for (size_t c = 0; c < nb; ++c) {
     if ((c < b.broken.size() && b.broken[c]) || m.bond_type[c] != BondType::kSoilSoil) continue;
     const double sn = b.normal_stress[c];
     const double f = sn == 0.0 ? 0.0 : std::copysign(std::abs(b.force[c].dot(b.normal[c])), sn);
     all.Add(b.normal[c], f);
-    const bool near =
-        !lips.Empty() && lips.Near(s, 0.5 * (s.particles.x[m.bond_i[c]] + s.particles.x[m.bond_j[c]]));
-    (near ? lip : interior).Add(b.normal[c], f);
-    if (near_lip != nullptr) (*near_lip)[c] = near ? 1 : 0;
+    const bool at_lip = !lips.empty() && near(0.5 * (s.particles.x[m.bond_i[c]] + s.particles.x[m.bond_j[c]]));
+    (at_lip ? lip : interior).Add(b.normal[c], f);
+    if (near_lip != nullptr) (*near_lip)[c] = at_lip ? 1 : 0;
   }
   all.Finish(two_d, &out->all);
   lip.Finish(two_d, &out->lip);

@@ -9,9 +9,11 @@
 //    its unit normal (trace 1). Its in-plane part (x–y; 2D scenes x–z) has eigenvalues λ1 ≥ λ2:
 //    anisotropy (λ1 − λ2)/(λ1 + λ2) (0: isotropic in the plane, 1: every force along one line) and
 //    principal direction θ = ½ atan2(2F_xy, F_xx − F_yy), the angle of λ1's axis from +x towards +y
-//    (2D: +z), in (−90°, 90°]. Groups: all bonds; bonds near a crack lip — the bond's midpoint lies
-//    within lip_distance (default 4 mean initial soil radii, two grain diameters) of a soil particle
-//    that has lost a soil–soil bond; and the others (block interiors).
+//    (2D: +z), in (−90°, 90°]. Groups: all bonds; bonds near a crack lip — the bond's midpoint lies,
+//    in plan, within lip_distance (default 4 mean initial soil radii, two grain diameters; a square
+//    window of ±⌈lip_distance / cell⌉ cells) of a cracked cell of the top view (a crack one sees from
+//    above, the CIF's cells, the gap at a mould wall the soil left included); and the others (block
+//    interiors). Closed micro-cracks do not make lips.
 //  * depth profile: the soil particles binned by initial centre height z0, bins of equal height over
 //    the range of the initial centres (the lowest centre opens bin 0, the highest closes the last),
 //    solids-weighted mean w per bin (NaN for an empty bin); bin centres as heights above the initial
@@ -80,10 +82,10 @@ struct ForceNetwork {
 };
 // 4 mean initial soil radii [m].
 double DefaultLipDistance(const Model& m);
-// The fabric of the intact soil–soil bonds, overall, near crack lips and in block interiors. When
-// near_lip is given it is set per bond: 1 intact and near a lip, 0 intact elsewhere, 2 broken or not
-// soil–soil.
-void MeasureForceNetwork(const Model& m, const State& s, double lip_distance, ForceNetwork* out,
+// The fabric of the intact soil–soil bonds, overall, near crack lips (of `view`, the state's top view)
+// and in block interiors. When near_lip is given it is set per bond: 1 intact and near a lip, 0 intact
+// elsewhere, 2 broken or not soil–soil.
+void MeasureForceNetwork(const Model& m, const State& s, const TopView& view, double lip_distance, ForceNetwork* out,
                          std::vector<uint8_t>* near_lip = nullptr);
 // The fabric of bonds with normals n[k] and signed normal forces f[k] (+ tension) [N] (the formula above).
 void FabricOf(const std::vector<Vec3>& n, const std::vector<double>& f, bool two_d, ForceFabric* tension,

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -13,6 +14,7 @@ namespace {
 
 using testing::BondsCrossingX;
 using testing::BreakBond;
+using testing::ShiftBeyondX;
 
 TEST(ForceFabric, BondsAlongXInTensionAndAlongYInCompressionGiveThoseAxes) {
   const std::vector<Vec3> n = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)};
@@ -77,7 +79,8 @@ class ForceNetworkTest : public testing::CrackLatticeTest {
 TEST_F(ForceNetworkTest, LatticeWithXTensionAndYCompressionHasThoseFabrics) {
   LoadLattice();
   ForceNetwork net;
-  MeasureForceNetwork(m_, s_, DefaultLipDistance(m_), &net);
+  CrackAnalyzer a;
+  MeasureForceNetwork(m_, s_, a.RasterizeTopView(m_, s_), DefaultLipDistance(m_), &net);
   // soil–soil bonds of a 40 × 6 × 4 lattice: 39·6·4 along x, 40·5·4 along y, 40·6·3 along z
   EXPECT_EQ(net.all.intact, 39 * 6 * 4 + 40 * 5 * 4 + 40 * 6 * 3);
   EXPECT_EQ(net.all.tension.bonds, 39 * 6 * 4);
@@ -87,7 +90,7 @@ TEST_F(ForceNetworkTest, LatticeWithXTensionAndYCompressionHasThoseFabrics) {
   EXPECT_NEAR(net.all.tension.anisotropy, 1.0, 1e-12);
   EXPECT_NEAR(net.all.compression.anisotropy, 1.0, 1e-12);
   EXPECT_NEAR(net.all.compression.mean_force, 2.0, 1e-12);
-  // nothing broken: no lip, every bond in a block interior
+  // no crack seen: no lip, every bond in a block interior
   EXPECT_EQ(net.lip.intact, 0);
   EXPECT_EQ(net.interior.intact, net.all.intact);
   // the time series carries the global fabric and the compressive fraction
@@ -97,35 +100,47 @@ TEST_F(ForceNetworkTest, LatticeWithXTensionAndYCompressionHasThoseFabrics) {
   EXPECT_NEAR(sample.compression_fraction, 40.0 * 5 * 4 / m_.n_bonds0(), 1e-12);
 }
 
-TEST_F(ForceNetworkTest, BondsWithinTheLipDistanceOfACutAreNearLipsTheOthersInteriors) {
+TEST_F(ForceNetworkTest, BondsWithinTheLipDistanceOfAnOpenCrackAreNearLipsTheOthersInteriors) {
   LoadLattice();
   for (int32_t b : BondsCrossingX(m_, 20 * kH)) BreakBond(m_, &s_, b, 1.0, BreakMode::kTensile);
-  const double d = 2.0 * kH;  // lip particles: x = 19.5 h and 20.5 h
+  CrackAnalyzer a;
   ForceNetwork net;
+  // a closed cut is no lip
+  MeasureForceNetwork(m_, s_, a.RasterizeTopView(m_, s_), 2.0 * kH, &net);
+  EXPECT_EQ(net.lip.intact, 0);
+  // opened by 2 h it is: the bonds whose midpoint lies within d of the cracked cells, in plan
+  ShiftBeyondX(m_, &s_, 20 * kH, 2 * kH);
+  const TopView& v = a.RasterizeTopView(m_, s_);
+  double xa = 1e9, xb = -1e9;
+  for (int iy = 0; iy < v.ny; ++iy)
+    for (int ix = 0; ix < v.nx; ++ix)
+      if (v.cracked[static_cast<size_t>(iy) * v.nx + ix]) {
+        xa = std::min(xa, v.CellCentreX(ix));
+        xb = std::max(xb, v.CellCentreX(ix));
+      }
+  ASSERT_LT(xa, xb);
+  const double d = 2.0 * kH;
   std::vector<uint8_t> near;
-  MeasureForceNetwork(m_, s_, d, &net, &near);
+  MeasureForceNetwork(m_, s_, v, d, &net, &near);
   EXPECT_EQ(net.lip.intact + net.interior.intact, net.all.intact);
-  int64_t expected_lip = 0;
+  int64_t lips = 0;
   for (int32_t b = 0; b < m_.n_bonds0(); ++b) {
     if (m_.bond_type[b] != BondType::kSoilSoil || s_.bonds.broken[b]) {
       EXPECT_EQ(near[b], 2);
       continue;
     }
-    // the nearest lip particle shares y and z with one of the bond's ends or lies between them
-    const Vec3 mid = 0.5 * (m_.position0[m_.bond_i[b]] + m_.position0[m_.bond_j[b]]);
-    double best = 1e9;
-    for (int32_t i = 0; i < m_.n_soil; ++i) {
-      const double x = m_.position0[i].x();
-      if (std::abs(x - 19.5 * kH) < 1e-12 || std::abs(x - 20.5 * kH) < 1e-12)
-        best = std::min(best, (m_.position0[i] - mid).norm());
+    const double x = 0.5 * (s_.particles.x[m_.bond_i[b]].x() + s_.particles.x[m_.bond_j[b]].x());
+    lips += near[b] == 1;
+    // to a cell and a half (the window is whole cells, the cells' centres half a cell in)
+    if (x > xa - d + 1.5 * v.cell && x < xb + d - 1.5 * v.cell) {
+      EXPECT_EQ(near[b], 1) << b << " x " << x;
     }
-    const bool lip = best <= d;
-    expected_lip += lip;
-    EXPECT_EQ(near[b], lip ? 1 : 0) << b;
+    if (x < xa - d - 1.5 * v.cell || x > xb + d + 1.5 * v.cell) {
+      EXPECT_EQ(near[b], 0) << b << " x " << x;
+    }
   }
-  EXPECT_EQ(net.lip.intact, expected_lip);
-  EXPECT_GT(expected_lip, 0);
-  // the x bond between x = 2.5 h and 3.5 h is far from the cut
+  EXPECT_EQ(net.lip.intact, lips);
+  EXPECT_GT(lips, 0);
   EXPECT_GT(net.interior.tension.bonds, 0);
 }
 
