@@ -90,8 +90,9 @@ void ContinuumSoil(const TopView& v, const BondCover& cover, int64_t min_wall_ga
     else if (cover.intact_owner[c] >= 0)
       soil[c] = cover.intact_owner[c];
   }
-  // the open regions (8-connected): open when one crosses a broken bond's bridge, or when it is a
-  // gap at the mould's edge of at least min_wall_gap_cells; the others are pores of the continuum
+  // the open regions (8-connected): a gap at the mould's edge of at least min_wall_gap_cells stays
+  // open whole (the layer left the wall); elsewhere only the cells under a broken bond's bridge are
+  // open (the crack), the rest are pores of the continuum
   auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < nx && y < ny; };
   std::vector<uint8_t> seen(cells, 0);
   std::vector<size_t> region, stack;
@@ -100,12 +101,11 @@ void ContinuumSoil(const TopView& v, const BondCover& cover, int64_t min_wall_ga
     region.clear();
     stack.assign(1, c0);
     seen[c0] = 1;
-    bool broken = false, at_edge = false;
+    bool at_edge = false;
     while (!stack.empty()) {
       const size_t c = stack.back();
       stack.pop_back();
       region.push_back(c);
-      broken = broken || cover.broken[c];
       const int x = static_cast<int>(c % nx), y = static_cast<int>(c / nx);
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -123,8 +123,9 @@ void ContinuumSoil(const TopView& v, const BondCover& cover, int64_t min_wall_ga
           }
         }
     }
-    if (broken || (at_edge && static_cast<int64_t>(region.size()) >= min_wall_gap_cells)) continue;
-    for (size_t c : region) soil[c] = kPoreCell;
+    if (at_edge && static_cast<int64_t>(region.size()) >= min_wall_gap_cells) continue;
+    for (size_t c : region)
+      if (!cover.broken[c]) soil[c] = kPoreCell;
   }
   // pores take the colour of the grain before them in their row (or after, at a row's start)
   for (int y = 0; y < ny; ++y) {

@@ -48,8 +48,8 @@
 //    plan distance (so the pore amid four bonded grains of a square is covered, and a bridge reaches no
 //    further sideways than the grains' stamped discs); broken: 0.55 (r_i + r_j). The continuum's soil: mould cells where a surface grain is seen (the top view's owner,
 //    not below the crack depth) or that an intact bond's bridge covers, and the closed pores left
-//    between them; open (dark) only where such a gap crosses a broken bond's bridge or is a gap of at
-//    least a grain's footprint at the mould wall — where bonds broke or the layer left the wall.
+//    between them; open (dark) only under a broken bond's bridge or in a gap of at least a grain's
+//    footprint at the mould wall — where bonds broke or the layer left the wall.
 #ifndef MUDCRACK_STEP_OBSERVABLES_H_
 #define MUDCRACK_STEP_OBSERVABLES_H_
 
@@ -148,9 +148,10 @@ struct BondCover {
 };
 void CoverBonds(const Model& m, const State& s, const TopView& v, BondCover* out);
 // Per cell: the soil particle the continuum shows there, −1 where it is open (or outside the mould),
-// kPoreCell for soil whose colour no grain in its row gives. Open: a region (8-connected) of cells with
-// no grain seen and no intact bridge that crosses a broken bond's bridge, or touches the mould's edge
-// with at least min_wall_gap_cells cells (the layer left the wall); smaller closed pores are soil.
+// kPoreCell for soil whose colour no grain in its row gives. Open: of the cells with no grain seen and
+// no intact bridge, those under a broken bond's bridge, and every cell of such a region (8-connected)
+// that touches the mould's edge with at least min_wall_gap_cells cells (the layer left the wall); the
+// others are pores, soil.
 inline constexpr int32_t kPoreCell = -2;
 void ContinuumSoil(const TopView& v, const BondCover& cover, int64_t min_wall_gap_cells,
                    std::vector<int32_t>* soil_owner);

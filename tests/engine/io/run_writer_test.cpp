@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -439,7 +440,7 @@ TEST_F(RunWriterTest, CaseJsonGivenByTheCallerIsEmbedded) {
   EXPECT_EQ(sum["case"]["seed"], "7");
 }
 
-TEST_F(RunWriterTest, MechanicsScenesGetLoadColumnsAndThePeak) {
+TEST_F(RunWriterTest, MechanicsScenesGetLoadColumnsThePeakAndTheCurve) {
   m_.run_hydraulics = false;
   m_.run_mechanics = true;
   auto w = MakeWriter(Options());
@@ -460,6 +461,41 @@ TEST_F(RunWriterTest, MechanicsScenesGetLoadColumnsAndThePeak) {
   const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
   EXPECT_EQ(sum["loading"]["peak_load_n"], 3.0);
   EXPECT_NEAR(sum["loading"]["displacement_at_peak_mm"].get<double>(), 0.2, 1e-12);
+  // the load–displacement curve, one point per sample
+  const Json& curve = sum["loading"]["curve"];
+  ASSERT_EQ(curve["load_n"].size(), 4u);
+  ASSERT_EQ(curve["displacement_mm"].size(), 4u);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(curve["load_n"][k].get<double>(), loads[k]);
+    EXPECT_NEAR(curve["displacement_mm"][k].get<double>(), 0.1 * k, 1e-12);
+  }
+}
+
+TEST_F(RunWriterTest, SummaryAndEverySnapshotCarryTheObservablesAndTheTimeSeriesTheirColumns) {
+  auto w = MakeWriter(Options());
+  ScriptedRun(w.get());
+  ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  const Json& o = sum["observables"];
+  EXPECT_EQ(o["water_profile"]["w_pct"].size(), 10u);
+  EXPECT_EQ(o["force_network"]["all"]["intact"].get<int64_t>(),
+            o["force_network"]["near_lips"]["intact"].get<int64_t>() + o["force_network"]["interiors"]["intact"].get<int64_t>());
+  EXPECT_TRUE(o["crack_pattern"]["strip"].get<bool>()) << "the 40 × 6 lattice is a strip";
+  EXPECT_TRUE(o["void_ratio"]["sample"].is_number());
+  EXPECT_TRUE(sum["observables_definitions"]["crack_pattern"].is_string());
+  ASSERT_EQ(sum["outputs"]["snapshots"].size(), 4u);
+  for (const Json& snap : sum["outputs"]["snapshots"]) EXPECT_TRUE(snap["observables"].is_object()) << snap["name"];
+  const Csv ts = ReadCsv(dir_ / kTimeseriesFile);
+  for (const char* col : {"compression_fraction", "fabric_tension_anisotropy", "fabric_compression_angle_deg",
+                          "lip_compression_fraction", "interior_tension_fraction", "strip_cracks", "soil_cells",
+                          "crack_width_mean_mm", "void_ratio_saturated", "void_ratio_particles", "void_ratio_sample"})
+    EXPECT_NE(std::find(ts.header.begin(), ts.header.end(), col), ts.header.end()) << col;
+  // result.h5: the force-network group of every bond
+  std::unique_ptr<H5File> f;
+  ASSERT_TRUE(H5File::Open((dir_ / kResultFile).string(), H5File::Mode::kRead, &f).ok());
+  std::vector<uint8_t> near_lip;
+  ASSERT_TRUE(f->Read("/snapshots/0003/bonds/near_lip", &near_lip).ok());
+  EXPECT_EQ(near_lip.size(), static_cast<size_t>(m_.n_bonds0()));
 }
 
 }  // namespace
