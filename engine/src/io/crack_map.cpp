@@ -126,15 +126,9 @@ void RenderTopView(const Model& m, const State& s, const CrackAnalyzer& analyzer
   if (std::isfinite(r_min) && r_min > 0) o.cell_radii = std::min(o.cell_radii, kMapCell / r_min);
   CrackAnalyzer fine(o);
   const TopView& v = fine.RasterizeTopView(m, s);
-  BondCover cover;
-  CoverBonds(m, s, v, &cover);
-  // a wall gap counts once it is as large as a grain's footprint
-  double r_mean = 0.0;
-  for (int32_t i = 0; i < m.n_soil && i < static_cast<int32_t>(m.radius0.size()); ++i) r_mean += m.radius0[i];
-  r_mean = m.n_soil > 0 ? r_mean / m.n_soil : 0.0;
-  const int64_t grain_cells = static_cast<int64_t>(std::ceil(4.0 * r_mean * r_mean / (v.cell * v.cell)));
+  TopView continuum;
   std::vector<int32_t> soil;
-  ContinuumSoil(v, cover, grain_cells, &soil);
+  ContinuumTopView(m, s, v, &continuum, &soil);
   const int scale = ScaleFor(v.nx, v.ny);
   const int band = LegendBandPx(v.nx * scale);
   image->Resize(v.nx * scale, v.ny * scale + band, kBackgroundColour);

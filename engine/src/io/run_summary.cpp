@@ -183,6 +183,26 @@ Json HydraulicsJson(const Model& m) {
           {"saturation_guard", m.hydraulics.saturation_guard}};
 }
 
+// One crack pattern (observables.h) in lab units.
+Json PatternJson(const CrackPattern& p, bool two_d) {
+  Json cracks = Json::array(), spacing = Json::array(), areas = Json::array(), angles = Json::array();
+  for (const StripCrack& c : p.cracks)
+    cracks.push_back({{"position_mm", 1e3 * c.position}, {"angle_deg", c.angle_deg}, {"width_mm", 1e3 * c.width}});
+  for (double d : p.spacing) spacing.push_back(1e3 * d);
+  for (double a : p.cell_area) areas.push_back(1e6 * a);
+  for (double a : p.intersection_angles_deg) angles.push_back(a);
+  return {{"strip", p.strip},
+          {"long_axis", p.long_axis_y ? "y" : "x"},
+          {"strip_cracks", cracks},
+          {"spacing_mm", spacing},
+          {"soil_cells", static_cast<int64_t>(p.cell_area.size())},
+          {"cell_area_mm2", areas},
+          {two_d ? "crack_length_mm" : "crack_area_mm2", (two_d ? 1e3 : 1e6) * p.crack_area},
+          {"mean_width_mm", 1e3 * p.mean_width},
+          {"junctions", p.junctions},
+          {"intersection_angles_deg", angles}};
+}
+
 }  // namespace
 
 Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& status) {
@@ -252,14 +272,8 @@ Json RunWriter::Impl::ObservablesJson(const Model& m, const State& s) {
     z.push_back(1e3 * profile.z_mid[k]);
     w.push_back(Number(100.0 * profile.w[k]));
   }
-  CrackPattern pattern;
+  CrackPattern pattern, continuum_pattern;
   analyzer_.MeasurePattern(m, s, true, &pattern);
-  Json cracks = Json::array(), spacing = Json::array(), areas = Json::array(), angles = Json::array();
-  for (const StripCrack& c : pattern.cracks)
-    cracks.push_back({{"position_mm", 1e3 * c.position}, {"angle_deg", c.angle_deg}, {"width_mm", 1e3 * c.width}});
-  for (double d : pattern.spacing) spacing.push_back(1e3 * d);
-  for (double a : pattern.cell_area) areas.push_back(1e6 * a);
-  for (double a : pattern.intersection_angles_deg) angles.push_back(a);
   VoidRatio e;
   const TopView& view = analyzer_.RasterizeTopView(m, s);
   MeasureVoidRatio(m, s, view, v0, &e);
@@ -267,26 +281,24 @@ Json RunWriter::Impl::ObservablesJson(const Model& m, const State& s) {
   CoverBonds(m, s, view, &cover);
   double across_broken = 0.0, across_intact = 0.0;
   ShareOfCrackedCells(view, cover, &across_broken, &across_intact);
+  TopView continuum;
+  ContinuumTopView(m, s, view, &continuum);
+  MeasureCrackPattern(continuum, analyzer_.pattern_options(), analyzer_.BranchCells(m, continuum), true,
+                      &continuum_pattern);
   const bool two_d = m.dimension == 2;
+  Json pattern_json = PatternJson(pattern, two_d), continuum_json = PatternJson(continuum_pattern, two_d);
+  pattern_json["cif_share_across_broken_bonds"] = across_broken;
+  pattern_json["cif_share_across_intact_bonds"] = across_intact;
+  continuum_json["open_fraction"] =
+      continuum.mould_cells > 0 ? static_cast<double>(continuum.cracked_cells) / continuum.mould_cells : 0.0;
   return {{"force_network",
            {{"lip_distance_mm", 1e3 * net.lip_distance},
             {"all", group(net.all)},
             {"near_lips", group(net.lip)},
             {"interiors", group(net.interior)}}},
           {"water_profile", {{"bins", kDepthBins}, {"thickness_mm", 1e3 * profile.thickness}, {"z_mm", z}, {"w_pct", w}}},
-          {"crack_pattern",
-           {{"strip", pattern.strip},
-            {"long_axis", pattern.long_axis_y ? "y" : "x"},
-            {"strip_cracks", cracks},
-            {"spacing_mm", spacing},
-            {"soil_cells", static_cast<int64_t>(pattern.cell_area.size())},
-            {"cell_area_mm2", areas},
-            {two_d ? "crack_length_mm" : "crack_area_mm2", (two_d ? 1e3 : 1e6) * pattern.crack_area},
-            {"mean_width_mm", 1e3 * pattern.mean_width},
-            {"junctions", pattern.junctions},
-            {"intersection_angles_deg", angles},
-            {"cif_share_across_broken_bonds", across_broken},
-            {"cif_share_across_intact_bonds", across_intact}}},
+          {"crack_pattern", pattern_json},
+          {"crack_pattern_continuum", continuum_json},
           {"void_ratio",
            {{"saturated", e.saturated},
             {"particles", e.particles},
@@ -316,6 +328,10 @@ Json RunWriter::Impl::ObservablesDefinitions() {
            "_intact_bonds: of the CIF's cracked cells, the shares under the bridge (the band between the two grains, "
            "step/observables.h) of a broken / intact soil-soil bond between two surface particles (an intact one: a "
            "pore the CIF counts, not a crack)"},
+          {"crack_pattern_continuum",
+           "the same measures on the continuum view of the same cells (step/observables.h): cracked = open where the "
+           "crack map is dark (under a broken bond's bridge, or a wall gap of at least a grain's footprint); "
+           "open_fraction: the open share of the mould"},
           {"void_ratio", "saturated = Gs w; particles = sum V_i / sum Vs_i - 1; sample = (1 + e0) V / V0 - 1, V = plan "
                          "area where soil is seen at the surface x mean surface height above the mould base, V0 the "
                          "same of the initial packing"}};

@@ -141,6 +141,29 @@ void ContinuumSoil(const TopView& v, const BondCover& cover, int64_t min_wall_ga
   }
 }
 
+int64_t GrainFootprintCells(const Model& m, const TopView& v) {
+  double r_mean = 0.0;
+  const int32_t n = std::min<int32_t>(m.n_soil, static_cast<int32_t>(m.radius0.size()));
+  for (int32_t i = 0; i < n; ++i) r_mean += m.radius0[i];
+  r_mean = n > 0 ? r_mean / n : 0.0;
+  return v.cell > 0 ? static_cast<int64_t>(std::ceil(4.0 * r_mean * r_mean / (v.cell * v.cell))) : 1;
+}
+
+void ContinuumTopView(const Model& m, const State& s, const TopView& v, TopView* out,
+                      std::vector<int32_t>* soil_owner) {
+  BondCover cover;
+  CoverBonds(m, s, v, &cover);
+  std::vector<int32_t> local;
+  std::vector<int32_t>& soil = soil_owner != nullptr ? *soil_owner : local;
+  ContinuumSoil(v, cover, GrainFootprintCells(m, v), &soil);
+  *out = v;
+  out->cracked_cells = 0;
+  for (size_t c = 0; c < out->cracked.size(); ++c) {
+    out->cracked[c] = v.in_mould[c] && soil[c] == -1 ? 1 : 0;
+    out->cracked_cells += out->cracked[c];
+  }
+}
+
 void ShareOfCrackedCells(const TopView& v, const BondCover& cover, double* across_broken, double* across_intact) {
   int64_t cracked = 0, broken = 0, intact = 0;
   for (size_t c = 0; c < v.cracked.size(); ++c) {

@@ -74,17 +74,16 @@ void FillForceNetwork(const ForceNetwork& net, Sample* out) {
   out->interior_compression_fraction = net.interior.compression.fraction;
 }
 
-// Junction branches are followed branch_radii mean initial soil radii, in cells of the view.
-int BranchCells(const Model& m, const TopView& v) {
-  const double r_mean = 0.25 * DefaultLipDistance(m);
-  return v.cell > 0 ? std::max(2, static_cast<int>(std::lround(kPatternOptions.branch_radii * r_mean / v.cell))) : 2;
-}
-
 }  // namespace
 
 CrackAnalyzer::CrackAnalyzer(const CrackAnalysisOptions& options) : options_(options) {}
 
 const CrackPatternOptions& CrackAnalyzer::pattern_options() const { return kPatternOptions; }
+
+int CrackAnalyzer::BranchCells(const Model& m, const TopView& v) {
+  const double r_mean = 0.25 * DefaultLipDistance(m);
+  return v.cell > 0 ? std::max(2, static_cast<int>(std::lround(kPatternOptions.branch_radii * r_mean / v.cell))) : 2;
+}
 
 double CrackAnalyzer::InitialSampleVolume(const Model& m) {
   if (volume_model_ == &m && volume_positions_ == m.position0.data() && volume_n_soil_ == m.n_soil)

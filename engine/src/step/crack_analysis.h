@@ -185,6 +185,8 @@ class CrackAnalyzer {
   // with_angles. Rasterises the top view.
   void MeasurePattern(const Model& m, const State& s, bool with_angles, CrackPattern* out);
   const CrackPatternOptions& pattern_options() const;
+  // Junction branches are followed the options' branch_radii mean initial soil radii, in cells of v.
+  static int BranchCells(const Model& m, const TopView& v);
 
   // Forgets the incremental state (call before following another run).
   void Reset();

@@ -155,6 +155,12 @@ void CoverBonds(const Model& m, const State& s, const TopView& v, BondCover* out
 inline constexpr int32_t kPoreCell = -2;
 void ContinuumSoil(const TopView& v, const BondCover& cover, int64_t min_wall_gap_cells,
                    std::vector<int32_t>* soil_owner);
+// A grain's footprint, (2 r_mean)² in cells of the view: the smallest wall gap that shows [cells].
+int64_t GrainFootprintCells(const Model& m, const TopView& v);
+// The view with `cracked` (and cracked_cells) replaced by the continuum's open cells (ContinuumSoil with
+// a grain's footprint as the smallest wall gap); the continuum's soil owners in *soil_owner if given.
+void ContinuumTopView(const Model& m, const State& s, const TopView& v, TopView* out,
+                      std::vector<int32_t>* soil_owner = nullptr);
 // Of the top view's cracked cells (the CIF's), the shares under a broken and under an intact bond's bridge.
 void ShareOfCrackedCells(const TopView& v, const BondCover& cover, double* across_broken, double* across_intact);
 
