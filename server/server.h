@@ -7,9 +7,12 @@
 
 #include <functional>
 #include <memory>
+#include <condition_variable>
 #include <mutex>
 #include <string>
+#include <thread>
 
+#include "http_guard.h"
 #include "job_runner.h"
 #include "job_service.h"
 #include "metadata_store.h"
@@ -33,6 +36,7 @@ struct ServerOptions {
   int cores = 0;                          // engine-thread budget of all running jobs (0: the machine's cores)
   int engine_threads = 0;                 // threads of a job whose case asks for 0 (0: cores / workers)
   std::string http_listen;                // dashboard HTTP endpoint ("" : off)
+  HttpLimits http_limits;                 // its workers and slow-client bounds (http_guard.h)
   std::string tls_cert;                   // PEM certificate chain; with tls_key turns TLS on
   std::string tls_key;                    // PEM private key
   std::string tls_client_ca;              // PEM CA: clients must present a certificate it signed
@@ -89,6 +93,13 @@ class Server {
   std::unique_ptr<SimulationServiceImpl> grpc_service_;
   std::unique_ptr<grpc::Server> grpc_;
   std::unique_ptr<HttpEndpoint> http_;
+  // every second: closes the watches of users removed since (also by `mudcrackd user remove` from
+  // another process, which writes the store directly)
+  void SweepRemovedUsers();
+  std::mutex sweep_mu_;
+  std::condition_variable sweep_cv_;
+  bool sweep_stop_ = false;
+  std::thread sweeper_;
 };
 
 }  // namespace mudcrack::server
