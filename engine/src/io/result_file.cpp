@@ -190,12 +190,13 @@ Status ResultFile::Reopen(const std::string& h5_path, const std::string& xmf_pat
     char name[32];
     std::snprintf(name, sizeof(name), "/snapshots/%04zu", k);
     if (!f->Exists(name)) break;
-    SnapshotInfo info{"", name, 0.0, 0.0};
+    SnapshotInfo info{"", name, 0.0, 0.0, ""};
     double w_pct = 0.0;
     st = f->ReadAttribute(name, "label", &info.label);
     if (st.ok()) st = f->ReadAttribute(name, "time_s", &info.time_s);
     if (st.ok()) st = f->ReadAttribute(name, "w_mean_pct", &w_pct);
     if (!st.ok()) return st;
+    if (!f->ReadAttribute(name, "observables_json", &info.observables).ok()) info.observables.clear();
     info.w_mean = w_pct / 100.0;
     if (info.time_s <= time_s && r->snapshots_.size() == k) {
       r->snapshots_.push_back(info);
@@ -213,14 +214,15 @@ Status ResultFile::Reopen(const std::string& h5_path, const std::string& xmf_pat
   return Status::Ok();
 }
 
-Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string& label, double w_mean) {
+Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string& label, double w_mean,
+                               const std::string& observables) {
   const int32_t n = m.n_particles, n_soil = m.n_soil, nb = m.n_bonds0();
   if (static_cast<int32_t>(s.particles.x.size()) != n)
     return Status::Internal(h5_path_ + ": snapshot of a state with " + std::to_string(s.particles.x.size()) +
                             " particle positions, model has " + std::to_string(n));
   char name[32];
   std::snprintf(name, sizeof(name), "/snapshots/%04zu", snapshots_.size());
-  SnapshotInfo info{label, name, s.time, w_mean};
+  SnapshotInfo info{label, name, s.time, w_mean, observables};
 
   // particle arrays: as stored, or NaN/0 where a stage does not keep them
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -277,6 +279,7 @@ Status ResultFile::AddSnapshot(const Model& m, const State& s, const std::string
   if (st.ok()) st = f->WriteAttribute(g, "time_s", s.time);
   if (st.ok()) st = f->WriteAttribute(g, "time_h", s.time / 3600.0);
   if (st.ok()) st = f->WriteAttribute(g, "w_mean_pct", 100.0 * w_mean);
+  if (st.ok() && !observables.empty()) st = f->WriteAttribute(g, "observables_json", observables);
   if (st.ok()) st = f->Write(g + "/particles/position", position.data(), {un, 3});
   if (st.ok()) st = f->Write(g + "/particles/radius", radius.data(), {un});
   if (st.ok()) st = f->Write(g + "/particles/velocity", velocity.data(), {un, 3});

@@ -7,7 +7,7 @@
 //   /                  attributes format, scene, dimension, n_particles, n_soil, n_bonds
 //   /particles/vertices (N,1) int32 0..N−1     /particles/boundary (N) uint8 (1: mould/plate)
 //   /bonds/connectivity (B,2) int32 (i, j)     /bonds/type (B) uint8 (0 soil–soil, 1 soil–boundary)
-//   /snapshots/NNNN    attributes label, time_s, time_h, w_mean_pct
+//   /snapshots/NNNN    attributes label, time_s, time_h, w_mean_pct, observables_json (summary.json's)
 //     particles/position (N,3) [m]  radius (N) [m]  velocity (N,3) [m/s]  displacement (N,3) [m]
 //     particles/w_pct (N) [%]  theta (N) [-]  saturation (N) [-]  surface (N) uint8 (0/1 top/2 crack)
 //     bonds/damage (B) [-]  normal_stress (B) [Pa, + tension]  force (B) |F| [N]  broken (B) uint8
@@ -34,6 +34,7 @@ struct SnapshotInfo {
   std::string group;     // "/snapshots/0003"
   double time_s = 0.0;
   double w_mean = 0.0;   // [-]
+  std::string observables;  // summary.json's observables of the snapshot, as JSON text ("" if none)
 };
 
 // The XDMF text for `snapshots` of a model with n particles and b bonds in HDF5 file `h5_name`
@@ -51,8 +52,10 @@ class ResultFile {
   // InvalidArgument when it belongs to another model.
   static Status Reopen(const std::string& h5_path, const std::string& xmf_path, const Model& m, double time_s,
                        std::unique_ptr<ResultFile>* out);
-  // Appends a snapshot of s and rewrites the XDMF.
-  Status AddSnapshot(const Model& m, const State& s, const std::string& label, double w_mean);
+  // Appends a snapshot of s and rewrites the XDMF; observables (JSON text, may be empty) is kept as the
+  // group's attribute observables_json, so that a resumed run's summary lists it again.
+  Status AddSnapshot(const Model& m, const State& s, const std::string& label, double w_mean,
+                     const std::string& observables = "");
   // Writes (or replaces) /timeseries and /events.
   Status WriteTables(const Model& m, const State& s, const std::vector<Sample>& samples);
 

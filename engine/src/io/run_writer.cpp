@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <utility>
 
 #include "io/crack_map.h"
 #include "io/run_writer_impl.h"
@@ -26,13 +27,14 @@ std::string CrackMapFileName(double w_pct) { return "crack_map_w" + Pct(w_pct) +
 void RunWriter::Impl::Snapshot(const Model& m, const State& s, const std::string& label, double target_w_pct) {
   if (result_ == nullptr) return;
   const double w = MeanWaterContent(m, s);
-  const Status st = result_->AddSnapshot(m, s, label, w);
+  Json observables = ObservablesJson(m, s);
+  const Status st = result_->AddSnapshot(m, s, label, w, observables.dump());
   if (!st.ok()) {
     Report(kResultFile, st);
     result_.reset();
     return;
   }
-  snapshots_.push_back({label, target_w_pct, 100.0 * w, s.time / 3600.0, ObservablesJson(m, s)});
+  snapshots_.push_back({label, target_w_pct, 100.0 * w, s.time / 3600.0, std::move(observables)});
 }
 
 void RunWriter::Impl::CrackMap(const Model& m, const State& s, const std::string& file, double target_w_pct) {
@@ -87,7 +89,8 @@ void RunWriter::Impl::Start(const Model& m, const State& s) {
     if (options_.resume) st = ResultFile::Reopen(Path(kResultFile), Path(kResultXdmfFile), m, s.time, &result_);
     if (st.ok()) {
       for (const SnapshotInfo& k : result_->snapshots())
-        snapshots_.push_back({k.label, SnapshotTarget(k.label), 100.0 * k.w_mean, k.time_s / 3600.0});
+        snapshots_.push_back({k.label, SnapshotTarget(k.label), 100.0 * k.w_mean, k.time_s / 3600.0,
+                              k.observables.empty() ? Json(nullptr) : Json::parse(k.observables, nullptr, false)});
     } else {
       if (st.code() != Status::Code::kNotFound) Report(kResultFile, st);
       result_.reset();

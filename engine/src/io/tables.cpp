@@ -64,8 +64,6 @@ const std::vector<SampleColumn> kBase = {
      [](const M&, S& s, double v) { s.mechanical_steps = static_cast<int64_t>(v); }},
     {"hydraulic_steps", true, [](const M&, const S& s) { return static_cast<double>(s.hydraulic_steps); },
      [](const M&, S& s, double v) { s.hydraulic_steps = static_cast<int64_t>(v); }},
-    {"wall_s", false, [](const M&, const S& s) { return s.wall_seconds; },
-     [](const M&, S& s, double v) { s.wall_seconds = v; }},
     // the force network, the crack pattern and the void ratio (engine/src/step/observables.h)
     {"compression_fraction", false, [](const M&, const S& s) { return s.compression_fraction; },
      [](const M&, S& s, double v) { s.compression_fraction = v; }},
@@ -97,6 +95,9 @@ const std::vector<SampleColumn> kBase = {
      [](const M&, S& s, double v) { s.void_ratio_particles = v; }},
     {"void_ratio_sample", false, [](const M&, const S& s) { return s.void_ratio_sample; },
      [](const M&, S& s, double v) { s.void_ratio_sample = v; }},
+    // last: the wall time the row was written at (a resumed run's rows differ only there)
+    {"wall_s", false, [](const M&, const S& s) { return s.wall_seconds; },
+     [](const M&, S& s, double v) { s.wall_seconds = v; }},
 };
 
 std::vector<SampleColumn> WithLoad() {
