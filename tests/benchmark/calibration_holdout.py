@@ -8,6 +8,7 @@ as the mean and standard deviation over the seeds. SR1 is the calibration's own 
 sr1-milestones.json); SC1, SR2 and SC2 are held out: never targets, so how they come out is the test.
 
   /usr/bin/python3 tests/benchmark/calibration_holdout.py --cases sr1,sc1 --seeds 1,2,3 --threads 2
+  /usr/bin/python3 tests/benchmark/calibration_holdout.py --runs sc1:1,2,3 --runs sr2:1 --threads 1
 Writes the table into docs/calibration.md (block "holdout") unless --no-write.
 """
 
@@ -48,6 +49,9 @@ def main():
     ap.add_argument("--mudcrack")
     ap.add_argument("--cases", default="sr1,sc1,sr2,sc2")
     ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--runs", action="append", default=[],
+                    help="CASE:SEEDS, e.g. sc1:1,2,3 (repeatable; instead of --cases and --seeds)")
+    ap.add_argument("--tag", default="holdout", help="the block of docs/calibration.md to write")
     ap.add_argument("--fidelity", default="quick")
     ap.add_argument("--end-w", type=float, default=115.0, help="stop.end_w_pct of every run [%%]")
     ap.add_argument("--threads", type=int, default=2)
@@ -56,10 +60,11 @@ def main():
     ap.add_argument("--no-write", action="store_true")
     a = ap.parse_args()
     binary = sr.find_mudcrack(a.mudcrack)
-    seeds = [int(s) for s in a.seeds.split(",")]
+    plan = [(r.split(":")[0], [int(x) for x in r.split(":")[1].split(",")]) for r in a.runs] or \
+        [(case, [int(x) for x in a.seeds.split(",")]) for case in a.cases.split(",")]
 
     rows, commands = [], []
-    for case in a.cases.split(","):
+    for case, seeds in plan:
         runs = []
         for seed in seeds:
             sets = [f"seed={seed}", f"fidelity={a.fidelity}", f"stop.end_w_pct={a.end_w:g}"] + a.set
@@ -86,7 +91,7 @@ def main():
         "a macro-crack after that counts as none):\n\n```\n" + "\n".join(commands) + "\n```"
     print(text)
     if not a.no_write:
-        sr.replace_block(os.path.join(sr.REPO, "docs", "calibration.md"), "holdout", text)
+        sr.replace_block(os.path.join(sr.REPO, "docs", "calibration.md"), a.tag, text)
 
 
 if __name__ == "__main__":

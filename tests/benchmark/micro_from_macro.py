@@ -13,7 +13,7 @@ this script reads:
     the contact E*(W);
   - the fracture energy: the work of the load over the grip travel, per unit cross-section [J/m^2];
   - the contact strength that would give the macroscopic target sigma_t,macro(W) = 80 kPa exp(-4.6 LI),
-    LI = (W - 26)/101 (docs/parameters.md §3.3), and its factor over today's table.
+    LI = (W - 26)/101 (docs/parameters.md §3.3), and its factor over the estimated table (the bar preset keeps the estimated tables).
 Writes the table into docs/calibration.md (block "micro-from-macro") unless --no-write.
 
 Run with Debian's /usr/bin/python3: /usr/bin/python3 tests/benchmark/micro_from_macro.py [--threads 1]
@@ -81,7 +81,7 @@ def main():
                      sr.fmt(target / ratio / contact, 2), sr.fmt(early_load / load[peak], 3)])
     header = ["w [%]", "contact σt0 [kPa]", "bar σt [kPa]", "bar / contact", "contact E* [kPa]", "bar E [kPa]",
               "bar / contact", "u0 [µm]", "G_f [J/m²]", "macro target σt [kPa]", "contact σt0 for it [kPa]",
-              "× today's table", "quasi-static: load at 1 % travel / peak"]
+              "× the estimated table", "quasi-static: load at 1 % travel / peak"]
     text = sr.md_table(header, rows)
     print(text)
     if not a.no_write:
