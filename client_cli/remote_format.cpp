@@ -33,6 +33,12 @@ const char* StateName(v1::JobState s) {
   }
 }
 
+std::string StateText(const v1::Job& j) {
+  std::string s = StateName(j.state());
+  if (j.state() == v1::JOB_STATE_SUCCEEDED && j.stopped_by() == "max_wall_s") s += " (cut by the wall-time limit)";
+  return s;
+}
+
 bool IsFinal(v1::JobState s) {
   return s == v1::JOB_STATE_SUCCEEDED || s == v1::JOB_STATE_FAILED || s == v1::JOB_STATE_CANCELLED;
 }
@@ -83,7 +89,7 @@ std::string Fmt(const char* f, double v) {
 
 std::string JobLine(const v1::Job& j) {
   const v1::Progress& p = j.progress();
-  std::string s = "job " + j.id() + " " + StateName(j.state());
+  std::string s = "job " + j.id() + " " + StateText(j);
   if (j.state() == v1::JOB_STATE_QUEUED && j.queue_position() > 0) s += " (position " + std::to_string(j.queue_position()) + ")";
   if (j.has_progress()) {
     s += Fmt("  %5.1f%%", 100.0 * p.fraction()) + Fmt("  t %.3g h", p.time_h()) + Fmt("  w %.1f%%", p.w_mean_pct());
@@ -113,7 +119,7 @@ int ExitForState(v1::JobState s) {
 
 void PrintFinal(const v1::Job& j) {
   const v1::Progress& p = j.progress();
-  std::string line = "job " + j.id() + " " + StateName(j.state());
+  std::string line = "job " + j.id() + " " + StateText(j);
   if (j.has_progress())
     line += " after " + Duration(p.wall_s()) + Fmt(": t %.4g h", p.time_h()) + Fmt(", w %.2f%%", p.w_mean_pct()) + ", " +
             std::to_string(p.microcracks_soil_soil()) + " soil–soil and " + std::to_string(p.microcracks_soil_boundary()) +

@@ -41,19 +41,22 @@ void RunJobs(const JobsFlags& f) {
     std::printf("no jobs\n");
     return;
   }
-  size_t wname = 4, wowner = 5;
+  size_t wname = 4, wowner = 5, wstate = 9;
   for (const v1::Job& j : all.jobs()) {
     wname = std::max(wname, std::min<size_t>(24, DisplayText(j.name()).size()));
     wowner = std::max(wowner, DisplayText(j.owner()).size());
+    wstate = std::max(wstate, StateText(j).size());
   }
-  std::printf("%6s  %-*s  %-*s  %-9s  %8s  %5s  %9s  %7s  %7s\n", "JOB", static_cast<int>(wname), "NAME",
-              static_cast<int>(wowner), "OWNER", "STATE", "PROGRESS", "AGE", "TIME_H", "W_%", "CRACKS");
+  std::printf("%6s  %-*s  %-*s  %-*s  %8s  %5s  %9s  %7s  %7s\n", "JOB", static_cast<int>(wname), "NAME",
+              static_cast<int>(wowner), "OWNER", static_cast<int>(wstate), "STATE", "PROGRESS", "AGE", "TIME_H", "W_%",
+              "CRACKS");
   for (const v1::Job& j : all.jobs()) {
     const v1::Progress& p = j.progress();
     std::string name = DisplayText(j.name()).substr(0, 24);  // escaped first: no control character reaches the terminal
     bool hp = j.has_progress();
-    std::printf("%6s  %-*s  %-*s  %-9s  %7.1f%%  %5s  %9s  %7s  %7s\n", j.id().c_str(), static_cast<int>(wname), name.c_str(),
-                static_cast<int>(wowner), DisplayText(j.owner()).c_str(), StateName(j.state()), 100.0 * p.fraction(),
+    std::printf("%6s  %-*s  %-*s  %-*s  %7.1f%%  %5s  %9s  %7s  %7s\n", j.id().c_str(), static_cast<int>(wname), name.c_str(),
+                static_cast<int>(wowner), DisplayText(j.owner()).c_str(), static_cast<int>(wstate), StateText(j).c_str(),
+                100.0 * p.fraction(),
                 Age(j.submit_time_ms()).c_str(), hp ? Fmt("%.3g", p.time_h()).c_str() : "-",
                 hp ? Fmt("%.1f", p.w_mean_pct()).c_str() : "-",
                 hp ? std::to_string(p.microcracks_soil_soil() + p.microcracks_soil_boundary()).c_str() : "-");
@@ -81,7 +84,7 @@ void RunShow(const ConnectionFlags& conn, const std::string& id, bool json) {
   std::printf("job        %s\n", j.id().c_str());
   std::printf("name       %s\n", DisplayText(j.name()).c_str());
   std::printf("owner      %s\n", DisplayText(j.owner()).c_str());
-  std::printf("state      %s%s\n", StateName(j.state()),
+  std::printf("state      %s%s\n", StateText(j).c_str(),
               j.queue_position() > 0 ? (" (queue position " + std::to_string(j.queue_position()) + ")").c_str() : "");
   if (j.has_error()) std::printf("error      %s\n", DisplayText(j.error().message(), 2000).c_str());
   std::printf("scene      %s%s\n", DisplayText(j.scene()).c_str(),

@@ -25,6 +25,9 @@ struct ConnectionFlags {
 // remote_format.cpp
 std::string ToJson(const google::protobuf::Message& m);
 const char* StateName(v1::JobState s);
+// The job's state as the CLI prints it: StateName, and "SUCCEEDED (cut by the wall-time limit)" for a
+// job that the wall-time limit stopped before its end time or end w (Job.stopped_by "max_wall_s").
+std::string StateText(const v1::Job& j);
 bool IsFinal(v1::JobState s);
 // Accepts the state names in any case (and PENDING, COMPLETED, CANCELED as aliases).
 bool ParseState(const std::string& name, v1::JobState* out);

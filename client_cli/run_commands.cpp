@@ -55,7 +55,7 @@ bool IsDirectory(const std::string& path) {
 }
 
 // Reads a case file, at most one byte more than ResolveCase accepts (so /dev/zero cannot fill memory);
-// fails (exit 2) when it cannot be read.
+// fails (exit 2) when it cannot be read or is over that limit.
 std::string ReadCaseFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(kExitUsage, "cannot read the case file " + path);
@@ -68,6 +68,12 @@ std::string ReadCaseFile(const std::string& path) {
     if (!in) break;
   }
   if (in.bad()) Fail(kExitUsage, "cannot read the case file " + path);
+  if (text.size() > kMaxCaseBytes) {  // say the limit, and the file's size where it has one (not /dev/zero)
+    struct stat st {};
+    const bool sized = stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+    Fail(kExitUsage, "the case file " + path + (sized ? " is " + std::to_string(st.st_size) + " bytes," : " is") +
+                         " over the 16 MiB limit (" + std::to_string(kMaxCaseBytes) + " bytes)");
+  }
   return text;
 }
 

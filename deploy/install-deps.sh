@@ -22,6 +22,7 @@ PACKAGES=(
   libpng-dev zlib1g-dev             # crack-map PNGs
   libnlopt-dev libnlopt-cxx-dev     # calibration: derivative-free bounded optimisers (Subplex et al.)
   libssl-dev                        # token hashing (SHA-256), optional TLS
+  openssl                           # the TLS test makes its self-signed certificate with the openssl binary
   python3-numpy python3-matplotlib  # report and study plots
   ccache                            # compiler cache (CMake uses it as the launcher when present)
 )

@@ -87,6 +87,7 @@ json JobJson(const JobRecord& j) {
       {"max_blocks", p.max_blocks},
       {"first_macro_crack", p.has_first_macro_crack ? RiseJson(p.first_macro_crack) : json(nullptr)},
   };
+  o["stopped_by"] = j.stopped_by.empty() ? json(nullptr) : json(j.stopped_by);
   if (j.error_code != ErrorCode::kOk || !j.error_message.empty())
     o["error"] = {{"code", ErrorCodeName(j.error_code)}, {"message", j.error_message}};
   return o;

@@ -77,7 +77,14 @@ struct StartedRun {
 // earlier attempts used, and *spec becomes that case); otherwise logs why and leaves *run fresh.
 void TryResume(const JobRecord& job, const std::string& checkpoint, MetadataStore* store, CaseSpec* spec,
                StartedRun* run) {
-  if (job.checkpoint.empty() || !fs::exists(checkpoint)) return;
+  if (job.checkpoint.empty()) return;
+  if (!fs::exists(checkpoint)) {  // the store recorded one, the file is gone (deleted, or the disk lost it)
+    spdlog::warn("job {}: its checkpoint {} is missing; rerunning from the start", job.id, checkpoint);
+    store->AppendLog(job.id, "rerun", "checkpoint missing (the store recorded one at t = " +
+                                          std::to_string(job.checkpoint_time / 3600.0) +
+                                          " h, the file is gone); rerunning from the start");
+    return;
+  }
   store->GetWallDone(job.id, &run->wall_before);
   CaseSpec resume_spec = *spec;
   if (spec->stop.max_wall_s > 0) resume_spec.stop.max_wall_s = std::max(1.0, spec->stop.max_wall_s - run->wall_before);
@@ -213,6 +220,7 @@ RunSummary Summarize(const Status& st, const Simulation& sim, const JobObserver&
   s.particles = sim.model().n_particles;
   s.bonds = sim.model().n_bonds0();
   s.status = st.ToString();
+  if (st.ok()) s.stopped_by = StopCriterionReached(sim.model(), state);
   return s;
 }
 

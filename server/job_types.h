@@ -73,6 +73,7 @@ struct JobRecord {
   JobProgress progress;
   ErrorCode error_code = ErrorCode::kOk;  // why it FAILED or was CANCELLED
   std::string error_message;
+  std::string stopped_by;       // SUCCEEDED: the stop criterion reached ("max_wall_s": cut by the wall limit)
   int queue_position = 0;       // QUEUED: 1-based predicted start position (computed, not stored)
 };
 
@@ -111,6 +112,7 @@ struct RunSummary {
   int64_t particles = 0;
   int64_t bonds = 0;
   std::string status;         // the engine's final status text
+  std::string stopped_by;     // the stop criterion reached (StopCriterionReached; "" for none)
 };
 
 // Unix time now [ms].

@@ -153,6 +153,10 @@ UPDATE jobs SET state = 5, error_code = 9, error_message = 'cancelled: its owner
   WHERE state = 1 AND owner NOT IN (SELECT name FROM users);
 UPDATE jobs SET owner = owner || '~removed' WHERE owner NOT IN (SELECT name FROM users) AND instr(owner, '~') = 0;
 )sql",
+    // 3 → 4: the stop criterion a finished job reached, so that one cut by the wall-time limit says so.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN stopped_by TEXT NOT NULL DEFAULT '';  -- StopCriterionReached ('': none)
+)sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == MetadataStore::kSchemaVersion,
               "one migration per schema version");

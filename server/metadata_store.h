@@ -57,7 +57,7 @@ struct ProgressBatch {
 
 class MetadataStore {
  public:
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
 
   // Opens (creating or migrating) the store at `path`.
   static ServiceStatus Open(const std::string& path, std::unique_ptr<MetadataStore>* out);

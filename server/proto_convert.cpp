@@ -77,6 +77,7 @@ void JobToProto(const JobRecord& j, v1::Job* out) {
     q->set_max_blocks(p.max_blocks);
     if (p.has_first_macro_crack) RiseToProto(p.first_macro_crack, q->mutable_first_macro_crack());
   }
+  out->set_stopped_by(j.stopped_by);
   if (j.error_code != ErrorCode::kOk || !j.error_message.empty()) {
     out->mutable_error()->set_code(RpcCode(j.error_code));
     out->mutable_error()->set_message(j.error_message);

@@ -183,6 +183,8 @@ ServiceStatus MetadataStore::FinishJob(int64_t id, JobState state, ErrorCode cod
       u.Bind(5, summary->microcracks_soil_boundary).Bind(6, summary->blocks).Bind(7, Finite(summary->crack_intensity));
       u.Bind(8, Finite(summary->wall_seconds)).Bind(9, summary->mechanical_steps).Bind(10, summary->hydraulic_steps);
       u.Bind(11, summary->particles).Bind(12, summary->bonds).Bind(13, summary->status).Run();
+      Stmt b(writer_, "UPDATE jobs SET stopped_by = ? WHERE id = ?");
+      b.Bind(1, summary->stopped_by).Bind(2, id).Run();
     }
     InsertLog(writer_, id, "finished", std::string(JobStateName(state)) + (message.empty() ? "" : ": " + message));
     return ServiceStatus::Ok();

@@ -10,7 +10,7 @@ const char* const kJobColumns =
     "submit_ms, start_ms, end_ms, update_ms, attempts, cancel_requested, checkpoint, checkpoint_time, "
     "p_has, p_fraction, p_time, p_w_mean, p_ss, p_sb, p_blocks, p_cif, p_eta, p_wall, p_mech, p_hyd, p_load, p_disp, "
     "error_code, error_message, p_max_blocks, p_macro_blocks, p_macro_break, p_macro_bond, p_macro_time, p_macro_w, "
-    "p_macro_x, p_macro_y, p_macro_z";
+    "p_macro_x, p_macro_y, p_macro_z, stopped_by";
 
 JobRecord ReadJob(const Stmt& s) {
   JobRecord j;
@@ -61,6 +61,7 @@ JobRecord ReadJob(const Stmt& s) {
   const double x = s.Real(c++), y = s.Real(c++), z = s.Real(c++);
   r.position = Vec3{x, y, z};
   p.has_first_macro_crack = r.blocks > 0;
+  j.stopped_by = s.Text(c++);
   return j;
 }
 

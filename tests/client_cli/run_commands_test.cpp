@@ -188,7 +188,19 @@ TEST_F(RunCommandsTest, ValidateOfAMissingFileOrADirectoryExitsTwo) {
 TEST_F(RunCommandsTest, ValidateRefusesAnEndlessFileWithoutReadingItAll) {
   const Result r = Run("validate /dev/zero");
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("bytes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("over the 16 MiB limit (16777216 bytes)"), std::string::npos) << r.output;
+}
+
+TEST_F(RunCommandsTest, ValidateOfA64MegabyteFileSaysItsSizeAndTheLimit) {
+  const std::string path = dir_ + "/huge.json";
+  const int fd = open(path.c_str(), O_CREAT | O_WRONLY, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(ftruncate(fd, 64 << 20), 0);  // sparse: 64 MiB of zero bytes, nothing written
+  close(fd);
+  const Result r = Run("validate " + path);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("is 67108864 bytes, over the 16 MiB limit (16777216 bytes)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("16777217"), std::string::npos) << "the count is the file's, not what was read: " << r.output;
 }
 
 TEST_F(RunCommandsTest, ValidateAppliesSetOverridesAndReportsBadOnes) {

@@ -228,5 +228,17 @@ TEST_F(SimulationRunnerTest, ADamagedCheckpointIsRefusedAndTheJobRerunsToTheUnin
   ExpectSameRecord(whole, cut);
 }
 
+TEST_F(SimulationRunnerTest, ADeletedCheckpointIsLoggedAndTheJobRerunsToTheUninterruptedResult) {
+  const JobRecord whole = RunningDemoJob(0.2, false, 0.05);
+  ASSERT_EQ(RunToTheEnd(whole).kind, RunOutcome::Kind::kSucceeded);
+  const JobRecord cut = RunningDemoJob(0.2, false, 0.05);
+  const std::string checkpoint = JobDirectory(dir_ / "jobs", cut.id) + "/" + SimulationRunner::kCheckpointFile;
+  const RunOutcome out = RunInterruptedAt(cut, 0.1, Stop::kCrash, [&] { ASSERT_TRUE(std::filesystem::remove(checkpoint)); });
+  ASSERT_EQ(out.kind, RunOutcome::Kind::kSucceeded) << out.message;
+  EXPECT_TRUE(LogHas(cut, "rerun", "checkpoint missing")) << "the missing file is in the job's log";
+  EXPECT_FALSE(LogHas(cut, "resumed", "from the checkpoint"));
+  ExpectSameRecord(whole, cut);
+}
+
 }  // namespace
 }  // namespace mudcrack::server

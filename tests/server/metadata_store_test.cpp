@@ -262,7 +262,7 @@ TEST_F(MetadataStoreTest, VersionOneStoreIsMigratedToTheCrackHistoryKeepingItsJo
     ASSERT_EQ(sqlite3_open(Path().c_str(), &db), SQLITE_OK);
     std::string sql = "DROP TABLE block_rises; DROP TABLE crack_history;";
     for (const char* c : {"p_max_blocks", "p_macro_blocks", "p_macro_break", "p_macro_bond", "p_macro_time", "p_macro_w",
-                          "p_macro_x", "p_macro_y", "p_macro_z"})
+                          "p_macro_x", "p_macro_y", "p_macro_z", "stopped_by"})
       sql += std::string(" ALTER TABLE jobs DROP COLUMN ") + c + ";";
     sql += " PRAGMA user_version = 1;";
     char* err = nullptr;
@@ -329,13 +329,13 @@ TEST_F(MetadataStoreTest, VersionTwoStoreIsMigratedArchivingTheJobsOfUsersRemove
         "CREATE TABLE users_v2(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, token_hash TEXT NOT NULL UNIQUE, "
         "admin INTEGER NOT NULL DEFAULT 0, created_ms INTEGER NOT NULL) STRICT;"
         "INSERT INTO users_v2 SELECT * FROM users; DROP TABLE users; ALTER TABLE users_v2 RENAME TO users;"
-        "PRAGMA user_version = 2;";
+        "ALTER TABLE jobs DROP COLUMN stopped_by; PRAGMA user_version = 2;";
     char* err = nullptr;
     ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
     sqlite3_close(db);
   }
   ASSERT_TRUE(MetadataStore::Open(Path(), &store_).ok());
-  EXPECT_EQ(store_->SchemaVersion(), 3);
+  EXPECT_EQ(store_->SchemaVersion(), MetadataStore::kSchemaVersion);
   EXPECT_TRUE(std::filesystem::exists(Path() + ".v2.bak"));
   JobRecord k, q, d;
   ASSERT_TRUE(store_->GetJob(kept.id, &k).ok());
@@ -392,6 +392,34 @@ TEST_F(MetadataStoreTest, ListingPagesNewestFirstWithATotal) {
   ASSERT_TRUE(store_->ListJobs(f, &page, &total).ok());
   ASSERT_EQ(page.size(), 1u);
   for (const JobRecord& r : page) EXPECT_EQ(r.owner, "alice");
+}
+
+TEST_F(MetadataStoreTest, AFinishedJobKeepsTheStopCriterionItReachedAndAVersionThreeStoreGainsItEmpty) {
+  ASSERT_TRUE(store_->AddUser("alice", "h1", false, nullptr).ok());
+  JobRecord cut = Insert("alice"), old = Insert("alice");
+  bool applied = false;
+  ASSERT_TRUE(store_->MarkRunning(cut.id, 1, &applied).ok());
+  RunSummary summary;
+  summary.status = "OK";
+  summary.stopped_by = "max_wall_s";
+  ASSERT_TRUE(store_->FinishJob(cut.id, JobState::kSucceeded, ErrorCode::kOk, "", &summary).ok());
+  JobRecord back;
+  ASSERT_TRUE(store_->GetJob(cut.id, &back).ok());
+  EXPECT_EQ(back.stopped_by, "max_wall_s");
+  store_.reset();
+  {  // back to a version-3 store: no stopped_by column
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(Path().c_str(), &db), SQLITE_OK);
+    char* err = nullptr;
+    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE jobs DROP COLUMN stopped_by; PRAGMA user_version = 3;", nullptr, nullptr, &err),
+              SQLITE_OK)
+        << (err ? err : "");
+    sqlite3_close(db);
+  }
+  ASSERT_TRUE(MetadataStore::Open(Path(), &store_).ok());
+  EXPECT_EQ(store_->SchemaVersion(), MetadataStore::kSchemaVersion);
+  ASSERT_TRUE(store_->GetJob(old.id, &back).ok());
+  EXPECT_EQ(back.stopped_by, "") << "a job of an older store has no stop criterion recorded";
 }
 
 }  // namespace

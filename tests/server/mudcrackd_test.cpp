@@ -594,15 +594,26 @@ TEST_F(MudcrackdTest, AJobOverTheParticleLimitFailsNamingTheCount) {
   EXPECT_EQ(StopDaemon(), 0);
 }
 
-TEST_F(MudcrackdTest, AJobCutShortByItsWallTimeLimitSaysSoInItsLog) {
+TEST_F(MudcrackdTest, AJobCutShortByItsWallTimeLimitSaysSoInTheApiTheCliAndItsLog) {
   std::string alice = AddUser("alice");
   StartDaemon();
-  v1::Job job = Submit(alice, {"stop.end_time_h=100000", "stop.max_wall_s=1"});
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 60s));
-  EXPECT_EQ(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
-  CommandResult show = Cli(alice, {"show", job.id()});
+  v1::Job cut = Submit(alice, {"stop.end_time_h=100000", "stop.max_wall_s=1"});
+  v1::Job whole = Submit(alice, {"stop.end_time_h=1"});
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, cut.id())) && Final(Get(alice, whole.id())); }, 60s));
+  EXPECT_EQ(Get(alice, cut.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(Get(alice, cut.id()).stopped_by(), "max_wall_s") << "the API says it was cut";
+  EXPECT_EQ(Get(alice, whole.id()).stopped_by(), "end_time_h") << "a run to its end says which end";
+  CommandResult show = Cli(alice, {"show", cut.id()});
   EXPECT_EQ(show.code, 0) << show.err;
-  EXPECT_NE(show.out.find("stopped by the wall-time limit"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("SUCCEEDED (cut by the wall-time limit)"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("stopped by the wall-time limit"), std::string::npos) << "and its log: " << show.out;
+  CommandResult jobs = Cli(alice, {"jobs"});
+  EXPECT_EQ(jobs.code, 0) << jobs.err;
+  EXPECT_EQ(std::count(jobs.out.begin(), jobs.out.end(), '\n'), 3) << "a header and two rows: " << jobs.out;
+  EXPECT_NE(jobs.out.find("SUCCEEDED (cut by the wall-time limit)"), std::string::npos) << jobs.out;
+  CommandResult show_whole = Cli(alice, {"show", whole.id()});
+  EXPECT_NE(show_whole.out.find("SUCCEEDED"), std::string::npos) << show_whole.out;
+  EXPECT_EQ(show_whole.out.find("cut by"), std::string::npos) << show_whole.out;
   EXPECT_EQ(StopDaemon(), 0);
 }
 

@@ -96,7 +96,7 @@ TEST_F(DryingDriverHardCasesTest, LargeInitialOverlapsAreRelaxedWithoutBlowingUp
   ExpectSoundState();
 }
 
-TEST_F(DryingDriverHardCasesTest, ALayerOneParticleThickDriesAndCracks) {
+TEST_F(DryingDriverHardCasesTest, ALayerOneParticleThickDriesToItsStopWaterContentWithASoundState) {
   CaseSpec c = Slice();
   c.geometry.height_mm = 1.8;  // radii 0.56–0.88 mm at the demo's resolution: one particle thick
   c.stop.end_w_pct = 130.0;
