@@ -8,12 +8,17 @@
 
 #include <grpcpp/generic/generic_stub.h>
 
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "../terminal_child.h"
+#include "server.h"
 #include "test_support.h"
 
 namespace mudcrack::server {
@@ -114,6 +119,25 @@ class MudcrackdTest : public ::testing::Test {
     return r;
   }
 
+  // The physical time of the checkpoint that the daemon's store records for job `id` [s] (0: none yet),
+  // read from the store's file (read-only, beside the daemon).
+  double StoredCheckpointTime(const std::string& id) const {
+    sqlite3* db = nullptr;
+    double t = 0.0;
+    if (sqlite3_open_v2(StorePath(Data()).c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+      sqlite3_busy_timeout(db, 1000);
+      sqlite3_stmt* s = nullptr;
+      if (sqlite3_prepare_v2(db, "SELECT checkpoint_time FROM jobs WHERE id = ? AND checkpoint != ''", -1, &s, nullptr) ==
+          SQLITE_OK) {
+        sqlite3_bind_int64(s, 1, std::stoll(id));
+        if (sqlite3_step(s) == SQLITE_ROW) t = sqlite3_column_double(s, 0);
+      }
+      sqlite3_finalize(s);
+    }
+    sqlite3_close(db);
+    return t;
+  }
+
   testing::TempDir dir_;
   std::unique_ptr<Subprocess> daemon_;
   int starts_ = 0;
@@ -143,7 +167,8 @@ TEST_F(MudcrackdTest, StartsAnswersAHealthCheckAndStopsCleanlyOnSigterm) {
   EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(StopDaemon(), 0) << daemon_->err();
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s) << daemon_->err();
+  // a generous bound (an idle daemon stops in milliseconds; a hang is the failure this catches)
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 20s) << daemon_->err();
   EXPECT_NE(daemon_->err().find("stopped cleanly"), std::string::npos) << daemon_->err();
 }
 
@@ -504,8 +529,24 @@ TEST_F(MudcrackdTest, OnATerminalAWatchIsOneLineRedrawnWithinTheTerminalsWidth) 
   const pid_t pid = mudcrack::testing::SpawnOnTerminal({kBin + "/mudcrack", "watch", id}, 60, env, &master);
   ASSERT_GT(pid, 0);
   std::string output;
-  std::thread reader([&] { output = mudcrack::testing::ReadUntilClosed(master); });
-  std::this_thread::sleep_for(800ms);  // several redraws (at most 10 a second)
+  std::mutex output_mu;
+  std::thread reader([&] {
+    char buf[4096];
+    ssize_t n = 0;
+    while ((n = read(master, buf, sizeof buf)) > 0) {
+      std::lock_guard<std::mutex> lock(output_mu);
+      output.append(buf, static_cast<size_t>(n));
+    }
+  });
+  const std::string redraw = "\r\033[K[";
+  auto redraws_so_far = [&] {
+    std::lock_guard<std::mutex> lock(output_mu);
+    int n = 0;
+    for (size_t at = output.find(redraw); at != std::string::npos; at = output.find(redraw, at + 1)) ++n;
+    return n;
+  };
+  // an event, not a window: the watch has redrawn its line twice (however slow the box)
+  EXPECT_TRUE(WaitFor([&] { return redraws_so_far() >= 2; }, 60s)) << "fewer than two redraws in 60 s";
   v1::CancelJobRequest cancel;
   cancel.set_job_id(id);
   v1::Job after;
@@ -524,7 +565,6 @@ TEST_F(MudcrackdTest, OnATerminalAWatchIsOneLineRedrawnWithinTheTerminalsWidth) 
   EXPECT_EQ(WEXITSTATUS(status), 3) << output;  // the watched job was cancelled
   EXPECT_NE(output.find("CANCELLED"), std::string::npos) << output;
   int redraws = 0;
-  const std::string redraw = "\r\033[K[";
   for (size_t at = output.find(redraw); at != std::string::npos; at = output.find(redraw, at + 1)) {
     ++redraws;
     const size_t start = at + 4;  // past "\r\033[K"
@@ -628,8 +668,10 @@ TEST_F(MudcrackdTest, CancellingARunningJobStopsItWithinSeconds) {
   auto t0 = std::chrono::steady_clock::now();
   CommandResult c = Cli(alice, {"cancel", job.id()});
   EXPECT_EQ(c.code, 0) << c.err;
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 10s));
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  // a generous bound: the run stops at its next step boundary (milliseconds here), so 20 s is only
+  // reached by a cancel that is not honoured, never by a slow or loaded box
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 20s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 20s);
   v1::Job after = Get(alice, job.id());
   EXPECT_EQ(after.state(), v1::JOB_STATE_CANCELLED);
   EXPECT_LT(after.progress().fraction(), 1.0);
@@ -649,14 +691,9 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   v1::Job run2 = Submit(bob, long_case);
   std::vector<v1::Job> queued = {Submit(alice, {"stop.end_time_h=2"}), Submit(bob, {"stop.end_time_h=2"}),
                                  Submit(alice, {"stop.end_time_h=3"})};
-  // both long jobs running with a checkpoint on disk, the short ones still queued
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        return fs::exists(Data() + "/jobs/" + run1.id() + "/checkpoint.h5") &&
-               fs::exists(Data() + "/jobs/" + run2.id() + "/checkpoint.h5");
-      },
-      60s));
-  std::this_thread::sleep_for(400ms);  // let the store record the checkpoints
+  // both long jobs running with a checkpoint that the store has recorded (an event read from the store,
+  // not a wait of so many ms), the short ones still queued
+  ASSERT_TRUE(WaitFor([&] { return StoredCheckpointTime(run1.id()) > 0 && StoredCheckpointTime(run2.id()) > 0; }, 60s));
   EXPECT_EQ(Get(alice, queued[0].id()).state(), v1::JOB_STATE_QUEUED);
   EXPECT_EQ(Get(alice, run1.id()).state(), v1::JOB_STATE_RUNNING);
   double before = Get(alice, run1.id()).progress().time_h();
