@@ -84,16 +84,37 @@ TEST_F(SimulationTest, CheckpointResumeEndsBitIdenticalToAStraightRun) {
   ExpectSameState(straight->state(), resumed->state());
 }
 
+// The threads this process has now (/proc/self/task): OpenMP keeps a team's threads once it made them,
+// so a count that grew across a run says the run had a team of more than one thread.
+int ThreadsOfThisProcess() {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) n += e.is_directory() ? 1 : 0;
+  return n;
+}
+
 TEST_F(SimulationTest, ResultsAreBitIdenticalForOneAndTwoThreads) {
-  CaseSpec c = DemoSliceCase(140.0);
-  c.stop.end_w_pct = 155.0;  // past the first breaks; short, since two threads on ~100 particles mostly wait
+  // the demo as a slice 480 mm long and 20 mm deep: about 4800 particles and 9000 bonds, above every
+  // parallel loop's threshold (1024 mechanics items, 4096 particles for hydraulics), so two threads really
+  // split the work; 0.03 h is past the first micro-cracks
+  CaseSpec c;
+  ASSERT_TRUE(GetPreset("demo", &c).ok());
+  c.geometry.dimension = 2;
+  c.geometry.length_mm = 480.0;
+  c.geometry.height_mm = 20.0;
+  c.stop.end_w_pct = 0.0;
+  c.stop.end_time_h = 0.03;
+  c.output.png = false;
   std::unique_ptr<Simulation> one, two;
   c.threads = 1;
   ASSERT_TRUE(Simulation::Create(c, &one).ok());
+  ASSERT_GT(one->model().n_particles, 4096);
   ASSERT_TRUE(one->Run().ok());
+  ASSERT_GT(one->state().counters.broken_soil_soil, 0);
+  const int threads_before = ThreadsOfThisProcess();
   c.threads = 2;
   ASSERT_TRUE(Simulation::Create(c, &two).ok());
   ASSERT_TRUE(two->Run().ok());
+  EXPECT_GT(ThreadsOfThisProcess(), threads_before) << "the two-thread run never made a second thread";
   ExpectSameState(one->state(), two->state());
 }
 
