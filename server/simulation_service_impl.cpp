@@ -1,4 +1,5 @@
-// SimulationServiceImpl: request protos → domain calls → ToGrpcStatus; the watch and download reactors.
+// SimulationServiceImpl: request protos (parsed here for the unary calls) → domain calls → ToGrpcStatus;
+// the watch and download reactors.
 #include "simulation_service_impl.h"
 
 #include <spdlog/spdlog.h>
@@ -25,6 +26,29 @@ grpc::ServerUnaryReactor* Done(grpc::CallbackServerContext* ctx, const ServiceSt
   grpc::ServerUnaryReactor* r = ctx->DefaultReactor();
   r->Finish(ToGrpcStatus(st));
   return r;
+}
+
+// A unary call of the raw (ByteBuffer) API: the request parsed here, so that bytes that are not a protobuf
+// message of its type get INVALID_ARGUMENT saying so (the typed callback API answers them with UNIMPLEMENTED
+// and no message), then `handle`, then its response serialized and the call finished.
+template <class Req, class Resp, class Handle>
+grpc::ServerUnaryReactor* Unary(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in, grpc::ByteBuffer* out,
+                                const Handle& handle) {
+  Req req;
+  grpc::ByteBuffer copy(*in);  // Deserialize consumes its buffer
+  const size_t bytes = in->Length();
+  ServiceStatus st = ServiceStatus::Ok();
+  if (!grpc::SerializationTraits<Req>::Deserialize(&copy, &req).ok())
+    st = ServiceStatus::Error(ErrorCode::kInvalidArgument, "the request (" + std::to_string(bytes) +
+                                                               " bytes) is not a " + Req::descriptor()->full_name() +
+                                                               " protobuf message; send the message of "
+                                                               "mudcrack/v1/simulation_service.proto");
+  Resp resp;
+  if (st.ok()) st = handle(&req, &resp);
+  bool own = false;
+  if (st.ok() && !grpc::SerializationTraits<Resp>::Serialize(resp, out, &own).ok())
+    st = ServiceStatus::Error(ErrorCode::kInternal, "the response could not be serialized");
+  return Done(ctx, st);
 }
 
 // The case of a submit request, resolved (not yet validated).
@@ -239,16 +263,16 @@ ServiceStatus SimulationServiceImpl::Begin(grpc::CallbackServerContext* ctx, Use
   return service_->Authenticate(value, user);
 }
 
-grpc::ServerUnaryReactor* SimulationServiceImpl::SubmitJob(grpc::CallbackServerContext* ctx,
-                                                           const v1::SubmitJobRequest* req, v1::Job* resp) {
+ServiceStatus SimulationServiceImpl::HandleSubmitJob(grpc::CallbackServerContext* ctx, const v1::SubmitJobRequest* req,
+                                                     v1::Job* resp) {
   User user;
   ServiceStatus st = Begin(ctx, &user);
-  if (!st.ok()) return Done(ctx, st);
+  if (!st.ok()) return st;
   SubmitArgs args;
   st = ResolveSubmit(*req, &args);
   if (!st.ok()) {
     spdlog::info("submit by {} refused: {}", user.name, st.message);
-    return Done(ctx, st);
+    return st;
   }
   args.name = req->name();
   args.priority = req->priority();
@@ -257,14 +281,20 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::SubmitJob(grpc::CallbackServerC
   st = service_->Submit(user, std::move(args), &job);
   if (!st.ok()) {
     spdlog::info("submit by {} refused: {}", user.name, st.ToString());
-    return Done(ctx, st);
+    return st;
   }
   JobToProto(job, resp);
-  return Done(ctx, st);
+  return st;
 }
 
-grpc::ServerUnaryReactor* SimulationServiceImpl::GetJob(grpc::CallbackServerContext* ctx, const v1::GetJobRequest* req,
-                                                        v1::Job* resp) {
+grpc::ServerUnaryReactor* SimulationServiceImpl::SubmitJob(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                           grpc::ByteBuffer* out) {
+  return Unary<v1::SubmitJobRequest, v1::Job>(
+      ctx, in, out, [&](const v1::SubmitJobRequest* req, v1::Job* resp) { return HandleSubmitJob(ctx, req, resp); });
+}
+
+ServiceStatus SimulationServiceImpl::HandleGetJob(grpc::CallbackServerContext* ctx, const v1::GetJobRequest* req,
+                                                  v1::Job* resp) {
   User user;
   ServiceStatus st = Begin(ctx, &user);
   int64_t id = 0;
@@ -272,20 +302,26 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::GetJob(grpc::CallbackServerCont
   JobRecord job;
   if (st.ok()) st = service_->Get(user, id, &job);
   if (st.ok()) JobToProto(job, resp);
-  return Done(ctx, st);
+  return st;
 }
 
-grpc::ServerUnaryReactor* SimulationServiceImpl::ListJobs(grpc::CallbackServerContext* ctx,
-                                                          const v1::ListJobsRequest* req, v1::ListJobsResponse* resp) {
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetJob(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                        grpc::ByteBuffer* out) {
+  return Unary<v1::GetJobRequest, v1::Job>(
+      ctx, in, out, [&](const v1::GetJobRequest* req, v1::Job* resp) { return HandleGetJob(ctx, req, resp); });
+}
+
+ServiceStatus SimulationServiceImpl::HandleListJobs(grpc::CallbackServerContext* ctx, const v1::ListJobsRequest* req,
+                                                    v1::ListJobsResponse* resp) {
   User user;
   ServiceStatus st = Begin(ctx, &user);
-  if (!st.ok()) return Done(ctx, st);
+  if (!st.ok()) return st;
   ListArgs args;
   for (int k = 0; k < req->states_size(); ++k) {
     JobState s;
     if (!StateFromProto(req->states(k), &s))
-      return Done(ctx, ServiceStatus::BadField("states[" + std::to_string(k) + "]",
-                                               "must be one of QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED"));
+      return ServiceStatus::BadField("states[" + std::to_string(k) + "]",
+                                     "must be one of QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED");
     args.states.push_back(s);
   }
   args.owner = req->owner();
@@ -294,15 +330,22 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::ListJobs(grpc::CallbackServerCo
   args.page_token = req->page_token();
   ListResult result;
   st = service_->List(user, args, &result);
-  if (!st.ok()) return Done(ctx, st);
+  if (!st.ok()) return st;
   for (const JobRecord& j : result.jobs) JobToProto(j, resp->add_jobs());
   resp->set_next_page_token(result.next_page_token);
   resp->set_total_size(static_cast<int32_t>(result.total));
-  return Done(ctx, st);
+  return st;
 }
 
-grpc::ServerUnaryReactor* SimulationServiceImpl::CancelJob(grpc::CallbackServerContext* ctx,
-                                                           const v1::CancelJobRequest* req, v1::Job* resp) {
+grpc::ServerUnaryReactor* SimulationServiceImpl::ListJobs(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                          grpc::ByteBuffer* out) {
+  return Unary<v1::ListJobsRequest, v1::ListJobsResponse>(
+      ctx, in, out,
+      [&](const v1::ListJobsRequest* req, v1::ListJobsResponse* resp) { return HandleListJobs(ctx, req, resp); });
+}
+
+ServiceStatus SimulationServiceImpl::HandleCancelJob(grpc::CallbackServerContext* ctx, const v1::CancelJobRequest* req,
+                                                     v1::Job* resp) {
   User user;
   ServiceStatus st = Begin(ctx, &user);
   int64_t id = 0;
@@ -310,7 +353,13 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::CancelJob(grpc::CallbackServerC
   JobRecord job;
   if (st.ok()) st = service_->Cancel(user, id, &job);
   if (st.ok()) JobToProto(job, resp);
-  return Done(ctx, st);
+  return st;
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::CancelJob(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                           grpc::ByteBuffer* out) {
+  return Unary<v1::CancelJobRequest, v1::Job>(
+      ctx, in, out, [&](const v1::CancelJobRequest* req, v1::Job* resp) { return HandleCancelJob(ctx, req, resp); });
 }
 
 grpc::ServerWriteReactor<v1::JobEvent>* SimulationServiceImpl::WatchJob(grpc::CallbackServerContext* ctx,
@@ -334,9 +383,8 @@ grpc::ServerWriteReactor<v1::JobEvent>* SimulationServiceImpl::WatchJob(grpc::Ca
   return reactor;
 }
 
-grpc::ServerUnaryReactor* SimulationServiceImpl::GetResults(grpc::CallbackServerContext* ctx,
-                                                            const v1::GetResultsRequest* req,
-                                                            v1::GetResultsResponse* resp) {
+ServiceStatus SimulationServiceImpl::HandleGetResults(grpc::CallbackServerContext* ctx,
+                                                      const v1::GetResultsRequest* req, v1::GetResultsResponse* resp) {
   User user;
   ServiceStatus st = Begin(ctx, &user);
   int64_t id = 0;
@@ -346,12 +394,19 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::GetResults(grpc::CallbackServer
   if (st.ok()) st = service_->Results(user, id, ResultsArgs{req->max_points(), req->max_breaks()}, &results);
   if (st.ok()) st = service_->Artefacts(user, id, &artefacts);
   if (st.ok()) ResultsToProto(results, artefacts, resp);
-  return Done(ctx, st);
+  return st;
 }
 
-grpc::ServerUnaryReactor* SimulationServiceImpl::ListArtefacts(grpc::CallbackServerContext* ctx,
-                                                               const v1::ListArtefactsRequest* req,
-                                                               v1::ListArtefactsResponse* resp) {
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetResults(grpc::CallbackServerContext* ctx,
+                                                            const grpc::ByteBuffer* in, grpc::ByteBuffer* out) {
+  return Unary<v1::GetResultsRequest, v1::GetResultsResponse>(
+      ctx, in, out,
+      [&](const v1::GetResultsRequest* req, v1::GetResultsResponse* resp) { return HandleGetResults(ctx, req, resp); });
+}
+
+ServiceStatus SimulationServiceImpl::HandleListArtefacts(grpc::CallbackServerContext* ctx,
+                                                         const v1::ListArtefactsRequest* req,
+                                                         v1::ListArtefactsResponse* resp) {
   User user;
   ServiceStatus st = Begin(ctx, &user);
   int64_t id = 0;
@@ -360,7 +415,15 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::ListArtefacts(grpc::CallbackSer
   if (st.ok()) st = service_->Artefacts(user, id, &artefacts);
   if (st.ok())
     for (const ArtefactInfo& a : artefacts) ArtefactToProto(a, resp->add_artefacts());
-  return Done(ctx, st);
+  return st;
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::ListArtefacts(grpc::CallbackServerContext* ctx,
+                                                               const grpc::ByteBuffer* in, grpc::ByteBuffer* out) {
+  return Unary<v1::ListArtefactsRequest, v1::ListArtefactsResponse>(
+      ctx, in, out, [&](const v1::ListArtefactsRequest* req, v1::ListArtefactsResponse* resp) {
+        return HandleListArtefacts(ctx, req, resp);
+      });
 }
 
 grpc::ServerWriteReactor<v1::ArtefactChunk>* SimulationServiceImpl::DownloadArtefact(
@@ -387,15 +450,15 @@ grpc::ServerWriteReactor<v1::ArtefactChunk>* SimulationServiceImpl::DownloadArte
   return reactor;
 }
 
-grpc::ServerUnaryReactor* SimulationServiceImpl::GetServerInfo(grpc::CallbackServerContext* ctx,
-                                                               const v1::GetServerInfoRequest* req, v1::ServerInfo* resp) {
+ServiceStatus SimulationServiceImpl::HandleGetServerInfo(grpc::CallbackServerContext* ctx,
+                                                         const v1::GetServerInfoRequest* req, v1::ServerInfo* resp) {
   User user;
   ServiceStatus st = Begin(ctx, &user);
-  if (!st.ok()) return Done(ctx, st);
+  if (!st.ok()) return st;
   const ServiceLimits& l = service_->limits();
   ServerCounts counts;
   st = service_->Counts(&counts);
-  if (!st.ok()) return Done(ctx, st);
+  if (!st.ok()) return st;
   resp->set_version(MUDCRACK_VERSION);
   resp->set_user(user.name);
   resp->set_admin(user.admin);
@@ -408,7 +471,14 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::GetServerInfo(grpc::CallbackSer
   resp->set_max_wall_s(l.max_wall_s);
   resp->set_queued(counts.scheduler.queued);
   resp->set_running(counts.scheduler.running);
-  return Done(ctx, st);
+  return st;
+}
+
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetServerInfo(grpc::CallbackServerContext* ctx,
+                                                               const grpc::ByteBuffer* in, grpc::ByteBuffer* out) {
+  return Unary<v1::GetServerInfoRequest, v1::ServerInfo>(
+      ctx, in, out,
+      [&](const v1::GetServerInfoRequest* req, v1::ServerInfo* resp) { return HandleGetServerInfo(ctx, req, resp); });
 }
 
 }  // namespace mudcrack::server

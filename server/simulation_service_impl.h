@@ -13,33 +13,56 @@
 
 namespace mudcrack::server {
 
-class SimulationServiceImpl final : public v1::SimulationService::CallbackService {
+// The unary methods use the raw (ByteBuffer) callback API and parse their requests themselves (Unary in
+// the .cpp), so that bytes that are not protobuf get a clear INVALID_ARGUMENT; the two streams are typed.
+using ServiceBase =
+    v1::SimulationService::WithRawCallbackMethod_SubmitJob<v1::SimulationService::WithRawCallbackMethod_GetJob<
+        v1::SimulationService::WithRawCallbackMethod_ListJobs<v1::SimulationService::WithRawCallbackMethod_CancelJob<
+            v1::SimulationService::WithCallbackMethod_WatchJob<v1::SimulationService::WithRawCallbackMethod_GetResults<
+                v1::SimulationService::WithRawCallbackMethod_ListArtefacts<
+                    v1::SimulationService::WithCallbackMethod_DownloadArtefact<
+                        v1::SimulationService::WithRawCallbackMethod_GetServerInfo<
+                            v1::SimulationService::Service>>>>>>>>>;
+
+class SimulationServiceImpl final : public ServiceBase {
  public:
   explicit SimulationServiceImpl(JobService* service) : service_(service) {}
 
   // From now on every call is refused with UNAVAILABLE (the daemon is stopping).
   void BeginShutdown() { shutting_down_ = true; }
 
-  grpc::ServerUnaryReactor* SubmitJob(grpc::CallbackServerContext* ctx, const v1::SubmitJobRequest* req,
-                                      v1::Job* resp) override;
-  grpc::ServerUnaryReactor* GetJob(grpc::CallbackServerContext* ctx, const v1::GetJobRequest* req,
-                                   v1::Job* resp) override;
-  grpc::ServerUnaryReactor* ListJobs(grpc::CallbackServerContext* ctx, const v1::ListJobsRequest* req,
-                                     v1::ListJobsResponse* resp) override;
-  grpc::ServerUnaryReactor* CancelJob(grpc::CallbackServerContext* ctx, const v1::CancelJobRequest* req,
-                                      v1::Job* resp) override;
+  grpc::ServerUnaryReactor* SubmitJob(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                      grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* GetJob(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                   grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* ListJobs(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                     grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* CancelJob(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                      grpc::ByteBuffer* out) override;
   grpc::ServerWriteReactor<v1::JobEvent>* WatchJob(grpc::CallbackServerContext* ctx,
                                                    const v1::WatchJobRequest* req) override;
-  grpc::ServerUnaryReactor* GetResults(grpc::CallbackServerContext* ctx, const v1::GetResultsRequest* req,
-                                       v1::GetResultsResponse* resp) override;
-  grpc::ServerUnaryReactor* ListArtefacts(grpc::CallbackServerContext* ctx, const v1::ListArtefactsRequest* req,
-                                          v1::ListArtefactsResponse* resp) override;
+  grpc::ServerUnaryReactor* GetResults(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                       grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* ListArtefacts(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                          grpc::ByteBuffer* out) override;
   grpc::ServerWriteReactor<v1::ArtefactChunk>* DownloadArtefact(grpc::CallbackServerContext* ctx,
                                                                 const v1::DownloadArtefactRequest* req) override;
-  grpc::ServerUnaryReactor* GetServerInfo(grpc::CallbackServerContext* ctx, const v1::GetServerInfoRequest* req,
-                                          v1::ServerInfo* resp) override;
+  grpc::ServerUnaryReactor* GetServerInfo(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                          grpc::ByteBuffer* out) override;
 
  private:
+  // The unary methods on their parsed requests.
+  ServiceStatus HandleSubmitJob(grpc::CallbackServerContext* ctx, const v1::SubmitJobRequest* req, v1::Job* resp);
+  ServiceStatus HandleGetJob(grpc::CallbackServerContext* ctx, const v1::GetJobRequest* req, v1::Job* resp);
+  ServiceStatus HandleListJobs(grpc::CallbackServerContext* ctx, const v1::ListJobsRequest* req,
+                               v1::ListJobsResponse* resp);
+  ServiceStatus HandleCancelJob(grpc::CallbackServerContext* ctx, const v1::CancelJobRequest* req, v1::Job* resp);
+  ServiceStatus HandleGetResults(grpc::CallbackServerContext* ctx, const v1::GetResultsRequest* req,
+                                 v1::GetResultsResponse* resp);
+  ServiceStatus HandleListArtefacts(grpc::CallbackServerContext* ctx, const v1::ListArtefactsRequest* req,
+                                    v1::ListArtefactsResponse* resp);
+  ServiceStatus HandleGetServerInfo(grpc::CallbackServerContext* ctx, const v1::GetServerInfoRequest* req,
+                                    v1::ServerInfo* resp);
   // Checks shutdown and the caller's token.
   ServiceStatus Begin(grpc::CallbackServerContext* ctx, User* user) const;
 

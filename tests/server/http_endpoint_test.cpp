@@ -91,6 +91,7 @@ TEST_F(HttpEndpointTest, JobsListIsJsonWithTheCallersJobs) {
   EXPECT_EQ(j["id"], id);
   EXPECT_EQ(j["owner"], "alice");
   EXPECT_EQ(j["state"], "SUCCEEDED");
+  EXPECT_EQ(j["stopped_by"], "end_time_h") << "the stop criterion it reached (max_wall_s: cut by the wall limit)";
   EXPECT_DOUBLE_EQ(j["progress"]["fraction"].get<double>(), 1.0);
   EXPECT_TRUE(std::regex_match(j["submit_time"].get<std::string>(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z)")));
   EXPECT_EQ(body["total_size"], 1);

@@ -213,6 +213,40 @@ TEST_F(MudcrackdTest, ServerReflectionListsTheSimulationService) {
   EXPECT_EQ(StopDaemon(), 0);
 }
 
+TEST_F(MudcrackdTest, BytesThatAreNotProtobufAreRefusedWithAMessageSayingSo) {
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  // raw bytes that do not decode as protobuf, through a generic stub, to four of the unary methods
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials());
+  grpc::GenericStub generic(channel);
+  const std::vector<std::pair<std::string, std::string>> methods = {
+      {"SubmitJob", "SubmitJobRequest"}, {"GetJob", "GetJobRequest"}, {"ListJobs", "ListJobsRequest"},
+      {"GetServerInfo", "GetServerInfoRequest"}};
+  for (const auto& [method, type] : methods) {
+    grpc::CompletionQueue cq;
+    const std::string junk = "\xff\xff\xff\xff not a protobuf message";
+    grpc::Slice slice(junk.data(), junk.size());
+    grpc::ByteBuffer request(&slice, 1), reply;
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + 10s);
+    ctx.AddMetadata("authorization", "Bearer " + alice);
+    auto call = generic.PrepareUnaryCall(&ctx, "/mudcrack.v1.SimulationService/" + method, request, &cq);
+    call->StartCall();
+    grpc::Status st;
+    call->Finish(&reply, &st, reinterpret_cast<void*>(1));
+    void* tag = nullptr;
+    bool ok = false;
+    ASSERT_TRUE(cq.Next(&tag, &ok));
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << method << ": " << st.error_message();
+    EXPECT_NE(st.error_message().find("is not a mudcrack.v1." + type + " protobuf message"), std::string::npos)
+        << method << ": " << st.error_message();
+    cq.Shutdown();
+    while (cq.Next(&tag, &ok)) {
+    }
+  }
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
 TEST_F(MudcrackdTest, ASecondDaemonOnAPortInUseExitsInsteadOfSharingIt) {
   StartDaemon({"--http-listen", "127.0.0.1:0"});
   std::smatch m;

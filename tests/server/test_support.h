@@ -253,6 +253,7 @@ class FakeRunner : public JobRunner {
       out.has_summary = true;
       out.summary.time = 3600.0 * options_.steps;
       out.summary.status = "OK";
+      out.summary.stopped_by = "end_time_h";
     }
     return out;
   }
