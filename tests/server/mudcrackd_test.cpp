@@ -2,7 +2,8 @@
 // driven over loopback by the real mudcrack CLI and a gRPC stub — help, health check, reflection, a
 // port in use, clean SIGTERM stop, submit → watch → results (→ download) on the column and demo
 // presets, cancelling a running job, a watch's progress line on a terminal, kill -9 and restart with
-// jobs queued and running (all complete, none lost or duplicated), and 20 jobs from 4 users on 2
+// jobs queued and running (all complete, none lost or duplicated), a crash loop of five kill -9 at random
+// moments (no job lost or duplicated, each result that of an uninterrupted run), and 20 jobs from 4 users on 2
 // workers starting in fair order.
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <set>
 
@@ -770,6 +772,82 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   v1::Job ref = Submit(alice, long_case);
   ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, ref.id())); }, 120s));
   EXPECT_NEAR(Get(alice, ref.id()).progress().w_mean_pct(), Get(alice, run1.id()).progress().w_mean_pct(), 1e-9);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, ACrashLoopOfKillNineAtRandomMomentsLosesAndDuplicatesNoJobAndChangesNoResult) {
+  std::string alice = AddUser("alice");
+  std::string bob = AddUser("bob");
+  const std::vector<std::string> crash_flags = {"--max-crashes", "100"};
+  StartDaemon(crash_flags);
+  // two long jobs (checkpointed) and three short ones behind them; five kill -9 at seeded random moments
+  const std::vector<std::vector<std::string>> cases = {{"stop.end_time_h=1500", "output.checkpoint_every_s=0.2"},
+                                                       {"stop.end_time_h=1200", "output.checkpoint_every_s=0.2"},
+                                                       {"stop.end_time_h=3"},
+                                                       {"stop.end_time_h=2"},
+                                                       {"stop.end_time_h=4"}};
+  std::vector<std::pair<std::string, std::string>> jobs;  // (token, id)
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const std::string& tok = k % 2 == 0 ? alice : bob;
+    jobs.push_back({tok, Submit(tok, cases[k]).id()});
+  }
+  std::mt19937 rng(25);
+  std::uniform_int_distribution<int> pause_ms(50, 900);
+  int kills = 0;
+  for (int cycle = 0; cycle < 5; ++cycle) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms(rng)));
+    daemon_->Signal(SIGKILL);
+    ASSERT_TRUE(daemon_->Wait(10s));
+    ++kills;
+    StartDaemon(crash_flags);
+  }
+  EXPECT_EQ(kills, 5);
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        for (auto& [tok, id] : jobs)
+          if (!Final(Get(tok, id))) return false;
+        return true;
+      },
+      300s));
+  // nothing lost, nothing duplicated: exactly the accepted jobs, each once
+  std::string root = AddUser("root", true);
+  v1::ListJobsRequest lr;
+  lr.set_all_users(true);
+  v1::ListJobsResponse list;
+  auto ctx = Ctx(root);
+  ASSERT_TRUE(stub_->ListJobs(ctx.get(), lr, &list).ok());
+  EXPECT_EQ(list.total_size(), static_cast<int>(jobs.size()));
+  std::set<std::string> ids;
+  for (const v1::Job& j : list.jobs()) ids.insert(j.id());
+  EXPECT_EQ(ids.size(), jobs.size());
+  // the kills hit running jobs: some job started more than once and resumed from a checkpoint
+  int restarts = 0, resumes = 0;
+  for (auto& [tok, id] : jobs) {
+    restarts += Get(tok, id).attempts() - 1;
+    const v1::GetResultsResponse r = Results(tok, id);
+    for (const auto& e : r.log()) resumes += e.kind() == "resumed" ? 1 : 0;
+  }
+  EXPECT_GE(restarts, 1);
+  EXPECT_GE(resumes, 1);
+  std::printf("crash loop: %d kills, %d restarts of a running job, %d resumes from a checkpoint\n", kills, restarts,
+              resumes);
+  // each ends as an uninterrupted run of its case does (resume reproduces the run exactly)
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const auto& [tok, id] = jobs[k];
+    const v1::Job cut = Get(tok, id);
+    ASSERT_EQ(cut.state(), v1::JOB_STATE_SUCCEEDED) << "job " << id << ": " << cut.error().message();
+    const v1::Job ref0 = Submit(tok, cases[k]);
+    ASSERT_TRUE(WaitFor([&] { return Final(Get(tok, ref0.id())); }, 120s));
+    const v1::Job ref = Get(tok, ref0.id());
+    EXPECT_EQ(cut.progress().time_h(), ref.progress().time_h()) << "job " << id;
+    EXPECT_EQ(cut.progress().w_mean_pct(), ref.progress().w_mean_pct()) << "job " << id;
+    const v1::GetResultsResponse a = Results(tok, id), b = Results(tok, ref.id());
+    ASSERT_EQ(a.series_size(), b.series_size()) << "job " << id;
+    for (int i = 0; i < a.series_size(); ++i) {
+      EXPECT_EQ(a.series(i).time_h(), b.series(i).time_h()) << "job " << id << " row " << i;
+      EXPECT_EQ(a.series(i).w_mean_pct(), b.series(i).w_mean_pct()) << "job " << id << " row " << i;
+    }
+  }
   EXPECT_EQ(StopDaemon(), 0);
 }
 
