@@ -2,18 +2,25 @@
 // driven over loopback by the real mudcrack CLI and a gRPC stub — help, health check, reflection, a
 // port in use, clean SIGTERM stop, submit → watch → results (→ download) on the column and demo
 // presets, cancelling a running job, a watch's progress line on a terminal, kill -9 and restart with
-// jobs queued and running (all complete, none lost or duplicated), and 20 jobs from 4 users on 2
+// jobs queued and running (all complete, none lost or duplicated), a crash loop of five kill -9 at random
+// moments (no job lost or duplicated, each result that of an uninterrupted run), and 20 jobs from 4 users on 2
 // workers starting in fair order.
 #include <gtest/gtest.h>
 
 #include <grpcpp/generic/generic_stub.h>
 
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <set>
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "../terminal_child.h"
+#include "server.h"
 #include "test_support.h"
 
 namespace mudcrack::server {
@@ -114,6 +121,25 @@ class MudcrackdTest : public ::testing::Test {
     return r;
   }
 
+  // The physical time of the checkpoint that the daemon's store records for job `id` [s] (0: none yet),
+  // read from the store's file (read-only, beside the daemon).
+  double StoredCheckpointTime(const std::string& id) const {
+    sqlite3* db = nullptr;
+    double t = 0.0;
+    if (sqlite3_open_v2(StorePath(Data()).c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+      sqlite3_busy_timeout(db, 1000);
+      sqlite3_stmt* s = nullptr;
+      if (sqlite3_prepare_v2(db, "SELECT checkpoint_time FROM jobs WHERE id = ? AND checkpoint != ''", -1, &s, nullptr) ==
+          SQLITE_OK) {
+        sqlite3_bind_int64(s, 1, std::stoll(id));
+        if (sqlite3_step(s) == SQLITE_ROW) t = sqlite3_column_double(s, 0);
+      }
+      sqlite3_finalize(s);
+    }
+    sqlite3_close(db);
+    return t;
+  }
+
   testing::TempDir dir_;
   std::unique_ptr<Subprocess> daemon_;
   int starts_ = 0;
@@ -143,7 +169,8 @@ TEST_F(MudcrackdTest, StartsAnswersAHealthCheckAndStopsCleanlyOnSigterm) {
   EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(StopDaemon(), 0) << daemon_->err();
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s) << daemon_->err();
+  // a generous bound (an idle daemon stops in milliseconds; a hang is the failure this catches)
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 20s) << daemon_->err();
   EXPECT_NE(daemon_->err().find("stopped cleanly"), std::string::npos) << daemon_->err();
 }
 
@@ -184,6 +211,40 @@ TEST_F(MudcrackdTest, ServerReflectionListsTheSimulationService) {
   EXPECT_TRUE(st.ok()) << st.error_message();
   cq.Shutdown();
   while (cq.Next(&tag, &ok)) {
+  }
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, BytesThatAreNotProtobufAreRefusedWithAMessageSayingSo) {
+  std::string alice = AddUser("alice");
+  StartDaemon();
+  // raw bytes that do not decode as protobuf, through a generic stub, to four of the unary methods
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(port_), grpc::InsecureChannelCredentials());
+  grpc::GenericStub generic(channel);
+  const std::vector<std::pair<std::string, std::string>> methods = {
+      {"SubmitJob", "SubmitJobRequest"}, {"GetJob", "GetJobRequest"}, {"ListJobs", "ListJobsRequest"},
+      {"GetServerInfo", "GetServerInfoRequest"}};
+  for (const auto& [method, type] : methods) {
+    grpc::CompletionQueue cq;
+    const std::string junk = "\xff\xff\xff\xff not a protobuf message";
+    grpc::Slice slice(junk.data(), junk.size());
+    grpc::ByteBuffer request(&slice, 1), reply;
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + 10s);
+    ctx.AddMetadata("authorization", "Bearer " + alice);
+    auto call = generic.PrepareUnaryCall(&ctx, "/mudcrack.v1.SimulationService/" + method, request, &cq);
+    call->StartCall();
+    grpc::Status st;
+    call->Finish(&reply, &st, reinterpret_cast<void*>(1));
+    void* tag = nullptr;
+    bool ok = false;
+    ASSERT_TRUE(cq.Next(&tag, &ok));
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << method << ": " << st.error_message();
+    EXPECT_NE(st.error_message().find("is not a mudcrack.v1." + type + " protobuf message"), std::string::npos)
+        << method << ": " << st.error_message();
+    cq.Shutdown();
+    while (cq.Next(&tag, &ok)) {
+    }
   }
   EXPECT_EQ(StopDaemon(), 0);
 }
@@ -504,8 +565,24 @@ TEST_F(MudcrackdTest, OnATerminalAWatchIsOneLineRedrawnWithinTheTerminalsWidth) 
   const pid_t pid = mudcrack::testing::SpawnOnTerminal({kBin + "/mudcrack", "watch", id}, 60, env, &master);
   ASSERT_GT(pid, 0);
   std::string output;
-  std::thread reader([&] { output = mudcrack::testing::ReadUntilClosed(master); });
-  std::this_thread::sleep_for(800ms);  // several redraws (at most 10 a second)
+  std::mutex output_mu;
+  std::thread reader([&] {
+    char buf[4096];
+    ssize_t n = 0;
+    while ((n = read(master, buf, sizeof buf)) > 0) {
+      std::lock_guard<std::mutex> lock(output_mu);
+      output.append(buf, static_cast<size_t>(n));
+    }
+  });
+  const std::string redraw = "\r\033[K[";
+  auto redraws_so_far = [&] {
+    std::lock_guard<std::mutex> lock(output_mu);
+    int n = 0;
+    for (size_t at = output.find(redraw); at != std::string::npos; at = output.find(redraw, at + 1)) ++n;
+    return n;
+  };
+  // an event, not a window: the watch has redrawn its line twice (however slow the box)
+  EXPECT_TRUE(WaitFor([&] { return redraws_so_far() >= 2; }, 60s)) << "fewer than two redraws in 60 s";
   v1::CancelJobRequest cancel;
   cancel.set_job_id(id);
   v1::Job after;
@@ -524,7 +601,6 @@ TEST_F(MudcrackdTest, OnATerminalAWatchIsOneLineRedrawnWithinTheTerminalsWidth) 
   EXPECT_EQ(WEXITSTATUS(status), 3) << output;  // the watched job was cancelled
   EXPECT_NE(output.find("CANCELLED"), std::string::npos) << output;
   int redraws = 0;
-  const std::string redraw = "\r\033[K[";
   for (size_t at = output.find(redraw); at != std::string::npos; at = output.find(redraw, at + 1)) {
     ++redraws;
     const size_t start = at + 4;  // past "\r\033[K"
@@ -594,15 +670,26 @@ TEST_F(MudcrackdTest, AJobOverTheParticleLimitFailsNamingTheCount) {
   EXPECT_EQ(StopDaemon(), 0);
 }
 
-TEST_F(MudcrackdTest, AJobCutShortByItsWallTimeLimitSaysSoInItsLog) {
+TEST_F(MudcrackdTest, AJobCutShortByItsWallTimeLimitSaysSoInTheApiTheCliAndItsLog) {
   std::string alice = AddUser("alice");
   StartDaemon();
-  v1::Job job = Submit(alice, {"stop.end_time_h=100000", "stop.max_wall_s=1"});
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 60s));
-  EXPECT_EQ(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
-  CommandResult show = Cli(alice, {"show", job.id()});
+  v1::Job cut = Submit(alice, {"stop.end_time_h=100000", "stop.max_wall_s=1"});
+  v1::Job whole = Submit(alice, {"stop.end_time_h=1"});
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, cut.id())) && Final(Get(alice, whole.id())); }, 60s));
+  EXPECT_EQ(Get(alice, cut.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(Get(alice, cut.id()).stopped_by(), "max_wall_s") << "the API says it was cut";
+  EXPECT_EQ(Get(alice, whole.id()).stopped_by(), "end_time_h") << "a run to its end says which end";
+  CommandResult show = Cli(alice, {"show", cut.id()});
   EXPECT_EQ(show.code, 0) << show.err;
-  EXPECT_NE(show.out.find("stopped by the wall-time limit"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("SUCCEEDED (cut by the wall-time limit)"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("stopped by the wall-time limit"), std::string::npos) << "and its log: " << show.out;
+  CommandResult jobs = Cli(alice, {"jobs"});
+  EXPECT_EQ(jobs.code, 0) << jobs.err;
+  EXPECT_EQ(std::count(jobs.out.begin(), jobs.out.end(), '\n'), 3) << "a header and two rows: " << jobs.out;
+  EXPECT_NE(jobs.out.find("SUCCEEDED (cut by the wall-time limit)"), std::string::npos) << jobs.out;
+  CommandResult show_whole = Cli(alice, {"show", whole.id()});
+  EXPECT_NE(show_whole.out.find("SUCCEEDED"), std::string::npos) << show_whole.out;
+  EXPECT_EQ(show_whole.out.find("cut by"), std::string::npos) << show_whole.out;
   EXPECT_EQ(StopDaemon(), 0);
 }
 
@@ -617,8 +704,10 @@ TEST_F(MudcrackdTest, CancellingARunningJobStopsItWithinSeconds) {
   auto t0 = std::chrono::steady_clock::now();
   CommandResult c = Cli(alice, {"cancel", job.id()});
   EXPECT_EQ(c.code, 0) << c.err;
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 10s));
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  // a generous bound: the run stops at its next step boundary (milliseconds here), so 20 s is only
+  // reached by a cancel that is not honoured, never by a slow or loaded box
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 20s));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 20s);
   v1::Job after = Get(alice, job.id());
   EXPECT_EQ(after.state(), v1::JOB_STATE_CANCELLED);
   EXPECT_LT(after.progress().fraction(), 1.0);
@@ -638,14 +727,9 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   v1::Job run2 = Submit(bob, long_case);
   std::vector<v1::Job> queued = {Submit(alice, {"stop.end_time_h=2"}), Submit(bob, {"stop.end_time_h=2"}),
                                  Submit(alice, {"stop.end_time_h=3"})};
-  // both long jobs running with a checkpoint on disk, the short ones still queued
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        return fs::exists(Data() + "/jobs/" + run1.id() + "/checkpoint.h5") &&
-               fs::exists(Data() + "/jobs/" + run2.id() + "/checkpoint.h5");
-      },
-      60s));
-  std::this_thread::sleep_for(400ms);  // let the store record the checkpoints
+  // both long jobs running with a checkpoint that the store has recorded (an event read from the store,
+  // not a wait of so many ms), the short ones still queued
+  ASSERT_TRUE(WaitFor([&] { return StoredCheckpointTime(run1.id()) > 0 && StoredCheckpointTime(run2.id()) > 0; }, 60s));
   EXPECT_EQ(Get(alice, queued[0].id()).state(), v1::JOB_STATE_QUEUED);
   EXPECT_EQ(Get(alice, run1.id()).state(), v1::JOB_STATE_RUNNING);
   double before = Get(alice, run1.id()).progress().time_h();
@@ -688,6 +772,82 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   v1::Job ref = Submit(alice, long_case);
   ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, ref.id())); }, 120s));
   EXPECT_NEAR(Get(alice, ref.id()).progress().w_mean_pct(), Get(alice, run1.id()).progress().w_mean_pct(), 1e-9);
+  EXPECT_EQ(StopDaemon(), 0);
+}
+
+TEST_F(MudcrackdTest, ACrashLoopOfKillNineAtRandomMomentsLosesAndDuplicatesNoJobAndChangesNoResult) {
+  std::string alice = AddUser("alice");
+  std::string bob = AddUser("bob");
+  const std::vector<std::string> crash_flags = {"--max-crashes", "100"};
+  StartDaemon(crash_flags);
+  // two long jobs (checkpointed) and three short ones behind them; five kill -9 at seeded random moments
+  const std::vector<std::vector<std::string>> cases = {{"stop.end_time_h=1500", "output.checkpoint_every_s=0.2"},
+                                                       {"stop.end_time_h=1200", "output.checkpoint_every_s=0.2"},
+                                                       {"stop.end_time_h=3"},
+                                                       {"stop.end_time_h=2"},
+                                                       {"stop.end_time_h=4"}};
+  std::vector<std::pair<std::string, std::string>> jobs;  // (token, id)
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const std::string& tok = k % 2 == 0 ? alice : bob;
+    jobs.push_back({tok, Submit(tok, cases[k]).id()});
+  }
+  std::mt19937 rng(25);
+  std::uniform_int_distribution<int> pause_ms(50, 900);
+  int kills = 0;
+  for (int cycle = 0; cycle < 5; ++cycle) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms(rng)));
+    daemon_->Signal(SIGKILL);
+    ASSERT_TRUE(daemon_->Wait(10s));
+    ++kills;
+    StartDaemon(crash_flags);
+  }
+  EXPECT_EQ(kills, 5);
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        for (auto& [tok, id] : jobs)
+          if (!Final(Get(tok, id))) return false;
+        return true;
+      },
+      300s));
+  // nothing lost, nothing duplicated: exactly the accepted jobs, each once
+  std::string root = AddUser("root", true);
+  v1::ListJobsRequest lr;
+  lr.set_all_users(true);
+  v1::ListJobsResponse list;
+  auto ctx = Ctx(root);
+  ASSERT_TRUE(stub_->ListJobs(ctx.get(), lr, &list).ok());
+  EXPECT_EQ(list.total_size(), static_cast<int>(jobs.size()));
+  std::set<std::string> ids;
+  for (const v1::Job& j : list.jobs()) ids.insert(j.id());
+  EXPECT_EQ(ids.size(), jobs.size());
+  // the kills hit running jobs: some job started more than once and resumed from a checkpoint
+  int restarts = 0, resumes = 0;
+  for (auto& [tok, id] : jobs) {
+    restarts += Get(tok, id).attempts() - 1;
+    const v1::GetResultsResponse r = Results(tok, id);
+    for (const auto& e : r.log()) resumes += e.kind() == "resumed" ? 1 : 0;
+  }
+  EXPECT_GE(restarts, 1);
+  EXPECT_GE(resumes, 1);
+  std::printf("crash loop: %d kills, %d restarts of a running job, %d resumes from a checkpoint\n", kills, restarts,
+              resumes);
+  // each ends as an uninterrupted run of its case does (resume reproduces the run exactly)
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const auto& [tok, id] = jobs[k];
+    const v1::Job cut = Get(tok, id);
+    ASSERT_EQ(cut.state(), v1::JOB_STATE_SUCCEEDED) << "job " << id << ": " << cut.error().message();
+    const v1::Job ref0 = Submit(tok, cases[k]);
+    ASSERT_TRUE(WaitFor([&] { return Final(Get(tok, ref0.id())); }, 120s));
+    const v1::Job ref = Get(tok, ref0.id());
+    EXPECT_EQ(cut.progress().time_h(), ref.progress().time_h()) << "job " << id;
+    EXPECT_EQ(cut.progress().w_mean_pct(), ref.progress().w_mean_pct()) << "job " << id;
+    const v1::GetResultsResponse a = Results(tok, id), b = Results(tok, ref.id());
+    ASSERT_EQ(a.series_size(), b.series_size()) << "job " << id;
+    for (int i = 0; i < a.series_size(); ++i) {
+      EXPECT_EQ(a.series(i).time_h(), b.series(i).time_h()) << "job " << id << " row " << i;
+      EXPECT_EQ(a.series(i).w_mean_pct(), b.series(i).w_mean_pct()) << "job " << id << " row " << i;
+    }
+  }
   EXPECT_EQ(StopDaemon(), 0);
 }
 
