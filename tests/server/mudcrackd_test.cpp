@@ -450,7 +450,9 @@ TEST_F(MudcrackdTest, SubmitWatchAndResultsOfTheColumnPresetThroughTheCli) {
   ASSERT_TRUE(std::regex_search(sub.out, m, std::regex(R"(submitted job (\d+))"))) << sub.out;
   std::string id = m[1];
   EXPECT_NE(sub.out.find("SUCCEEDED"), std::string::npos) << sub.out;
-  EXPECT_NE(sub.err.find("RUNNING"), std::string::npos) << sub.err;  // progress lines (not a terminal)
+  // progress lines (not a terminal) end with the final state's; RUNNING lines before it depend on the watch
+  // attaching before this 0.1-second job ends, so they are not asserted here (the terminal test has them)
+  EXPECT_NE(sub.err.find("SUCCEEDED  100.0%"), std::string::npos) << sub.err;
 
   CommandResult res = Cli(alice, {"results", id, "--json"});
   ASSERT_EQ(res.code, 0) << res.err;
