@@ -72,10 +72,10 @@ echo
 "$BIN/mudcrack" download "$JOB" --out "$DATA/downloads/$JOB" >/dev/null && \
   echo "quickstart: outputs (summary.json, timeseries.csv, events.csv, result.h5 + result.xmf for ParaView, crack maps) in $DATA/downloads/$JOB"
 echo
-echo "quickstart: the paper's cases:      $BIN/mudcrack presets; SR1 at half the paper's particle size (w = 95 % in under a minute of one core; the whole preset, to the paper's late-stage 18.9 % at 94 h, in under 3; the paper's size dried to 20 % in about 27 minutes on 2 cores, README \"Performance\"):"
+echo "quickstart: the paper's cases:      $BIN/mudcrack presets; SR1 at half the paper's particle size (timed with the estimated clay: w = 95 % in under a minute of one core; the whole preset, to the paper's late-stage 18.9 % at 94 h, in under 3; the paper's size dried to 20 % in about 27 minutes on 2 cores, README \"Performance\"):"
 echo "                                      $BIN/mudcrack submit sr1 --set resolution=0.5 --watch"
-echo "quickstart: the paper's size to its first macro-crack in about 2 minutes on 2 cores (fidelity=quick, 0.5 pp from the reference):"
-echo "                                      $BIN/mudcrack submit sr1 --set fidelity=quick --set stop.end_time_h=16.2 --set threads=2 --watch"
+echo "quickstart: the paper's size past its first macro-crack (w 129.6 % with the calibrated clay) in about 4 minutes on 2 cores (fidelity=quick; docs/calibration.md):"
+echo "                                      $BIN/mudcrack submit sr1 --set fidelity=quick --set stop.end_w_pct=117 --set threads=2 --watch"
 echo "quickstart: results beside the paper: docs/validation.md; what each speed knob costs: docs/speed-vs-error.md"
 echo "quickstart: your own case:           $BIN/mudcrack preset sr1 > my.json, edit it, $BIN/mudcrack validate my.json; every field, its unit and range: docs/case-file.md"
 echo "quickstart: the first macro-crack (time, w, where, which break) is in '$BIN/mudcrack results $JOB' above and in summary.json"
