@@ -54,7 +54,7 @@ Status RunCalibration(const CalibrationSpec& spec, Evaluator* evaluator, const C
   std::map<std::vector<double>, EvaluationRecord> measured;
   for (const EvaluationRecord& r : logged) measured.emplace(r.x, r);
   std::unique_ptr<EvaluationLog> log;
-  if (Status s = EvaluationLog::Open(csv.string(), spec, &log); !s.ok()) return s;
+  if (Status s = EvaluationLog::Open(csv.string(), spec, logged, &log); !s.ok()) return s;
 
   // The initial point's unit coordinates; a coordinate the optimiser leaves there maps back to the
   // initial value exactly, not through the round-off of the log mapping.

@@ -157,10 +157,8 @@ Status ReadEvaluationLog(const std::string& path, const CalibrationSpec& spec, s
   return Status::Ok();
 }
 
-Status EvaluationLog::Open(const std::string& path, const CalibrationSpec& spec, std::unique_ptr<EvaluationLog>* out) {
-  std::vector<EvaluationRecord> rows;
-  if (Status s = ReadEvaluationLog(path, spec, &rows); !s.ok()) return s;
-  // Rewrite the rows that read back (drops a torn last line), then append.
+Status EvaluationLog::Open(const std::string& path, const CalibrationSpec& spec, const std::vector<EvaluationRecord>& rows,
+                           std::unique_ptr<EvaluationLog>* out) {
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
   if (f == nullptr) return Status::IoError("cannot write " + tmp);

@@ -25,10 +25,12 @@ std::string EvaluationLogRow(const CalibrationSpec& spec, const EvaluationRecord
 // kill while writing) is dropped.
 Status ReadEvaluationLog(const std::string& path, const CalibrationSpec& spec, std::vector<EvaluationRecord>* rows);
 
-// Appends rows to the log, writing the header first when the file is new.
+// Appends rows to the log. Open rewrites the file as the header and `rows` (what ReadEvaluationLog read
+// back, so a torn last line is dropped), then appends after them.
 class EvaluationLog {
  public:
-  static Status Open(const std::string& path, const CalibrationSpec& spec, std::unique_ptr<EvaluationLog>* out);
+  static Status Open(const std::string& path, const CalibrationSpec& spec, const std::vector<EvaluationRecord>& rows,
+                     std::unique_ptr<EvaluationLog>* out);
   ~EvaluationLog();
   Status Append(const EvaluationRecord& r);  // written, flushed and fsync'ed
 

@@ -27,7 +27,7 @@ TEST(EvaluationLog, RowsReadBackBitForBitWithTheirMissingSeedsAndFailures) {
   std::filesystem::remove(path);
   {
     std::unique_ptr<EvaluationLog> log;
-    ASSERT_TRUE(EvaluationLog::Open(path, spec, &log).ok());
+    ASSERT_TRUE(EvaluationLog::Open(path, spec, {}, &log).ok());
     ASSERT_TRUE(log->Append(r).ok());
   }
   std::vector<EvaluationRecord> rows;
@@ -47,7 +47,7 @@ TEST(EvaluationLog, ALogOfAnotherSpecIsRefusedNamingTheColumn) {
   const std::string path = (std::filesystem::path(::testing::TempDir()) / "evaluation_log_other.csv").string();
   std::filesystem::remove(path);
   std::unique_ptr<EvaluationLog> log;
-  ASSERT_TRUE(EvaluationLog::Open(path, Spec(), &log).ok());
+  ASSERT_TRUE(EvaluationLog::Open(path, Spec(), {}, &log).ok());
   log.reset();
   CalibrationSpec other = Spec();
   other.parameters[0].name = "stiffness";
