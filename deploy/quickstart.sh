@@ -77,6 +77,7 @@ echo "                                      $BIN/mudcrack submit sr1 --set resol
 echo "quickstart: the paper's size past its first macro-crack (w 129.6 % with the calibrated clay) in about 4 minutes on 2 cores (fidelity=quick; docs/calibration.md):"
 echo "                                      $BIN/mudcrack submit sr1 --set fidelity=quick --set stop.end_w_pct=117 --set threads=2 --watch"
 echo "quickstart: results beside the paper: docs/validation.md; what each speed knob costs: docs/speed-vs-error.md"
+echo "quickstart: fit the clay to your own measurements: $BIN/mudcrack calibrate docs/calibration/sr1-milestones.json --validate (the SR1 calibration the presets ship with; docs/calibration.md)"
 echo "quickstart: your own case:           $BIN/mudcrack preset sr1 > my.json, edit it, $BIN/mudcrack validate my.json; every field, its unit and range: docs/case-file.md"
 echo "quickstart: the first macro-crack (time, w, where, which break) is in '$BIN/mudcrack results $JOB' above and in summary.json"
 echo "quickstart: to use the CLI yourself:  export MUDCRACK_SERVER=$MUDCRACK_SERVER MUDCRACK_TOKEN=\$(cat $DATA/quickstart.token)"
