@@ -185,7 +185,8 @@ Status ResultFile::Reopen(const std::string& h5_path, const std::string& xmf_pat
   std::unique_ptr<ResultFile> r(new ResultFile(h5_path, xmf_path));
   r->n_particles_ = n;
   r->n_bonds_ = nb;
-  // snapshots are numbered densely from 0; keep the prefix up to time_s
+  // snapshots are numbered densely from 0; keep the prefix up to time_s, without the end snapshot of a
+  // stopped attempt (a cancel in the step of the checkpoint takes it at time_s; the run goes on past it)
   for (size_t k = 0;; ++k) {
     char name[32];
     std::snprintf(name, sizeof(name), "/snapshots/%04zu", k);
@@ -198,7 +199,7 @@ Status ResultFile::Reopen(const std::string& h5_path, const std::string& xmf_pat
     if (!st.ok()) return st;
     if (!f->ReadAttribute(name, "observables_json", &info.observables).ok()) info.observables.clear();
     info.w_mean = w_pct / 100.0;
-    if (info.time_s <= time_s && r->snapshots_.size() == k) {
+    if (info.time_s <= time_s && info.label != kFinalSnapshotLabel && r->snapshots_.size() == k) {
       r->snapshots_.push_back(info);
     } else {
       st = f->Remove(name);

@@ -29,8 +29,11 @@
 
 namespace mudcrack {
 
+// The label of the snapshot a run's end writes (of the state it stopped in, cancelled or done).
+inline constexpr char kFinalSnapshotLabel[] = "final";
+
 struct SnapshotInfo {
-  std::string label;     // "initial", "w=120%", "final", …
+  std::string label;     // "initial", "w=120%", kFinalSnapshotLabel, …
   std::string group;     // "/snapshots/0003"
   double time_s = 0.0;
   double w_mean = 0.0;   // [-]

@@ -148,7 +148,7 @@ void RunWriter::Impl::Finish(const Model& m, const State& s, const Status& statu
   ScopeTimer timer(&writer_seconds_);
   FlushEvents(s);
   // the final state, unless the last snapshot already shows it
-  if (snapshots_.empty() || snapshots_.back().time_h != s.time / 3600.0) Snapshot(m, s, "final", std::nan(""));
+  if (snapshots_.empty() || snapshots_.back().time_h != s.time / 3600.0) Snapshot(m, s, kFinalSnapshotLabel, std::nan(""));
   CrackMap(m, s, "crack_map_final.png", std::nan(""));
   if (result_ != nullptr) {
     const Status st = result_->WriteTables(m, s, samples_);

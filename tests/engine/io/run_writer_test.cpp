@@ -388,6 +388,41 @@ TEST_F(RunWriterTest, ResumedRunContinuesTheOutputsOfItsFirstPart) {
   EXPECT_EQ(col.size(), whole.rows.size());
 }
 
+TEST_F(RunWriterTest, ARunCancelledInTheStepOfItsCheckpointResumesWithoutThatAttemptsFinalSnapshot) {
+  {
+    auto w = MakeWriter(Options());
+    ScriptedRun(w.get());
+  }
+  const Json whole = Json::parse(ReadText(dir_ / kSummaryFile));
+  // cancelled right after the checkpoint of step 6: its end snapshot has the checkpoint's time
+  fs::remove_all(dir_);
+  FreshSample();
+  State checkpoint;
+  {
+    auto w = MakeWriter(Options());
+    SendStart(w.get());
+    SendSample(w.get());
+    for (int step = 1; step <= 6; ++step) ScriptStep(w.get(), step);
+    checkpoint = s_;
+    SendFinish(w.get(), Status::Cancelled("cancelled"));
+  }
+  s_ = checkpoint;
+  driver_analyzer_ = CrackAnalyzer();
+  RunOutputOptions o = Options();
+  o.resume = true;
+  auto w = MakeWriter(o);
+  SendStart(w.get());
+  for (int step = 7; step <= 11; ++step) ScriptStep(w.get(), step);
+  SendFinish(w.get(), Status::Ok());
+  ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  ASSERT_EQ(sum["outputs"]["snapshots"].size(), whole["outputs"]["snapshots"].size());
+  for (size_t k = 0; k < whole["outputs"]["snapshots"].size(); ++k) {
+    EXPECT_EQ(sum["outputs"]["snapshots"][k]["name"], whole["outputs"]["snapshots"][k]["name"]) << k;
+    EXPECT_EQ(sum["outputs"]["snapshots"][k]["time_h"], whole["outputs"]["snapshots"][k]["time_h"]) << k;
+  }
+}
+
 TEST_F(RunWriterTest, DirectoryThatCannotBeMadeIsAClearError) {
   fs::create_directories(root_);
   std::ofstream(root_ / "file") << "x";
