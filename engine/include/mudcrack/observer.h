@@ -43,6 +43,14 @@ struct Sample {
   double void_ratio_saturated = 0.0;           // Gs w [-]
   double void_ratio_particles = 0.0;           // Σ V_i / Σ Vs_i − 1 [-]
   double void_ratio_sample = 0.0;              // from the sample's measured volume [-]
+  // the same crack measures on the continuum view (observables.h: open only where bonds broke or the
+  // layer left the wall, not in the pores between still-bonded grains)
+  double crack_intensity_continuum = 0.0;      // open fraction of the mould [-]
+  int64_t strip_cracks_continuum = 0;          // cracks crossing a strip (0 for a disc) [count]
+  int64_t soil_cells_continuum = 0;            // soil cells [count]
+  // lines of micro-cracks seen on the surface (observables.h, "crack lines")
+  double longest_crack_line = 0.0;             // [m]
+  int64_t macro_crack_lines = 0;               // lines at least the initial layer thickness long [count]
   double evaporated = 0.0;           // cumulative evaporated water [m³]
   double evaporation_shortfall = 0.0;// cumulative prescribed − delivered [m³]
   double load = 0.0;                 // mechanics scenes: reaction on the driven particles [N]

@@ -104,6 +104,28 @@ std::string MacroCrackCriterion(double depth_fraction) {
          "break";
 }
 
+// first_macro_crack_line: the first sample whose surface shows a line of micro-cracks at least
+// min_length long (observables.h, "crack lines"; null if none).
+Json FirstMacroCrackLineJson(const std::vector<mudcrack::Sample>& samples, double min_length) {
+  for (const mudcrack::Sample& k : samples)
+    if (k.macro_crack_lines >= 1)
+      return {{"time_h", k.time / 3600.0},
+              {"w_mean_pct", 100.0 * k.w_mean},
+              {"lines", k.macro_crack_lines},
+              {"longest_mm", 1e3 * k.longest_crack_line},
+              {"min_length_mm", 1e3 * min_length},
+              {"strip_cracks_continuum", k.strip_cracks_continuum},
+              {"soil_cells_continuum", k.soil_cells_continuum}};
+  return nullptr;
+}
+
+const char kMacroCrackLineCriterion[] =
+    "first time-series sample whose surface shows a line of micro-cracks (the paper's \"soil-soil micro-cracks "
+    "concentrated along a line\"): the cells of the top view under broken soil-soil bonds between surface grains, "
+    "open or closed, joined across gaps of up to one grain diameter, 8-connected; a line's length is its largest "
+    "extent along x, y and the diagonals; a macro-crack line is at least min_length_mm = the initial layer "
+    "thickness long. Resolution: output.sample_every_h. w is the sample mean";
+
 // Micro-cracks by type and mode.
 Json MicrocracksJson(const MicrocrackTally& tally) {
   auto modes = [&](BondType t) {
@@ -263,6 +285,9 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   j["blocks"] = BlocksJson(s.crack_history, fin, depth_fraction);
   j["first_macro_crack"] = s.crack_history.rises.empty() ? Json(nullptr) : RiseJson(s.crack_history.rises[0]);
   j["first_macro_crack_criterion"] = MacroCrackCriterion(depth_fraction);
+  j["first_macro_crack_line"] =
+      FirstMacroCrackLineJson(samples_, kMacroLineThicknesses * analyzer_.InitialThickness(m));
+  j["first_macro_crack_line_criterion"] = kMacroCrackLineCriterion;
   j["first_break"] = FirstBreakJson(s);
   j["microcracks"] = MicrocracksJson(tally);
   if (loading_ && !samples_.empty()) {

@@ -153,6 +153,11 @@ void ContinuumTopView(const Model& m, const State& s, const TopView& v, TopView*
                       std::vector<int32_t>* soil_owner) {
   BondCover cover;
   CoverBonds(m, s, v, &cover);
+  ContinuumTopView(m, v, cover, out, soil_owner);
+}
+
+void ContinuumTopView(const Model& m, const TopView& v, const BondCover& cover, TopView* out,
+                      std::vector<int32_t>* soil_owner) {
   std::vector<int32_t> local;
   std::vector<int32_t>& soil = soil_owner != nullptr ? *soil_owner : local;
   ContinuumSoil(v, cover, GrainFootprintCells(m, v), &soil);

@@ -95,10 +95,16 @@ double CrackAnalyzer::InitialSampleVolume(const Model& m) {
   double area = 0.0, thickness = 0.0;
   MeasureSampleExtent(m, v, &area, &thickness);
   initial_volume_ = area * thickness;
+  initial_thickness_ = thickness;
   volume_model_ = &m;
   volume_positions_ = m.position0.data();
   volume_n_soil_ = m.n_soil;
   return initial_volume_;
+}
+
+double CrackAnalyzer::InitialThickness(const Model& m) {
+  InitialSampleVolume(m);
+  return initial_thickness_;
 }
 
 void CrackAnalyzer::MeasurePattern(const Model& m, const State& s, bool with_angles, CrackPattern* out) {
@@ -139,6 +145,20 @@ void CrackAnalyzer::Analyze(const Model& m, const State& s, Sample* out) {
   out->strip_cracks = static_cast<int64_t>(pattern.cracks.size());
   out->soil_cells = static_cast<int64_t>(pattern.cell_area.size());
   out->crack_width_mean = pattern.mean_width;
+  BondCover cover;
+  CoverBonds(m, s, view, &cover);
+  TopView continuum;
+  ContinuumTopView(m, view, cover, &continuum);
+  CrackLines lines;
+  MeasureCrackLines(view, cover, GrainDiameterCells(m, view), kMacroLineThicknesses * InitialThickness(m), &lines);
+  out->longest_crack_line = lines.longest;
+  out->macro_crack_lines = lines.lines;
+  CrackPattern continuum_pattern;
+  MeasureCrackPattern(continuum, kPatternOptions, BranchCells(m, continuum), false, &continuum_pattern);
+  out->crack_intensity_continuum =
+      continuum.mould_cells > 0 ? static_cast<double>(continuum.cracked_cells) / continuum.mould_cells : 0.0;
+  out->strip_cracks_continuum = static_cast<int64_t>(continuum_pattern.cracks.size());
+  out->soil_cells_continuum = static_cast<int64_t>(continuum_pattern.cell_area.size());
   VoidRatio e;
   MeasureVoidRatio(m, s, view, initial_volume, &e);
   out->void_ratio_saturated = e.saturated;

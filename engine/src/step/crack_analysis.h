@@ -181,6 +181,8 @@ class CrackAnalyzer {
   // V0 = A·H of the initial packing's top view (observables.h), cached per model [m³]. Rasterises the
   // initial packing when the model changed, so call it before using the current top view.
   double InitialSampleVolume(const Model& m);
+  // The initial layer thickness H of the same measure (MeasureSampleExtent of the initial packing) [m].
+  double InitialThickness(const Model& m);
   // The crack pattern of the current state (observables.h); the intersection angles only when
   // with_angles. Rasterises the top view.
   void MeasurePattern(const Model& m, const State& s, bool with_angles, CrackPattern* out);
@@ -226,6 +228,7 @@ class CrackAnalyzer {
   const Vec3* volume_positions_ = nullptr;
   int32_t volume_n_soil_ = -1;
   double initial_volume_ = 0.0;
+  double initial_thickness_ = 0.0;
   // top view workspace
   TopView view_;
   std::vector<double> scratch_;

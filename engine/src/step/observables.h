@@ -50,6 +50,15 @@
 //    not below the crack depth) or that an intact bond's bridge covers, and the closed pores left
 //    between them; open (dark) only under a broken bond's bridge or in a gap of at least a grain's
 //    footprint at the mould wall — where bonds broke or the layer left the wall.
+//  * crack lines (crack_lines.cpp): what the paper calls a macro-crack, "soil–soil micro-cracks
+//    concentrated along a line", as a photograph of the surface shows it. The cells under the bridges
+//    of broken soil–soil bonds between two surface grains (open or still closed), in the mould, are
+//    joined across gaps of up to one grain diameter (2 r_mean) and split into 8-connected lines; a
+//    line's length is the largest extent of its cells along x, y and the two diagonals. A macro-crack
+//    line is one at least as long as the initial layer is thick (kMacroLineThicknesses H): a crack in
+//    a layer interacts with the layer over distances of about its thickness, and one longer than that
+//    has outgrown the grain and flaw scale (SR1: 12.4 mm, half the strip's width; SC1: 5 mm). The
+//    threshold is a choice: the time series gives the longest line, for any other.
 #ifndef MUDCRACK_STEP_OBSERVABLES_H_
 #define MUDCRACK_STEP_OBSERVABLES_H_
 
@@ -161,6 +170,24 @@ int64_t GrainFootprintCells(const Model& m, const TopView& v);
 // a grain's footprint as the smallest wall gap); the continuum's soil owners in *soil_owner if given.
 void ContinuumTopView(const Model& m, const State& s, const TopView& v, TopView* out,
                       std::vector<int32_t>* soil_owner = nullptr);
+// The same from the state's bond cover (CoverBonds of v).
+void ContinuumTopView(const Model& m, const TopView& v, const BondCover& cover, TopView* out,
+                      std::vector<int32_t>* soil_owner = nullptr);
+// A grain's diameter, 2 r_mean, in cells of the view (at least 1).
+int GrainDiameterCells(const Model& m, const TopView& v);
+
+// --- crack lines (crack_lines.cpp) ---
+// A macro-crack line is at least this many initial layer thicknesses long (the definition above).
+inline constexpr double kMacroLineThicknesses = 1.0;
+struct CrackLines {
+  int64_t lines = 0;     // lines at least min_length long [count]
+  double longest = 0.0;  // the longest line [m] (0: no broken bond at the surface)
+};
+// The lines of cover.broken's cells in the mould, joined across gaps of up to join_cells cells (a
+// square dilation by join_cells / 2), 8-connected; a line's length is the largest extent of its own
+// cells along x, y and the two diagonals (within 8 % of its longest chord).
+void MeasureCrackLines(const TopView& v, const BondCover& cover, int join_cells, double min_length, CrackLines* out);
+
 // Of the top view's cracked cells (the CIF's), the shares under a broken and under an intact bond's bridge.
 void ShareOfCrackedCells(const TopView& v, const BondCover& cover, double* across_broken, double* across_intact);
 

@@ -337,6 +337,37 @@ TEST_F(RunWriterTest, TargetReachedAtTheEndGivesOneSnapshotNotTwo) {
   EXPECT_NEAR(sum["outputs"]["snapshots"][1]["time_h"].get<double>(), s_.time / 3600.0, 1e-12);
 }
 
+TEST_F(RunWriterTest, TheFirstMacroCrackLineIsTheFirstSampleWithALineOfBrokenBondsAsLongAsTheLayerIsThick) {
+  auto w = MakeWriter(Options());
+  ScriptedRun(w.get());
+  const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
+  const Csv ts = ReadCsv(dir_ / kTimeseriesFile);
+  // the lattice is 6 h wide and about 4 h thick: the cut across it at x = 20 h, half broken at step 5 (the
+  // sample at 1.25 h) and whole at step 6 (1.5 h), is a line of about 6 h; a second cut at step 8
+  ASSERT_TRUE(sum["first_macro_crack_line"].is_object()) << sum["first_macro_crack_line"];
+  const Json& first = sum["first_macro_crack_line"];
+  EXPECT_GE(first["time_h"].get<double>(), 1.25);
+  EXPECT_LE(first["time_h"].get<double>(), 1.5);
+  EXPECT_GT(first["min_length_mm"].get<double>(), 3.0);
+  EXPECT_LT(first["min_length_mm"].get<double>(), 5.0);
+  EXPECT_GE(first["longest_mm"].get<double>(), first["min_length_mm"].get<double>());
+  for (size_t r = 0; r < ts.rows.size(); ++r) {
+    const double t = ts.Num(r, "time_h");
+    if (t < 1.25) {
+      EXPECT_EQ(ts.Num(r, "longest_crack_line_mm"), 0) << "nothing broken at the surface before step 5, t = " << t;
+      EXPECT_EQ(ts.Num(r, "macro_crack_lines"), 0) << t;
+    } else if (t >= 1.5 && t < 2.0) {
+      EXPECT_EQ(ts.Num(r, "macro_crack_lines"), 1) << t;
+      EXPECT_EQ(ts.Num(r, "strip_cracks_continuum"), 1) << t;
+      EXPECT_NEAR(ts.Num(r, "longest_crack_line_mm"), 6.0, 1.0) << "across the 6 mm strip, t = " << t;
+    } else if (t >= 2.0) {
+      EXPECT_EQ(ts.Num(r, "macro_crack_lines"), 2) << t;
+      EXPECT_EQ(ts.Num(r, "strip_cracks_continuum"), 2) << t;
+    }
+  }
+  EXPECT_FALSE(sum["first_macro_crack_line_criterion"].get<std::string>().empty());
+}
+
 TEST_F(RunWriterTest, ResumedRunContinuesTheOutputsOfItsFirstPart) {
   // the reference: one uninterrupted run
   {

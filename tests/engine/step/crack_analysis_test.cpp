@@ -23,5 +23,22 @@ TEST_F(CrackAnalysisTest, EvaporationTotalsAreCopiedFromTheState) {
   EXPECT_EQ(sample.evaporation_shortfall, 2.5e-8);
 }
 
+TEST_F(CrackAnalysisTest, TheContinuumColumnsCountACutAcrossTheStripAsOneCrackAndTwoCells) {
+  // (that pores between bonded grains are soil in the continuum view: continuum_view_test.cpp)
+  Sample intact;
+  AnalyzeCracks(m_, s_, &intact);
+  EXPECT_EQ(intact.crack_intensity_continuum, 0.0);
+  EXPECT_EQ(intact.strip_cracks_continuum, 0);
+  EXPECT_EQ(intact.soil_cells_continuum, 1);
+  // a cut across the strip at x = 20 h, opened by 2 h
+  for (int32_t b : testing::BondsCrossingX(m_, 20 * kH)) testing::BreakBond(m_, &s_, b, 1.0, BreakMode::kTensile);
+  testing::ShiftBeyondX(m_, &s_, 20 * kH, 2 * kH);
+  Sample cut;
+  AnalyzeCracks(m_, s_, &cut);
+  EXPECT_GT(cut.crack_intensity_continuum, 0.0);
+  EXPECT_EQ(cut.strip_cracks_continuum, 1);
+  EXPECT_EQ(cut.soil_cells_continuum, 2);
+}
+
 }  // namespace
 }  // namespace mudcrack
