@@ -18,7 +18,9 @@ PACKAGES=(
   libbenchmark-dev                  # tests/benchmark
   libcli11-dev                      # command-line parsing
   nlohmann-json3-dev                # summary.json, --json output
-  libcpp-httplib-dev                # read-only dashboard HTTP endpoint
+  libcpp-httplib-dev                # dashboard HTTP endpoint
+  libjs-chart.js                    # the dashboard page's plots (Chart.js, compiled into mudcrackd: no CDN)
+  chromium chromium-driver python3-selenium  # the dashboard's browser test (headless Chromium driven by Selenium)
   libpng-dev zlib1g-dev             # crack-map PNGs
   libnlopt-dev libnlopt-cxx-dev     # calibration: derivative-free bounded optimisers (Subplex et al.)
   libssl-dev                        # token hashing (SHA-256), optional TLS

@@ -16,3 +16,27 @@ target_link_libraries(mudcrack_server_lib PUBLIC
 add_executable(mudcrackd main.cpp)
 target_compile_definitions(mudcrackd PRIVATE MUDCRACK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mudcrackd PRIVATE mudcrack_server_lib mudcrack_options -Wl,--no-as-needed gRPC::grpc++_reflection -Wl,--as-needed)
+
+# The dashboard page, compiled into the daemon (it serves every asset itself: no internet, no CDN): the
+# page's own files and Chart.js from Debian's libjs-chart.js (deploy/install-deps.sh installs it).
+find_file(MUDCRACK_CHART_JS chart.min.js HINTS /usr/share/javascript/chart.js NO_CACHE)
+if(NOT MUDCRACK_CHART_JS)
+  message(FATAL_ERROR "chart.min.js of Chart.js not found (Debian: /usr/share/javascript/chart.js/): the dashboard "
+                      "page plots with it. Install Debian's libjs-chart.js (deploy/install-deps.sh does).")
+endif()
+set(MUDCRACK_DASHBOARD_FILES
+  index.html=${CMAKE_CURRENT_SOURCE_DIR}/dashboard/index.html
+  dashboard.js=${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.js
+  dashboard.css=${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard.css
+  chart.min.js=${MUDCRACK_CHART_JS})
+set(MUDCRACK_DASHBOARD_DEPS ${MUDCRACK_DASHBOARD_FILES})
+list(TRANSFORM MUDCRACK_DASHBOARD_DEPS REPLACE "^[^=]*=" "")
+string(REPLACE ";" "|" MUDCRACK_DASHBOARD_PAIRS "${MUDCRACK_DASHBOARD_FILES}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp -DHEADER=http_dashboard.h
+          -DFUNCTION=DashboardAssetTable "-DFILES=${MUDCRACK_DASHBOARD_PAIRS}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${MUDCRACK_DASHBOARD_DEPS} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding the dashboard page's files"
+  VERBATIM)
+target_sources(mudcrack_server_lib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/dashboard_assets.cpp)

@@ -1,4 +1,5 @@
-// HttpEndpoint: routes, bearer-token check, JSON rendering with nlohmann-json and the metrics text.
+// HttpEndpoint: routes, bearer-token check, JSON rendering with nlohmann-json (http_json.h) and the metrics
+// text; the job routes of the dashboard (http_job_routes) and its page (http_dashboard) are added here.
 #include "http_endpoint.h"
 
 #include <httplib.h>
@@ -13,6 +14,9 @@
 #include <sstream>
 
 #include "display_text.h"
+#include "http_dashboard.h"
+#include "http_job_routes.h"
+#include "http_json.h"
 #include "proto_convert.h"
 
 namespace mudcrack::server {
@@ -21,6 +25,13 @@ namespace {
 using nlohmann::json;
 
 constexpr double kHour = 3600.0;
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
 
 std::string Iso(int64_t ms) {
   if (ms <= 0) return "";
@@ -33,12 +44,6 @@ std::string Iso(int64_t ms) {
   return buf;
 }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// A block rise in the lab's units (as mudcrack.v1.BlockRise).
 json RiseJson(const BlockRise& r) {
   return {{"blocks", r.blocks},
           {"break_index", r.break_index},
@@ -153,7 +158,11 @@ void Reply(httplib::Response& res, const ServiceStatus& st, const json& body) {
   res.set_content(body.dump(), "application/json");
 }
 
-}  // namespace
+bool Authenticated(JobService& service, const httplib::Request& req, httplib::Response& res, User* user) {
+  ServiceStatus a = service.Authenticate(req.get_header_value("Authorization"), user);
+  if (!a.ok()) Reply(res, a, {});
+  return a.ok();
+}
 
 ServiceStatus ParseHostPort(const std::string& addr, const std::string& field, std::string* host, int* port) {
   auto bad = [&] { return ServiceStatus::BadField(field, "expected HOST:PORT such as 127.0.0.1:9464 (got \"" + addr + "\")"); };
@@ -203,9 +212,7 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
   });
 
   auto authed = [this](const httplib::Request& req, httplib::Response& res, User* user) {
-    ServiceStatus a = service_->Authenticate(req.get_header_value("Authorization"), user);
-    if (!a.ok()) Reply(res, a, {});
-    return a.ok();
+    return Authenticated(*service_, req, res, user);
   };
 
   s.Get("/healthz", [](const httplib::Request&, httplib::Response& res) { res.set_content("ok\n", "text/plain"); });
@@ -254,8 +261,19 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
     if (!authed(req, res, &user)) return;
     int64_t id = 0;
     ServiceStatus st = JobService::ParseJobId(req.matches[1], "id", &id);
+    // ?max_points=N thins the series (1: the latest row only, for a poller that reads /series)
+    int max_points = 0;
+    if (st.ok() && req.has_param("max_points")) {
+      std::string v = req.get_param_value("max_points");
+      char* end = nullptr;
+      long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 0 || n > 1000000)
+        st = ServiceStatus::BadField("max_points", "an integer in 0 … 1000000 (got \"" + v.substr(0, 40) + "\")");
+      else
+        max_points = static_cast<int>(n);
+    }
     JobResults r;
-    if (st.ok()) st = service_->Results(user, id, ResultsArgs{0, 1}, &r);
+    if (st.ok()) st = service_->Results(user, id, ResultsArgs{max_points, 1}, &r);
     json body;
     if (st.ok()) {
       body["job"] = JobJson(r.job);
@@ -296,6 +314,9 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
     if (!authed(req, res, &user)) return;
     res.set_content(MetricsText(), "text/plain; version=0.0.4; charset=utf-8");
   });
+
+  AddJobRoutes(s, service_);
+  AddDashboardRoutes(s);
 
   if (port == 0) {
     port_ = s.bind_to_any_port(host);

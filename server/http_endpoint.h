@@ -1,8 +1,11 @@
-// HttpEndpoint: the small read-only HTTP server for dashboards beside gRPC (off unless --http-listen).
+// HttpEndpoint: the small HTTP server for dashboards beside gRPC (off unless --http-listen); every route
+// is listed in docs/http-api.md.
 //   GET /api/v1/jobs[?state=RUNNING&owner=NAME&all=1&page_size=N&page_token=T]  → {"jobs": [...], …}
-//   GET /api/v1/jobs/{id}   → {"job": {...}, "series": [...], "cracks": {...}, "summary": {...}}
+//   GET /api/v1/jobs/{id}[?max_points=N]   → {"job": {...}, "series": [...], "cracks": {...}, "summary": {...}}
 //   GET /metrics            → Prometheus text format 0.0.4
-//   GET /healthz            → "ok" (the only route without a token)
+//   GET /healthz            → "ok" (the only JSON-free route without a token)
+//   the dashboard's job routes (http_job_routes.h: whoami, series, events, artefacts, cancel, resubmit)
+//   and its page (http_dashboard.h: /, /dashboard/…, static files, no token)
 // Every other route needs `Authorization: Bearer <token>` and answers with the caller's visibility
 // (401 without a valid token). JSON uses the proto field names and units; times are Unix ms plus an
 // ISO-8601 UTC copy (`*_time`) for tools that want one. Uses cpp-httplib; no gRPC. Slow clients are

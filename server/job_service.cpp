@@ -248,6 +248,22 @@ ServiceStatus JobService::Cancel(const User& user, int64_t id, JobRecord* out) {
   return st;
 }
 
+ServiceStatus JobService::Resubmit(const User& user, int64_t id, JobRecord* out) {
+  JobRecord old;
+  ServiceStatus st = Visible(user, id, &old);
+  if (!st.ok()) return st;
+  SubmitArgs args;
+  Status resolved = ResolveCase(old.case_json, {}, &args.spec);
+  if (!resolved.ok())
+    return ServiceStatus::Error(ErrorCode::kFailedPrecondition,
+                                "job " + std::to_string(id) + "'s stored case no longer resolves: " + resolved.message());
+  args.name = old.name;
+  args.priority = old.priority;
+  st = Submit(user, std::move(args), out);
+  if (st.ok()) spdlog::info("job {}: resubmitted by {} as job {}", id, user.name, out->id);
+  return st;
+}
+
 ServiceStatus JobService::Watch(const User& user, int64_t id, uint64_t resume_after_seq, std::function<void()> notify,
                                 std::shared_ptr<Watcher>* out) {
   JobRecord job;

@@ -1,5 +1,5 @@
 // JobService: the daemon's operations in domain terms — submit (validation, limits, quotas), get, list,
-// cancel, watch, results, artefacts, server info and metrics — with per-user visibility. The gRPC
+// cancel, resubmit, watch, results, artefacts, server info and metrics — with per-user visibility. The gRPC
 // adapter (simulation_service_impl) and the HTTP endpoint are thin layers over it; it includes no gRPC.
 //
 // Visibility: a user sees only their own jobs; another user's job is reported as kNotFound (its
@@ -120,6 +120,9 @@ class JobService {
   ServiceStatus Get(const User& user, int64_t id, JobRecord* out);
   ServiceStatus List(const User& user, const ListArgs& args, ListResult* out);
   ServiceStatus Cancel(const User& user, int64_t id, JobRecord* out);
+  // Submits a job the user may see again, as the user's own new job: its stored (resolved) case, name
+  // and priority, with the same validation, limits and quotas as Submit.
+  ServiceStatus Resubmit(const User& user, int64_t id, JobRecord* out);
   // Subscribes to a job's updates; notify is called (from any thread, never blocking) when one is ready.
   ServiceStatus Watch(const User& user, int64_t id, uint64_t resume_after_seq, std::function<void()> notify,
                       std::shared_ptr<Watcher>* out);

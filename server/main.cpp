@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   app.add_option("--cores", o.cores, "engine threads all running jobs share (0: the machine's cores)")->capture_default_str();
   app.add_option("--engine-threads", o.engine_threads, "threads of a job whose case asks for 0 (0: cores / workers)")
       ->capture_default_str();
-  app.add_option("--http-listen", o.http_listen, "read-only dashboard HTTP endpoint HOST:PORT (off when empty)");
+  app.add_option("--http-listen", o.http_listen, "HTTP endpoint HOST:PORT for the dashboard page, its JSON API and /metrics (off when empty)");
   app.add_option("--tls-cert", o.tls_cert, "PEM certificate chain (with --tls-key: serve gRPC over TLS)");
   app.add_option("--tls-key", o.tls_key, "PEM private key");
   app.add_option("--tls-client-ca", o.tls_client_ca, "PEM CA that client certificates must chain to (mutual TLS)");

@@ -29,6 +29,15 @@ foreach(src ${MUDCRACK_TEST_SOURCES})
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The dashboard page in a real browser: headless Chromium driven by Selenium (Debian's chromium,
+# chromium-driver and python3-selenium, from deploy/install-deps.sh) against a real daemon and demo run.
+# Debian's own python3 (/usr/bin first: a pyenv shim earlier on PATH lacks the Debian modules).
+find_program(MUDCRACK_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(MUDCRACK_SYSTEM_PYTHON3 python3 REQUIRED)
+add_test(NAME server_dashboard_browser
+         COMMAND ${MUDCRACK_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/server/dashboard/dashboard_browser_test.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(server_dashboard_browser PROPERTIES LABELS integration TIMEOUT 1500)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/CMakeLists.txt)
   add_subdirectory(benchmark)
 endif()

@@ -1,0 +1,284 @@
+#!/usr/bin/python3
+"""Tests for server/dashboard/ in a real browser: headless Chromium (Debian's chromium + chromium-driver,
+driven by python3-selenium) against a real mudcrackd running a real `demo`. It signs in (a wrong token is
+refused; the token stays out of the URL), sees alice's job in the list and not bob's, watches the plots
+gain points while the job runs, sees the final crack map appear, finds bob's job unreachable, resubmits
+a job and compares two. Starts the daemon, its users and jobs in a temporary directory, and removes them.
+
+  dashboard_browser_test.py BIN_DIR [--screenshots DIR]
+
+With --screenshots it also writes jobs.png, job.png and compare.png (docs/figures/ holds them).
+Waits are event waits with generous timeouts (a loaded 2-core CI box), never fixed sleeps.
+"""
+import argparse
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+try:
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+except ImportError as e:  # pragma: no cover - a missing dependency, named
+    sys.exit("dashboard_browser_test: python3-selenium is missing (%s); run deploy/install-deps.sh" % e)
+
+CHROMEDRIVER = shutil.which("chromedriver") or "/usr/bin/chromedriver"
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+START_S = 60      # the daemon and the browser start
+RUN_S = 900       # a demo run on a loaded box
+STEP_S = 120      # one page update
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, message):
+    if not cond:
+        raise Failure(message)
+
+
+def wait(driver, what, fn, timeout):
+    """Polls fn(driver) until it is truthy; fails naming `what` after `timeout` seconds."""
+    try:
+        return WebDriverWait(driver, timeout, poll_frequency=0.25).until(lambda d: fn(d))
+    except Exception as e:
+        raise Failure("timed out after %d s waiting for %s (%s)" % (timeout, what, type(e).__name__))
+
+
+class Daemon:
+    def __init__(self, bin_dir, root):
+        self.bin_dir, self.root = bin_dir, root
+        self.data = os.path.join(root, "data")
+        self.out_path = os.path.join(root, "daemon.out")
+        self.proc = None
+
+    def add_user(self, name, admin=False):
+        argv = [os.path.join(self.bin_dir, "mudcrackd"), "user", "add", name, "--data", self.data] + (["--admin"] if admin else [])
+        out = subprocess.run(argv, check=True, capture_output=True, text=True, timeout=START_S).stdout
+        token = out.splitlines()[0].strip()
+        check(token.startswith("mct_"), "user add printed no token: %r" % out)
+        return token
+
+    def start(self):
+        self.out = open(self.out_path, "w")
+        self.proc = subprocess.Popen(
+            [os.path.join(self.bin_dir, "mudcrackd"), "--data", self.data, "--listen", "127.0.0.1:0",
+             "--http-listen", "127.0.0.1:0", "--workers", "2", "--cores", "2"],
+            stdout=self.out, stderr=subprocess.STDOUT, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+        deadline = time.monotonic() + START_S
+        while time.monotonic() < deadline:
+            text = open(self.out_path).read()
+            grpc = re.search(r"listening on \S+ \(port (\d+)", text)
+            http = re.search(r"dashboard HTTP endpoint on \S+ \(port (\d+)\)", text)
+            if grpc and http:
+                self.grpc_port, self.http_port = int(grpc.group(1)), int(http.group(1))
+                return
+            check(self.proc.poll() is None, "mudcrackd exited: " + text)
+            time.sleep(0.1)
+        raise Failure("mudcrackd did not report its ports within %d s: %s" % (START_S, open(self.out_path).read()))
+
+    def submit(self, token, preset, *overrides):
+        argv = [os.path.join(self.bin_dir, "mudcrack"), "submit", preset, "--quiet"]
+        for o in overrides:
+            argv += ["--set", o]
+        env = dict(os.environ, MUDCRACK_SERVER="127.0.0.1:%d" % self.grpc_port, MUDCRACK_TOKEN=token,
+                   HOME=self.root, XDG_CONFIG_HOME=os.path.join(self.root, "config"))
+        r = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=START_S)
+        check(r.returncode == 0, "mudcrack submit failed: " + r.stderr)
+        return r.stdout.strip()
+
+    def stop(self):
+        if self.proc and self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        if self.proc:
+            self.out.close()
+
+
+def browser(root):
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for arg in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run",
+                "--disable-extensions", "--window-size=1400,1500", "--user-data-dir=" + os.path.join(root, "chromium")):
+        options.add_argument(arg)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    driver.set_page_load_timeout(START_S)
+    return driver
+
+
+def visible(driver, css):
+    found = driver.find_elements(By.CSS_SELECTOR, css)
+    return found[0] if found and found[0].is_displayed() else None
+
+
+def sign_in(driver, token):
+    box = wait(driver, "the sign-in form", lambda d: visible(d, "#token"), STEP_S)
+    box.clear()
+    box.send_keys(token)
+    driver.find_element(By.CSS_SELECTOR, "#signin-form button").click()
+
+
+def plot_state(driver):
+    """The job page's state badge and its w(t) plot's number of points, read at one moment."""
+    return driver.execute_script(
+        "const p = document.querySelector('#plot-w'); const s = document.querySelector('#job-state');"
+        "return [s ? s.textContent : '', p && p.dataset.points ? parseInt(p.dataset.points) : 0,"
+        "        !document.querySelector('#view-job').hidden];")
+
+
+def run(bin_dir, shots):
+    root = tempfile.mkdtemp(prefix="mudcrack-dashboard-")
+    daemon = Daemon(bin_dir, root)
+    driver = None
+    try:
+        alice = daemon.add_user("alice")
+        bob = daemon.add_user("bob")
+        daemon.start()
+        base = "http://127.0.0.1:%d" % daemon.http_port
+        bobs = daemon.submit(bob, "column", "stop.end_time_h=1")
+        driver = browser(root)
+
+        # 1. a wrong token is refused and nothing is kept
+        driver.get(base + "/")
+        check(driver.current_url.startswith(base + "/dashboard/"), "/ did not lead to the page: " + driver.current_url)
+        sign_in(driver, "mct_this_is_not_a_token")
+        err = wait(driver, "the refusal of a wrong token", lambda d: visible(d, "#signin-error"), STEP_S)
+        check("refused" in err.text, "the sign-in error does not say the token was refused: " + err.text)
+        check(visible(driver, "#view-signin") is not None, "a wrong token left the sign-in view")
+        check(driver.execute_script("return sessionStorage.getItem('mudcrack.token')") is None, "a refused token was kept")
+        print("ok: a wrong token is refused")
+
+        # 2. alice signs in: her token is in sessionStorage, never in the URL
+        sign_in(driver, alice)
+        wait(driver, "the job list", lambda d: visible(d, "#view-jobs"), STEP_S)
+        check(alice not in driver.current_url, "the token is in the URL")
+        check(driver.execute_script("return sessionStorage.getItem('mudcrack.token')") == alice, "the token is not in sessionStorage")
+        wait(driver, "the user's name in the header", lambda d: "alice" in d.find_element(By.ID, "whoami").text, STEP_S)
+
+        # 3. her demo appears in the list (polled), bob's job does not
+        job = daemon.submit(alice, "demo")
+        row = wait(driver, "job %s in the list" % job, lambda d: visible(d, 'tr[data-job-id="%s"]' % job), STEP_S)
+        check("demo" in row.text and "alice" in row.text, "the row lacks preset or owner: " + row.text)
+        check(not driver.find_elements(By.CSS_SELECTOR, 'tr[data-job-id="%s"]' % bobs), "alice's list shows bob's job")
+        print("ok: the list shows job %s and not bob's %s" % (job, bobs))
+
+        # 4. the job page's plots gain points while it runs
+        row.find_element(By.LINK_TEXT, job).click()
+        first = wait(driver, "job %s running with a plotted point" % job,
+                     lambda d: (lambda s: s if s[2] and s[0] == "RUNNING" and s[1] > 0 else None)(plot_state(d)), RUN_S)
+        later = wait(driver, "the w(t) plot to gain points while job %s runs (had %d)" % (job, first[1]),
+                     lambda d: (lambda s: s if s[1] > first[1] or s[0] != "RUNNING" else None)(plot_state(d)), RUN_S)
+        check(later[0] == "RUNNING" and later[1] > first[1],
+              "the job ended (%s) before the plot gained a point beyond %d" % (later[0], first[1]))
+        for plot in ("#plot-type", "#plot-blocks"):
+            check(int(driver.find_element(By.CSS_SELECTOR, plot).get_attribute("data-points") or 0) > 0, plot + " has no points")
+        print("ok: w(t) went from %d to %d points while RUNNING" % (first[1], later[1]))
+
+        # 5. it finishes; the final crack map appears (a decoded image) with the summary and downloads
+        wait(driver, "job %s to succeed" % job,
+             lambda d: d.find_element(By.ID, "job-state").text in ("SUCCEEDED", "FAILED", "CANCELLED"), RUN_S)
+        check(driver.find_element(By.ID, "job-state").text == "SUCCEEDED", "job ended " + driver.find_element(By.ID, "job-state").text)
+        wait(driver, "the final crack map", lambda d: d.execute_script(
+            "const i = document.querySelector('img[data-name=\"crack_map_final.png\"]');"
+            "return i && i.complete && i.naturalWidth > 0;"), STEP_S)
+        wait(driver, "summary.json among the downloads", lambda d: d.find_elements(By.CSS_SELECTOR, '#job-artefacts a[data-name="summary.json"]'), STEP_S)
+        summary = driver.find_element(By.ID, "job-summary").text
+        check("final mean w" in summary, "the summary lacks the final state: " + summary)
+        mode_points = int(driver.find_element(By.ID, "plot-mode").get_attribute("data-points") or 0)
+        check(mode_points > 1, "the micro-cracks-by-mode plot has %d points" % mode_points)
+        print("ok: job %s succeeded and its final crack map is shown" % job)
+        # a second run with another packing, for the comparison below (it runs while we go on)
+        varied = daemon.submit(alice, "demo", "seed=2")
+        if shots:
+            driver.set_window_size(1400, 2000)
+            driver.execute_script("window.scrollTo(0, 0)")
+            driver.save_screenshot(os.path.join(shots, "dashboard-job.png"))
+            driver.set_window_size(1400, 1000)
+
+        # 6. bob's job is not reachable by alice: the page says not found and shows none of it
+        driver.get(base + "/dashboard/#/job/" + bobs)
+        err = wait(driver, "the refusal of bob's job", lambda d: visible(d, "#job-error"), STEP_S)
+        check("not found" in err.text, "bob's job was not refused as not found: " + err.text)
+        check(visible(driver, "#job-body") is None, "bob's job's body is shown")
+        driver.get(base + "/dashboard/#/job/01x")
+        err = wait(driver, "the refusal of an odd id", lambda d: visible(d, "#job-error"), STEP_S)
+        check("job id" in err.text, "an odd id was not refused as malformed: " + err.text)
+        print("ok: bob's job and an odd id are refused")
+
+        # 7. resubmit from the page, then compare the two runs
+        driver.get(base + "/dashboard/#/job/" + job)
+        wait(driver, "the resubmit button", lambda d: visible(d, "#job-resubmit"), STEP_S).click()
+        wait(driver, "the resubmitted job's page", lambda d: re.search(r"#/job/(\d+)$", d.current_url)
+             and not d.current_url.endswith("/" + job), STEP_S)
+        second = re.search(r"#/job/(\d+)$", driver.current_url).group(1)
+        if shots:  # the screenshots show the runs complete
+            wait(driver, "job %s to finish" % second, lambda d: d.find_element(By.ID, "job-state").text == "SUCCEEDED", RUN_S)
+            driver.get(base + "/dashboard/#/job/" + varied)
+            wait(driver, "job %s to finish" % varied, lambda d: d.find_element(By.ID, "job-state").text == "SUCCEEDED", RUN_S)
+        driver.get(base + "/dashboard/#/jobs")
+        for jid in (job, varied):
+            wait(driver, "job %s in the list" % jid, lambda d: visible(d, 'tr[data-job-id="%s"] input' % jid), STEP_S).click()
+        wait(driver, "the compare button", lambda d: d.find_element(By.ID, "compare-selected").is_enabled(), STEP_S)
+        if shots:
+            driver.save_screenshot(os.path.join(shots, "dashboard-jobs.png"))
+        driver.find_element(By.ID, "compare-selected").click()
+        wait(driver, "both jobs' columns in the comparison", lambda d: len(d.find_elements(By.CSS_SELECTOR, "#compare-table tr:first-child td")) == 2, STEP_S)
+        check(re.search(r"#/compare/%s,%s$" % (job, varied), driver.current_url) or re.search(r"#/compare/%s,%s$" % (varied, job), driver.current_url),
+              "the comparison's address does not name the two jobs: " + driver.current_url)
+        wait(driver, "the comparison's w(t)", lambda d: int(d.find_element(By.ID, "cmp-w").get_attribute("data-points") or 0) > 0, STEP_S)
+        if shots:
+            driver.save_screenshot(os.path.join(shots, "dashboard-compare.png"))
+        print("ok: resubmitted as job %s; compared job %s with job %s" % (second, job, varied))
+
+        # 8. no script error or policy violation on the way (refused requests are logged by Chromium as
+        #    failed resources; those are expected)
+        problems = [e["message"] for e in driver.get_log("browser")
+                    if e["level"] == "SEVERE" and "Failed to load resource" not in e["message"]]
+        check(not problems, "browser console errors: %s" % problems)
+        print("ok: no console errors")
+
+        # 9. signing out forgets the token
+        driver.find_element(By.ID, "signout").click()
+        wait(driver, "the sign-in view after signing out", lambda d: visible(d, "#view-signin"), STEP_S)
+        check(driver.execute_script("return sessionStorage.getItem('mudcrack.token')") is None, "sign-out kept the token")
+        print("ok: sign-out forgets the token")
+    finally:
+        if driver:
+            driver.quit()
+        daemon.stop()
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("bin_dir")
+    ap.add_argument("--screenshots", help="write the dashboard's screenshots into this folder")
+    a = ap.parse_args()
+    for path, package in ((CHROMIUM, "chromium"), (CHROMEDRIVER, "chromium-driver")):
+        if not os.access(path, os.X_OK):
+            sys.exit("dashboard_browser_test: %s not found (Debian package %s); run deploy/install-deps.sh" % (path, package))
+    if a.screenshots:
+        os.makedirs(a.screenshots, exist_ok=True)
+    try:
+        run(os.path.abspath(a.bin_dir), a.screenshots)
+    except Failure as e:
+        print("FAILED: %s" % e)
+        return 1
+    print("dashboard_browser_test: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
