@@ -11,6 +11,7 @@ const FINAL = new Set(['SUCCEEDED', 'FAILED', 'CANCELLED']);
 
 let me = null;          // {user, admin} of the token
 let timer = null;       // the current view's poll
+let polling = false;    // false once the current view has nothing more to poll
 let viewToken = 0;      // bumps on every view change, so stale polls stop
 const charts = {};      // canvas id → Chart
 const mapUrls = {};     // "job/name/mtime" → blob URL of a crack map
@@ -117,7 +118,7 @@ function lineChart(id, yTitle, datasets, y2Title) {
       borderWidth: 1.6, pointRadius: 0, stepped: d.stepped || false, yAxisID: d.axis || 'y', borderDash: d.dash || [],
     })) },
     options: {
-      animation: false, responsive: true, maintainAspectRatio: false, parsing: false, normalized: true,
+      animation: false, responsive: true, maintainAspectRatio: false, parsing: false,
       interaction: { mode: 'nearest', axis: 'x', intersect: false },
       plugins: { legend: { position: 'bottom', labels: { boxWidth: 14 } } },
       scales,
@@ -224,8 +225,7 @@ async function viewJobs(token) {
     $('#jobs-empty').hidden = body.jobs.length > 0;
     $('#jobs-count').textContent = body.jobs.length + ' of ' + body.total_size + (me && me.admin ? ' (all users)' : '');
   };
-  await refresh();
-  timer = setInterval(refresh, POLL_MS);
+  await poll(token, refresh);
 }
 
 // ---------- one job
@@ -350,7 +350,7 @@ async function viewJob(token, id) {
       if (token !== viewToken) return;
       $('#job-body').hidden = true;
       setError('#job-error', e.status === 404 ? 'Job ' + id + ' not found (' + e.message + ').' : e.status === 400 ? e.message : 'Cannot load job ' + id + ': ' + e.message);
-      clearInterval(timer);
+      stopPolling();
       return;
     }
     const j = d.job;
@@ -394,7 +394,7 @@ async function viewJob(token, id) {
       setError('#job-action-error', 'Cannot load a crack map: ' + e.message);
     }
     if (FINAL.has(j.state)) {
-      if (done) clearInterval(timer);  // one more pass after the final state picks up the last files
+      if (done) stopPolling();  // one more pass after the final state picks up the last files
       done = true;
     }
   };
@@ -403,16 +403,14 @@ async function viewJob(token, id) {
     if (what === 'cancel' && !confirm('Cancel job ' + id + '?')) return;
     try {
       const r = await api('/api/v1/jobs/' + id + '/' + what, { method: 'POST' });
-      if (what === 'resubmit') location.hash = '#/job/' + r.job.id;
-      else refresh();
+      if (what === 'resubmit') location.hash = '#/job/' + r.job.id;  // a cancel shows at the next poll
     } catch (e) {
       setError('#job-action-error', (what === 'cancel' ? 'Cancel' : 'Resubmit') + ' refused: ' + e.message);
     }
   };
   $('#job-cancel').onclick = () => act('cancel');
   $('#job-resubmit').onclick = () => act('resubmit');
-  await refresh();
-  timer = setInterval(refresh, POLL_MS);
+  await poll(token, refresh);
 }
 
 // ---------- comparison
@@ -431,8 +429,9 @@ async function viewCompare(token, ids) {
     try {
       all = await Promise.all(ids.map((id) => api('/api/v1/jobs/' + id + '?max_points=2000')));
     } catch (e) {
-      if (token === viewToken) setError('#compare-error', 'Cannot compare: ' + e.message);
-      clearInterval(timer);
+      if (token !== viewToken) return;
+      setError('#compare-error', 'Cannot compare: ' + e.message);
+      stopPolling();
       return;
     }
     if (token !== viewToken) return;
@@ -453,17 +452,35 @@ async function viewCompare(token, ids) {
       ['blocks (max)', (d) => d.crack_history.max_blocks], ['crack intensity factor', (d) => fmt(d.job.progress.crack_intensity, 4)]];
     $('#compare-table').replaceChildren(...rows.map(([k, f]) => el('tr', {}, el('th', { text: k }),
       ...all.map((d) => { const v = f(d); return el('td', {}, v instanceof Node ? v : String(v)); }))));
-    if (all.every((d) => FINAL.has(d.job.state))) clearInterval(timer);
+    if (all.every((d) => FINAL.has(d.job.state))) stopPolling();
   };
-  await refresh();
-  timer = setInterval(refresh, POLL_MS);
+  await poll(token, refresh);
 }
 
 // ---------- routing
 
-async function route() {
+// runs refresh now and then every POLL_MS until stopPolling() (or the next view); a tick that comes
+// while the last refresh is still waiting for the daemon is skipped (no two refreshes of a view overlap)
+async function poll(token, refresh) {
+  polling = true;
+  let busy = false;
+  const once = async () => {
+    if (busy) return;
+    busy = true;
+    try { await refresh(); } finally { busy = false; }
+  };
+  await once();
+  if (polling && token === viewToken) timer = setInterval(once, POLL_MS);
+}
+
+function stopPolling() {
+  polling = false;
   clearInterval(timer);
   timer = null;
+}
+
+async function route() {
+  stopPolling();
   const token = ++viewToken;
   const hash = location.hash || '#/jobs';
   if (!sessionStorage.getItem(TOKEN_KEY)) return viewSignin();

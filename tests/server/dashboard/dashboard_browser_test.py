@@ -7,7 +7,8 @@ a job and compares two. Starts the daemon, its users and jobs in a temporary dir
 
   dashboard_browser_test.py BIN_DIR [--screenshots DIR]
 
-With --screenshots it also writes jobs.png, job.png and compare.png (docs/figures/ holds them).
+With --screenshots DIR it also writes dashboard-jobs.png, dashboard-job.png and dashboard-compare.png there
+(docs/figures/ holds them: `dashboard_browser_test.py build/bin --screenshots docs/figures`).
 Waits are event waits with generous timeouts (a loaded 2-core CI box), never fixed sleeps.
 """
 import argparse
@@ -22,6 +23,7 @@ import time
 
 try:
     from selenium import webdriver
+    from selenium.common.exceptions import StaleElementReferenceException
     from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.by import By
     from selenium.webdriver.support.ui import WebDriverWait
@@ -118,6 +120,20 @@ def browser(root):
     return driver
 
 
+def click(driver, what, css=None, link_text=None):
+    """Clicks an element the page may redraw at any poll: finds it afresh and retries if it went stale."""
+    def attempt(d):
+        try:
+            found = d.find_elements(By.LINK_TEXT, link_text) if link_text else d.find_elements(By.CSS_SELECTOR, css)
+            if not found or not found[0].is_displayed() or not found[0].is_enabled():
+                return False
+            found[0].click()
+            return True
+        except StaleElementReferenceException:
+            return False
+    wait(driver, what, attempt, STEP_S)
+
+
 def visible(driver, css):
     found = driver.find_elements(By.CSS_SELECTOR, css)
     return found[0] if found and found[0].is_displayed() else None
@@ -169,13 +185,14 @@ def run(bin_dir, shots):
 
         # 3. her demo appears in the list (polled), bob's job does not
         job = daemon.submit(alice, "demo")
-        row = wait(driver, "job %s in the list" % job, lambda d: visible(d, 'tr[data-job-id="%s"]' % job), STEP_S)
-        check("demo" in row.text and "alice" in row.text, "the row lacks preset or owner: " + row.text)
+        row = wait(driver, "job %s in the list" % job, lambda d: d.execute_script(
+            "const r = document.querySelector('tr[data-job-id=\"%s\"]'); return r ? r.textContent : null;" % job), STEP_S)
+        check("demo" in row and "alice" in row, "the row lacks preset or owner: " + row)
         check(not driver.find_elements(By.CSS_SELECTOR, 'tr[data-job-id="%s"]' % bobs), "alice's list shows bob's job")
         print("ok: the list shows job %s and not bob's %s" % (job, bobs))
 
         # 4. the job page's plots gain points while it runs
-        row.find_element(By.LINK_TEXT, job).click()
+        click(driver, "the link to job %s" % job, css='tr[data-job-id="%s"] a' % job)
         first = wait(driver, "job %s running with a plotted point" % job,
                      lambda d: (lambda s: s if s[2] and s[0] == "RUNNING" and s[1] > 0 else None)(plot_state(d)), RUN_S)
         later = wait(driver, "the w(t) plot to gain points while job %s runs (had %d)" % (job, first[1]),
@@ -219,26 +236,32 @@ def run(bin_dir, shots):
 
         # 7. resubmit from the page, then compare the two runs
         driver.get(base + "/dashboard/#/job/" + job)
-        wait(driver, "the resubmit button", lambda d: visible(d, "#job-resubmit"), STEP_S).click()
+        click(driver, "the resubmit button", css="#job-resubmit")
         wait(driver, "the resubmitted job's page", lambda d: re.search(r"#/job/(\d+)$", d.current_url)
              and not d.current_url.endswith("/" + job), STEP_S)
         second = re.search(r"#/job/(\d+)$", driver.current_url).group(1)
-        if shots:  # the screenshots show the runs complete
-            wait(driver, "job %s to finish" % second, lambda d: d.find_element(By.ID, "job-state").text == "SUCCEEDED", RUN_S)
-            driver.get(base + "/dashboard/#/job/" + varied)
-            wait(driver, "job %s to finish" % varied, lambda d: d.find_element(By.ID, "job-state").text == "SUCCEEDED", RUN_S)
         driver.get(base + "/dashboard/#/jobs")
-        for jid in (job, varied):
-            wait(driver, "job %s in the list" % jid, lambda d: visible(d, 'tr[data-job-id="%s"] input' % jid), STEP_S).click()
-        wait(driver, "the compare button", lambda d: d.find_element(By.ID, "compare-selected").is_enabled(), STEP_S)
-        if shots:
+        if shots:  # the list with two runs under way, then the comparison of finished runs
+            def row_state(d, jid):  # the row's state and its progress percentage
+                return d.execute_script("const r = document.querySelector('tr[data-job-id=\"%s\"]');"
+                                        "return r ? [r.dataset.state, parseInt(r.cells[6].textContent)] : ['', 0];" % jid)
+            wait(driver, "jobs %s and %s running past 20 %%" % (second, varied),
+                 lambda d: all(st == "RUNNING" and pct >= 20 for st, pct in (row_state(d, second), row_state(d, varied))), RUN_S)
+            driver.set_window_size(1400, 420)
             driver.save_screenshot(os.path.join(shots, "dashboard-jobs.png"))
-        driver.find_element(By.ID, "compare-selected").click()
+            driver.set_window_size(1400, 1000)
+            wait(driver, "jobs %s and %s to finish" % (second, varied),
+                 lambda d: row_state(d, second)[0] == "SUCCEEDED" and row_state(d, varied)[0] == "SUCCEEDED", RUN_S)
+        for jid in (job, varied):
+            click(driver, "job %s's checkbox" % jid, css='tr[data-job-id="%s"] input' % jid)
+        click(driver, "the compare button", css="#compare-selected")
         wait(driver, "both jobs' columns in the comparison", lambda d: len(d.find_elements(By.CSS_SELECTOR, "#compare-table tr:first-child td")) == 2, STEP_S)
         check(re.search(r"#/compare/%s,%s$" % (job, varied), driver.current_url) or re.search(r"#/compare/%s,%s$" % (varied, job), driver.current_url),
               "the comparison's address does not name the two jobs: " + driver.current_url)
         wait(driver, "the comparison's w(t)", lambda d: int(d.find_element(By.ID, "cmp-w").get_attribute("data-points") or 0) > 0, STEP_S)
         if shots:
+            wait(driver, "the comparison's final state", lambda d: "RUNNING" not in d.find_element(By.ID, "compare-table").text, STEP_S)
+            driver.set_window_size(1400, 1300)
             driver.save_screenshot(os.path.join(shots, "dashboard-compare.png"))
         print("ok: resubmitted as job %s; compared job %s with job %s" % (second, job, varied))
 
@@ -250,10 +273,18 @@ def run(bin_dir, shots):
         print("ok: no console errors")
 
         # 9. signing out forgets the token
-        driver.find_element(By.ID, "signout").click()
+        click(driver, "the sign-out button", css="#signout")
         wait(driver, "the sign-in view after signing out", lambda d: visible(d, "#view-signin"), STEP_S)
         check(driver.execute_script("return sessionStorage.getItem('mudcrack.token')") is None, "sign-out kept the token")
         print("ok: sign-out forgets the token")
+    except Failure:
+        # what the daemon and the page said, for the CI log
+        print("--- mudcrackd's log (last 40 lines):")
+        print("".join(open(daemon.out_path).readlines()[-40:]) if os.path.exists(daemon.out_path) else "(none)")
+        if driver:
+            print("--- the page at %s:\n%s" % (driver.current_url, driver.find_element(By.TAG_NAME, "body").text[:3000]))
+            print("--- the browser's console:", [e["message"] for e in driver.get_log("browser")][-20:])
+        raise
     finally:
         if driver:
             driver.quit()
