@@ -14,7 +14,6 @@
 #include <set>
 #include <sstream>
 
-#include "auth.h"
 
 namespace mudcrack::server {
 namespace {
@@ -31,17 +30,10 @@ json Dashboard() {
 // The metric names of a running daemon's /metrics (from its # TYPE lines).
 std::set<std::string> ExportedMetrics() {
   testing::TempDir dir;
-  ServerOptions o;
-  o.listen = "127.0.0.1:0";
-  o.http_listen = "127.0.0.1:0";
-  o.data_dir = dir.path();
-  o.runner_factory = [](MetadataStore* store, WatchHub* hub, const std::string&) {
-    return std::make_unique<testing::FakeRunner>(store, hub, testing::FakeRunner::Options{});
-  };
   std::unique_ptr<Server> server;
-  EXPECT_TRUE(Server::BuildAndStart(o, &server).ok());
-  std::string token = NewToken();
-  EXPECT_TRUE(server->store()->AddUser("alice", HashToken(token), false, nullptr).ok());
+  EXPECT_TRUE(Server::BuildAndStart(testing::FakeServerOptions(dir.path()), &server).ok());
+  if (!server) return {};
+  std::string token = testing::NewUser(server->store(), "alice");
   httplib::Client client("127.0.0.1", server->http_port());
   auto res = client.Get("/metrics", httplib::Headers{{"Authorization", "Bearer " + token}});
   std::set<std::string> names;

@@ -17,14 +17,7 @@ namespace {
 class HttpDashboardTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ServerOptions o;
-    o.listen = "127.0.0.1:0";
-    o.http_listen = "127.0.0.1:0";
-    o.data_dir = dir_.path();
-    o.runner_factory = [](MetadataStore* store, WatchHub* hub, const std::string&) {
-      return std::make_unique<testing::FakeRunner>(store, hub, testing::FakeRunner::Options{});
-    };
-    ASSERT_TRUE(Server::BuildAndStart(o, &server_).ok());
+    ASSERT_TRUE(Server::BuildAndStart(testing::FakeServerOptions(dir_.path()), &server_).ok());
     client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->http_port());
     client_->set_read_timeout(10, 0);
   }

@@ -27,25 +27,16 @@ using nlohmann::json;
 class HttpEndpointTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ServerOptions o;
-    o.listen = "127.0.0.1:0";
-    o.http_listen = "127.0.0.1:0";
-    o.data_dir = dir_.path();
-    o.workers = 2;
-    o.cores = 2;
+    testing::FakeRunner::Options fake;
+    fake.steps = 10;
+    fake.step = 1ms;
+    ServerOptions o = testing::FakeServerOptions(dir_.path(), fake, 2);
     o.http_limits.request_deadline_s = 3.0;  // the defaults otherwise: slow clients are cut off sooner
-    o.runner_factory = [](MetadataStore* store, WatchHub* hub, const std::string&) {
-      testing::FakeRunner::Options fo;
-      fo.steps = 10;
-      fo.step = 1ms;
-      return std::make_unique<testing::FakeRunner>(store, hub, fo);
-    };
     ASSERT_TRUE(Server::BuildAndStart(o, &server_).ok());
     ASSERT_GT(server_->http_port(), 0);
-    alice_ = NewToken();
-    bob_ = NewToken();
-    ASSERT_TRUE(server_->store()->AddUser("alice", HashToken(alice_), false, nullptr).ok());
-    ASSERT_TRUE(server_->store()->AddUser("bob", HashToken(bob_), false, nullptr).ok());
+    alice_ = testing::NewUser(server_->store(), "alice");
+    bob_ = testing::NewUser(server_->store(), "bob");
+    ASSERT_FALSE(alice_.empty() || bob_.empty());
     client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->http_port());
     client_->set_read_timeout(10, 0);
   }

@@ -12,7 +12,6 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
-#include "auth.h"
 #include "server.h"
 #include "test_support.h"
 
@@ -26,23 +25,13 @@ namespace fs = std::filesystem;
 class HttpJobRoutesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ServerOptions o;
-    o.listen = "127.0.0.1:0";
-    o.http_listen = "127.0.0.1:0";
-    o.data_dir = dir_.path();
-    o.workers = 1;
-    o.cores = 1;
-    o.runner_factory = [](MetadataStore* store, WatchHub* hub, const std::string&) {
-      testing::FakeRunner::Options fo;
-      fo.steps = 20;
-      fo.step = 20ms;
-      return std::make_unique<testing::FakeRunner>(store, hub, fo);
-    };
-    ASSERT_TRUE(Server::BuildAndStart(o, &server_).ok());
-    alice_ = NewToken();
-    bob_ = NewToken();
-    ASSERT_TRUE(server_->store()->AddUser("alice", HashToken(alice_), false, nullptr).ok());
-    ASSERT_TRUE(server_->store()->AddUser("bob", HashToken(bob_), false, nullptr).ok());
+    testing::FakeRunner::Options fake;
+    fake.steps = 20;
+    fake.step = 20ms;
+    ASSERT_TRUE(Server::BuildAndStart(testing::FakeServerOptions(dir_.path(), fake), &server_).ok());
+    alice_ = testing::NewUser(server_->store(), "alice");
+    bob_ = testing::NewUser(server_->store(), "bob");
+    ASSERT_FALSE(alice_.empty() || bob_.empty());
     client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->http_port());
     client_->set_read_timeout(10, 0);
   }

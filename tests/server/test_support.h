@@ -25,9 +25,11 @@
 #include <thread>
 #include <vector>
 
+#include "auth.h"
 #include "job_runner.h"
 #include "metadata_store.h"
 #include "mudcrack/v1/simulation_service.grpc.pb.h"
+#include "server.h"
 #include "watch_hub.h"
 
 namespace mudcrack::server::testing {
@@ -276,6 +278,27 @@ class FakeRunner : public JobRunner {
   int running_now_ = 0;
   int max_threads_ = 0;
 };
+
+// Options for an in-process Server on free loopback ports, gRPC and HTTP, over `data_dir`, whose jobs a
+// FakeRunner with `fake` runs on `workers` workers (as many cores).
+inline ServerOptions FakeServerOptions(const std::string& data_dir, FakeRunner::Options fake = {}, int workers = 1) {
+  ServerOptions o;
+  o.listen = "127.0.0.1:0";
+  o.http_listen = "127.0.0.1:0";
+  o.data_dir = data_dir;
+  o.workers = workers;
+  o.cores = workers;
+  o.runner_factory = [fake](MetadataStore* store, WatchHub* hub, const std::string&) {
+    return std::make_unique<FakeRunner>(store, hub, fake);
+  };
+  return o;
+}
+
+// Adds a user to the store; returns their new token ("" if the store refused).
+inline std::string NewUser(MetadataStore* store, const std::string& name, bool admin = false) {
+  std::string token = NewToken();
+  return store->AddUser(name, HashToken(token), admin, nullptr).ok() ? token : "";
+}
 
 }  // namespace mudcrack::server::testing
 
