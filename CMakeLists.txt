@@ -44,6 +44,7 @@ add_subdirectory(engine)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client_cli)
+add_subdirectory(python)  # the Python client's generated gRPC stubs
 if(MUDCRACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

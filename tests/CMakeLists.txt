@@ -1,6 +1,7 @@
 # Every tests/**/*_test.cpp is one GoogleTest executable registered with CTest.
 # Labels: files under tests/server/ or tests/client_cli/ or named *_integration_test.cpp → integration;
 # named *_slow_test.cpp → slow; everything else → unit. `deploy/test.sh` runs all but slow.
+# tests/python/: the Python client's pytest files, registered by tests/python/CMakeLists.txt with the same labels.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -32,3 +33,5 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/CMakeLists.txt)
   add_subdirectory(benchmark)
 endif()
+
+add_subdirectory(python)  # the Python client's pytest suites

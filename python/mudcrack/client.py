@@ -1,0 +1,355 @@
+"""Client: mudcrackd's SimulationService for Python, over the same RPCs as the `mudcrack` CLI
+(client_cli/remote_*.cpp) — bearer-token metadata, TLS when a CA file or ``tls = true`` is configured,
+an idempotency key on submit (retried while the daemon is unreachable), a watch that reconnects with
+resume_after_seq, results as pandas DataFrames, and artefacts streamed to files by DownloadArtefact."""
+from __future__ import annotations
+
+import json
+import numbers
+import os
+import secrets
+import time
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+from typing import Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Union
+
+import grpc
+
+from mudcrack.errors import (DeadlineExceededError, InvalidArgumentError, MudcrackError, NotFoundError,
+                             UnavailableError, from_rpc_error)
+from mudcrack.jobs import Artefact, Job, JobState
+from mudcrack.messages import frame, message_dict
+from mudcrack.settings import Settings, resolve_settings
+from mudcrack.stubs import case_pb2, results_pb2, service_grpc, service_pb2
+
+JobRef = Union[Job, str, int]
+"""A job, or its id ("42" or 42)."""
+
+Source = Union[str, os.PathLike, Mapping[str, Any], Any]
+"""A preset name ("demo"), a case file's path, a case as a dict (its JSON form), or a mudcrack.v1.Case."""
+
+_RECONNECT_TRIES = 60  # a watch retries for about a minute while the daemon is unreachable, as the CLI does
+
+
+def _job_id(job: JobRef) -> str:
+    return job.id if isinstance(job, Job) else str(job)
+
+
+def format_override(path: str, value: Any) -> str:
+    """One ``--set`` override, "dotted.path=value": booleans as true/false, numbers exactly (repr),
+    sequences comma-separated (``output.snapshot_w_pct=100,60``), anything else as its str."""
+    if not path or "=" in path:
+        raise ValueError(f"override path {path!r}: must be a non-empty field path without '=' (e.g. stop.end_time_h)")
+
+    def text(v: Any) -> str:
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, numbers.Integral):
+            return str(int(v))
+        if isinstance(v, numbers.Real):
+            return repr(float(v))
+        return str(v)
+
+    if isinstance(value, (list, tuple)):
+        return f"{path}={','.join(text(v) for v in value)}"
+    return f"{path}={text(value)}"
+
+
+def overrides_from(sets: Optional[Mapping[str, Any]], kwargs: Mapping[str, Any]) -> List[str]:
+    """The overrides of submit(): `sets` by exact field path, then keyword arguments, where a double
+    underscore stands for the dot (``stop__end_time_h=2`` is ``stop.end_time_h=2``) and a key that
+    already holds dots (``**{"stop.end_time_h": 2}``) is taken as it is."""
+    out = [format_override(str(k), v) for k, v in (sets or {}).items()]
+    out += [format_override(k.replace("__", "."), v) for k, v in kwargs.items()]
+    return out
+
+
+@dataclass
+class Results:
+    """A job's results as the store has them (GetResults): DataFrames of the time series (one row per
+    sample, columns as results.proto's TimeSeriesPoint: time_h, w_mean_pct, w_top_pct, w_bottom_pct,
+    microcracks_soil_soil, …), of the bond breaks (micro-cracks: index, time_h, type "soil_soil" |
+    "soil_boundary", mode "tensile" | "shear" | "mixed", w_pct, x_mm, …) and of the job's log; the crack
+    statistics, crack history and summary (None until the job finished after running) as dicts."""
+
+    job: Job
+    series: Any                       # pandas.DataFrame
+    breaks: Any                       # pandas.DataFrame (at most max_breaks rows; breaks_total says how many)
+    breaks_total: int
+    cracks: Dict[str, Any]
+    crack_history: Dict[str, Any]
+    log: Any                          # pandas.DataFrame: time_ms, kind, message
+    artefacts: List[Artefact]
+    summary: Optional[Dict[str, Any]]
+    raw: Any = field(repr=False, default=None)
+
+
+class Client:
+    """A connection to mudcrackd as one user.
+
+    ``Client()`` finds the server and token as the CLI does: the arguments (non-empty ones), else
+    MUDCRACK_SERVER / MUDCRACK_TOKEN / MUDCRACK_CA_CERT, else ~/.config/mudcrack/config (lines
+    ``server = HOST:PORT``, ``token = ...``, ``ca_cert = FILE``, ``tls = true``), else 127.0.0.1:7878.
+    Failed calls raise the MudcrackError subclass of their gRPC status (NotFoundError,
+    AuthenticationError, InvalidArgumentError, …) with the server's message. Usable as a context
+    manager (closes the channel).
+    """
+
+    def __init__(self, server: Optional[str] = None, token: Optional[str] = None, *,
+                 ca_cert: Optional[str] = None, timeout: float = 30.0,
+                 settings: Optional[Settings] = None) -> None:
+        self.settings = settings if settings is not None else resolve_settings(server, token, ca_cert)
+        self.timeout = timeout
+        options = [("grpc.max_receive_message_length", 64 << 20),
+                   ("grpc.keepalive_time_ms", 30000), ("grpc.keepalive_timeout_ms", 10000)]
+        if self.settings.tls:
+            roots = None
+            if self.settings.ca_cert:
+                try:
+                    roots = Path(self.settings.ca_cert).read_bytes()
+                except OSError as e:
+                    raise InvalidArgumentError(f"cannot read the CA certificate {self.settings.ca_cert}: {e.strerror}") from e
+            creds = grpc.ssl_channel_credentials(root_certificates=roots)
+            self._channel = grpc.secure_channel(self.settings.server, creds, options=options)
+        else:
+            self._channel = grpc.insecure_channel(self.settings.server, options=options)
+        self._stub = service_grpc.SimulationServiceStub(self._channel)
+
+    def __repr__(self) -> str:
+        return f"Client(server={self.settings.server!r}, tls={self.settings.tls})"
+
+    def close(self) -> None:
+        """Closes the channel; calls after this fail."""
+        self._channel.close()
+
+    def __enter__(self) -> "Client":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    # --- plumbing ---------------------------------------------------------------------------------
+
+    def _metadata(self) -> List[tuple]:
+        return [("authorization", "Bearer " + self.settings.token)] if self.settings.token else []
+
+    def _error(self, e: grpc.RpcError, what: str) -> MudcrackError:
+        return from_rpc_error(e, what, self.settings.server, bool(self.settings.token))
+
+    def _call(self, what: str, method: Any, request: Any, timeout: Optional[float] = None) -> Any:
+        try:
+            return method(request, metadata=self._metadata(), timeout=timeout or self.timeout)
+        except grpc.RpcError as e:
+            raise self._error(e, what) from None
+
+    # --- the service ------------------------------------------------------------------------------
+
+    def server_info(self) -> Dict[str, Any]:
+        """The daemon's version, capacity, limits and the caller's identity (user, admin) as a dict."""
+        return message_dict(self._call("server info", self._stub.GetServerInfo, service_pb2.GetServerInfoRequest()))
+
+    def submit(self, source: Source, sets: Optional[Mapping[str, Any]] = None, *, name: Optional[str] = None,
+               priority: int = 0, request_id: Optional[str] = None, **overrides: Any) -> Job:
+        """Queues a case and returns its Job (durable once this returns).
+
+        `source` is a preset name ("demo"), the path of a case file (protobuf JSON of mudcrack.v1.Case,
+        sent as it is on disk), a dict of that JSON, or a Case message. Field overrides, as the CLI's
+        ``--set``: `sets` maps field paths to values (``{"stop.end_time_h": 0.1, "bond.softening_um.y[2]": 40}``)
+        and keyword arguments add more, ``__`` standing for the dot (``stop__end_time_h=0.1``). `name`
+        labels the job (default: the preset or the file's stem); `priority` (−10 … 10) orders one's own
+        queued jobs; `request_id` is the idempotency key (default: a random one, so a retry after a lost
+        reply returns the first job instead of queueing a second).
+        """
+        req = service_pb2.SubmitJobRequest()
+        label = ""
+        if isinstance(source, case_pb2.Case):
+            req.case.CopyFrom(source)
+            label = source.preset
+        elif isinstance(source, Mapping):
+            req.case_json = json.dumps(source).encode("utf-8")
+            label = str(source.get("preset", ""))
+        elif isinstance(source, (str, os.PathLike)):
+            text = os.fspath(source)
+            looks_like_file = isinstance(source, os.PathLike) or "/" in text or text.endswith(".json")
+            if os.path.isfile(text):
+                req.case_json = Path(text).read_bytes()
+            elif looks_like_file:
+                raise FileNotFoundError(f"no case file {text} (give a case file or a preset name; "
+                                        "`mudcrack presets` lists them)")
+            else:
+                req.preset = text
+            label = Path(text).stem
+        else:
+            raise TypeError(f"submit: source must be a preset name, a case file path, a dict or a mudcrack.v1.Case "
+                            f"(got {type(source).__name__})")
+        req.overrides.extend(overrides_from(sets, overrides))
+        req.name = label if name is None else name
+        req.priority = priority
+        req.request_id = request_id or "py-" + secrets.token_hex(8)
+        for attempt in range(3):
+            try:
+                return Job.from_proto(self._stub.SubmitJob(req, metadata=self._metadata(), timeout=self.timeout))
+            except grpc.RpcError as e:
+                retry = e.code() in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.DEADLINE_EXCEEDED)
+                if not retry or attempt == 2:
+                    raise self._error(e, f"submit {label or 'case'}") from None
+                time.sleep(1 << attempt)  # the same request id: never a second job
+        raise AssertionError("unreachable")
+
+    def job(self, job: JobRef) -> Job:
+        """The job as it is now (NotFoundError for no such job, or another user's)."""
+        return Job.from_proto(self._call(f"job {_job_id(job)}", self._stub.GetJob,
+                                         service_pb2.GetJobRequest(job_id=_job_id(job))))
+
+    def jobs(self, states: Optional[Iterable[Union[JobState, str]]] = None, *, owner: str = "",
+             all_users: bool = False, limit: int = 50) -> List[Job]:
+        """Jobs, newest first: one's own (an admin's ``all_users=True`` or ``owner=`` sees others'),
+        only those in `states` when given (JobState or names like "running"), at most `limit`."""
+        if limit < 1:
+            raise ValueError(f"limit: must be ≥ 1 (got {limit})")
+        req = service_pb2.ListJobsRequest(owner=owner, all_users=all_users)
+        req.states.extend(int(JobState.parse(s)) for s in (states or []))
+        out: List[Job] = []
+        while True:
+            req.page_size = min(500, limit - len(out))
+            page = self._call("jobs", self._stub.ListJobs, req)
+            out.extend(Job.from_proto(j) for j in page.jobs)
+            if not page.next_page_token or len(out) >= limit:
+                return out
+            req.page_token = page.next_page_token
+
+    def cancel(self, job: JobRef) -> Job:
+        """Cancels a queued or running job and returns it as it is then (a running one stops within
+        seconds; FailedPreconditionError for a finished one)."""
+        return Job.from_proto(self._call(f"cancel {_job_id(job)}", self._stub.CancelJob,
+                                         service_pb2.CancelJobRequest(job_id=_job_id(job))))
+
+    def watch(self, job: JobRef, *, timeout: Optional[float] = None) -> Iterator[Job]:
+        """Yields the job at each event — its latest state first, then every new sample and state
+        change — and ends after it reaches a final state (SUCCEEDED, FAILED, CANCELLED). Breaking out
+        of the loop ends the watch, never the job. While the daemon is unreachable it reconnects for
+        about a minute, resuming after the last event; `timeout` [s] bounds the whole watch
+        (DeadlineExceededError)."""
+        job_id = _job_id(job)
+        deadline = None if timeout is None else time.monotonic() + timeout
+        seq = 0
+        tries = 0
+        while True:
+            remaining = None if deadline is None else deadline - time.monotonic()
+            if remaining is not None and remaining <= 0:
+                raise DeadlineExceededError(f"watch {job_id}: not final after {timeout} s", grpc.StatusCode.DEADLINE_EXCEEDED)
+            call = self._stub.WatchJob(service_pb2.WatchJobRequest(job_id=job_id, resume_after_seq=seq),
+                                       metadata=self._metadata(), timeout=remaining)
+            lost = "stream ended"
+            try:
+                for event in call:
+                    tries = 0
+                    seq = event.seq
+                    current = Job.from_proto(event.job)
+                    yield current
+                    if current.state.final:
+                        return
+            except grpc.RpcError as e:
+                if e.code() != grpc.StatusCode.UNAVAILABLE:
+                    raise self._error(e, f"watch {job_id}") from None
+                lost = e.details() or "unavailable"
+            finally:
+                call.cancel()
+            tries += 1
+            if tries > _RECONNECT_TRIES:
+                raise UnavailableError(f"watch {job_id}: lost mudcrackd at {self.settings.server} ({lost})",
+                                       grpc.StatusCode.UNAVAILABLE)
+            time.sleep(1.0)
+
+    def wait(self, job: JobRef, *, timeout: Optional[float] = None) -> Job:
+        """Follows the job to its final state and returns it (see watch)."""
+        last: Optional[Job] = None
+        for last in self.watch(job, timeout=timeout):
+            pass
+        assert last is not None
+        return last
+
+    def results(self, job: JobRef, *, max_points: int = 0, max_breaks: int = 0) -> Results:
+        """The job's results so far (while it runs, too): time series (evenly thinned to at most
+        `max_points` rows, the last kept; 0: all), the first `max_breaks` bond breaks (0: 1000, at most
+        100000), crack statistics and history, log, artefact list and, once finished, the summary."""
+        if max_points < 0 or max_breaks < 0:
+            raise ValueError(f"max_points and max_breaks: must be ≥ 0 (got {max_points}, {max_breaks})")
+        r = self._call(f"results {_job_id(job)}", self._stub.GetResults,
+                       service_pb2.GetResultsRequest(job_id=_job_id(job), max_points=max_points, max_breaks=max_breaks),
+                       timeout=max(self.timeout, 120.0))
+        return Results(job=Job.from_proto(r.job),
+                       series=frame(r.series, results_pb2.TimeSeriesPoint.DESCRIPTOR),
+                       breaks=frame(r.breaks, results_pb2.BreakEvent.DESCRIPTOR),
+                       breaks_total=r.breaks_total,
+                       cracks=message_dict(r.cracks),
+                       crack_history=message_dict(r.crack_history),
+                       log=frame(r.log, results_pb2.JobLogEntry.DESCRIPTOR),
+                       artefacts=[Artefact.from_proto(a) for a in r.artefacts],
+                       summary=message_dict(r.summary) if r.HasField("summary") else None,
+                       raw=r)
+
+    def time_series(self, job: JobRef, *, max_points: int = 0) -> Any:
+        """The job's time series as a pandas DataFrame (one row per sample; see Results)."""
+        return self.results(job, max_points=max_points, max_breaks=1).series
+
+    def breaks(self, job: JobRef, *, max_breaks: int = 0) -> Any:
+        """The job's bond-break events (micro-cracks) as a pandas DataFrame (see Results)."""
+        return self.results(job, max_points=1, max_breaks=max_breaks).breaks
+
+    def artefacts(self, job: JobRef) -> List[Artefact]:
+        """The files in the job's directory (result.h5, result.xmf, crack maps, events.csv, summary.json, …)."""
+        resp = self._call(f"artefacts {_job_id(job)}", self._stub.ListArtefacts,
+                          service_pb2.ListArtefactsRequest(job_id=_job_id(job)))
+        return [Artefact.from_proto(a) for a in resp.artefacts]
+
+    def download(self, job: JobRef, dest: Union[str, os.PathLike, None] = None,
+                 names: Optional[Sequence[str]] = None) -> List[Path]:
+        """Streams the job's artefacts (all, or only `names`) into directory `dest` (default
+        ./job-<id>), each written to NAME.part and renamed once complete; returns the files' paths.
+        NotFoundError names an artefact the job does not have."""
+        job_id = _job_id(job)
+        wanted = self.artefacts(job_id)
+        if names is not None:
+            have = {a.name for a in wanted}
+            for n in names:
+                if n not in have:
+                    raise NotFoundError(f"download {job_id}: job {job_id} has no artefact {n!r}", grpc.StatusCode.NOT_FOUND)
+            wanted = [a for a in wanted if a.name in set(names)]
+        out = Path(dest) if dest is not None else Path(f"job-{job_id}")
+        out.mkdir(parents=True, exist_ok=True)
+        written: List[Path] = []
+        for a in wanted:
+            written.append(self._download_one(job_id, a.name, out))
+        return written
+
+    def _download_one(self, job_id: str, name: str, out: Path) -> Path:
+        parts = PurePosixPath(name).parts
+        if not name or name.startswith("/") or "\\" in name or any(p in ("", ".", "..") for p in name.split("/")):
+            raise MudcrackError(f"download {job_id}: refusing unsafe artefact name {name!r}")
+        target = out.joinpath(*parts)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        part = target.with_name(target.name + ".part")
+        got, expect = 0, -1
+        call = self._stub.DownloadArtefact(service_pb2.DownloadArtefactRequest(job_id=job_id, name=name),
+                                           metadata=self._metadata())
+        try:
+            with open(part, "wb") as f:
+                for chunk in call:
+                    if chunk.offset != got:
+                        raise MudcrackError(f"download {job_id}: {name}: chunk out of order "
+                                            f"(at byte {chunk.offset}, expected {got})")
+                    f.write(chunk.data)
+                    got += len(chunk.data)
+                    expect = chunk.total_bytes
+            if expect >= 0 and got != expect:
+                raise MudcrackError(f"download {job_id}: {name}: got {got} of {expect} bytes")
+        except grpc.RpcError as e:
+            part.unlink(missing_ok=True)
+            raise self._error(e, f"download {job_id} {name}") from None
+        except BaseException:
+            call.cancel()
+            part.unlink(missing_ok=True)
+            raise
+        os.replace(part, target)
+        return target

@@ -1,0 +1,85 @@
+"""Fixtures of the Python client's tests: a real mudcrackd (MUDCRACK_BIN_DIR) on a free loopback port
+with a temporary data directory and two users, alice and bob, with their bearer tokens; and an
+environment with no MUDCRACK_* variables and an empty config directory, so that nothing of the
+machine's own settings reaches a test."""
+from __future__ import annotations
+
+import os
+import re
+import signal
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Dict, Iterator
+
+import pytest
+
+BIN_DIR = Path(os.environ.get("MUDCRACK_BIN_DIR", "build/bin"))
+
+
+@pytest.fixture(autouse=True)
+def clean_environment(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    for var in ("MUDCRACK_SERVER", "MUDCRACK_TOKEN", "MUDCRACK_CA_CERT"):
+        monkeypatch.delenv(var, raising=False)
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+
+
+@dataclass
+class Daemon:
+    """A running mudcrackd: its address, data directory and the users' tokens."""
+
+    server: str
+    data: Path
+    tokens: Dict[str, str]
+    process: subprocess.Popen
+    err_path: Path
+
+    def stderr(self) -> str:
+        return self.err_path.read_text(errors="replace")
+
+
+def add_user(data: Path, name: str) -> str:
+    """Creates a user in the store of `data` with `mudcrackd user add` and returns their token."""
+    r = subprocess.run([str(BIN_DIR / "mudcrackd"), "user", "add", name, "--data", str(data)],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    token = r.stdout.splitlines()[0]
+    assert token.startswith("mct_"), r.stdout
+    return token
+
+
+@pytest.fixture(scope="module")
+def daemon(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Daemon]:
+    """mudcrackd on 127.0.0.1:<free port> with 2 workers; stopped with SIGTERM after the module's tests."""
+    root = tmp_path_factory.mktemp("mudcrackd")
+    data = root / "data"
+    tokens = {name: add_user(data, name) for name in ("alice", "bob")}
+    out_path, err_path = root / "daemon.out", root / "daemon.err"
+    with open(out_path, "wb") as out, open(err_path, "wb") as err:
+        process = subprocess.Popen([str(BIN_DIR / "mudcrackd"), "--listen", "127.0.0.1:0", "--data", str(data),
+                                    "--workers", "2", "--cores", "2"], stdout=out, stderr=err)
+    d = Daemon("", data, tokens, process, err_path)
+    try:
+        # a generous wait: a loaded 2-core box may take seconds to start it
+        deadline = time.monotonic() + 60
+        while True:
+            m = re.search(r"\(port (\d+)\)", out_path.read_text(errors="replace"))
+            if m:
+                d.server = f"127.0.0.1:{m.group(1)}"
+                break
+            assert process.poll() is None, f"mudcrackd exited with {process.returncode}: {d.stderr()}"
+            assert time.monotonic() < deadline, f"mudcrackd did not listen within 60 s: {d.stderr()}"
+            time.sleep(0.1)
+        yield d
+    finally:
+        if process.poll() is None:
+            process.send_signal(signal.SIGTERM)
+            try:
+                process.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+                pytest.fail(f"mudcrackd did not stop within 60 s of SIGTERM: {d.stderr()}")
+    assert process.returncode == 0, f"mudcrackd exited with {process.returncode}: {d.stderr()}"
