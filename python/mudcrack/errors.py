@@ -23,9 +23,9 @@ class MudcrackError(Exception):
 
     def _describe(self) -> str:
         head = f"{self.code.name}: " if self.code is not None else ""
-        if self.violations:
-            return head + "; ".join(f"{f}: {d}" if f else d for f, d in self.violations)
-        return head + self.message
+        listed = [f"{f}: {d}" if f else d for f, d in self.violations]
+        missing = [v for v in listed if v not in self.message]  # the server's message usually lists them
+        return head + self.message + (f" ({'; '.join(missing)})" if missing else "")
 
 
 class InvalidArgumentError(MudcrackError, ValueError):
