@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev                     # linear algebra (small fixed-size vectors)
   libhdf5-dev hdf5-tools            # result.h5 snapshots and checkpoints (C and C++ API)
-  libgrpc++-dev libgrpc-dev protobuf-compiler-grpc   # service, grpc_cpp_plugin
+  libgrpc++-dev libgrpc-dev protobuf-compiler-grpc   # service, grpc_cpp_plugin (and grpc_python_plugin)
   libprotobuf-dev protobuf-compiler # case schema, JSON form of cases
   grpc-proto                        # grpc.health.v1 protos
   golang-github-gogo-googleapis-dev # google/rpc/{status,error_details}.proto
@@ -23,7 +23,10 @@ PACKAGES=(
   libnlopt-dev libnlopt-cxx-dev     # calibration: derivative-free bounded optimisers (Subplex et al.)
   libssl-dev                        # token hashing (SHA-256), optional TLS
   openssl                           # the TLS test makes its self-signed certificate with the openssl binary
-  python3-numpy python3-matplotlib  # report and study plots
+  python3-numpy python3-matplotlib  # report and study plots; the Python client's example plot
+  python3-grpcio python3-protobuf   # the Python client (python/mudcrack) and its generated stubs
+  python3-pandas                    # the Python client's time series and break events as DataFrames
+  python3-pytest                    # the Python client's tests (tests/python)
   ccache                            # compiler cache (CMake uses it as the launcher when present)
 )
 
