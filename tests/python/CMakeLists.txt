@@ -12,7 +12,9 @@ foreach(src ${MUDCRACK_PY_TESTS})
     set(label unit)
   endif()
   add_test(NAME ${name}
-           COMMAND ${MUDCRACK_PYTHON} -m pytest -q -p no:cacheprovider --import-mode=importlib --rootdir ${CMAKE_CURRENT_SOURCE_DIR} ${src}
+           COMMAND ${MUDCRACK_PYTHON} -m pytest -q -p no:cacheprovider --import-mode=importlib
+                   -W "ignore:invalid escape sequence:DeprecationWarning"  # pytz of Debian 12, imported by pandas
+                   --rootdir ${CMAKE_CURRENT_SOURCE_DIR} ${src}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${PROJECT_SOURCE_DIR}/python:${PROJECT_BINARY_DIR}/python;MUDCRACK_BIN_DIR=${PROJECT_BINARY_DIR}/bin;PYTHONPYCACHEPREFIX=${PROJECT_BINARY_DIR}/pycache;OMP_WAIT_POLICY=passive")

@@ -1,9 +1,11 @@
 """Fixtures of the Python client's tests: a real mudcrackd (MUDCRACK_BIN_DIR) on a free loopback port
-with a temporary data directory and two users, alice and bob, with their bearer tokens; and an
+with a temporary data directory and two users, alice and bob, with their bearer tokens (plain text, or
+TLS with a self-signed certificate); and an
 environment with no MUDCRACK_* variables and an empty config directory, so that nothing of the
 machine's own settings reaches a test."""
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import signal
@@ -11,7 +13,7 @@ import subprocess
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Iterator
+from typing import Dict, Iterator, Sequence, Tuple
 
 import pytest
 
@@ -50,16 +52,16 @@ def add_user(data: Path, name: str) -> str:
     return token
 
 
-@pytest.fixture(scope="module")
-def daemon(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Daemon]:
-    """mudcrackd on 127.0.0.1:<free port> with 2 workers; stopped with SIGTERM after the module's tests."""
-    root = tmp_path_factory.mktemp("mudcrackd")
+@contextlib.contextmanager
+def run_daemon(root: Path, extra: Sequence[str] = ()) -> Iterator[Daemon]:
+    """mudcrackd on 127.0.0.1:<free port> with 2 workers, data in `root`/data, users alice and bob;
+    stopped with SIGTERM at the end (and it must then exit 0)."""
     data = root / "data"
     tokens = {name: add_user(data, name) for name in ("alice", "bob")}
     out_path, err_path = root / "daemon.out", root / "daemon.err"
     with open(out_path, "wb") as out, open(err_path, "wb") as err:
         process = subprocess.Popen([str(BIN_DIR / "mudcrackd"), "--listen", "127.0.0.1:0", "--data", str(data),
-                                    "--workers", "2", "--cores", "2"], stdout=out, stderr=err)
+                                    "--workers", "2", "--cores", "2", *extra], stdout=out, stderr=err)
     d = Daemon("", data, tokens, process, err_path)
     try:
         # a generous wait: a loaded 2-core box may take seconds to start it
@@ -83,3 +85,24 @@ def daemon(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Daemon]:
                 process.wait()
                 pytest.fail(f"mudcrackd did not stop within 60 s of SIGTERM: {d.stderr()}")
     assert process.returncode == 0, f"mudcrackd exited with {process.returncode}: {d.stderr()}"
+
+
+@pytest.fixture(scope="module")
+def daemon(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Daemon]:
+    """A plain-text mudcrackd shared by a test module's tests."""
+    with run_daemon(tmp_path_factory.mktemp("mudcrackd")) as d:
+        yield d
+
+
+@pytest.fixture
+def tls_daemon(tmp_path: Path) -> Iterator[Tuple[Daemon, Path]]:
+    """A mudcrackd serving TLS with a self-signed certificate for 127.0.0.1 (made by openssl): (it, the certificate)."""
+    key, cert = tmp_path / "server.key", tmp_path / "server.crt"
+    r = subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", str(key), "-out", str(cert),
+                        "-days", "1", "-subj", "/CN=localhost", "-addext", "subjectAltName=IP:127.0.0.1,DNS:localhost"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    root = tmp_path / "tls"
+    root.mkdir()
+    with run_daemon(root, ["--tls-cert", str(cert), "--tls-key", str(key)]) as d:
+        yield d, cert

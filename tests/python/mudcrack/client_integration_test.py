@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 from mudcrack import (AuthenticationError, Client, FailedPreconditionError, InvalidArgumentError, JobState,
-                      NotFoundError)
+                      NotFoundError, UnavailableError)
 
 # stopped at w = 140 % (the preset goes on to 120 %): cracked and detached already, in seconds
 DEMO_STOP = {"stop.end_w_pct": 140}
@@ -226,3 +226,19 @@ def test_the_break_events_are_the_rows_of_the_jobs_events_csv(alice: Client, dae
     assert list(b["type"]) == [r["type"].replace("-", "_") for r in rows]
     assert list(b["mode"]) == [r["mode"] for r in rows]
     assert b["time_h"].tolist() == pytest.approx([float(r["time_h"]) for r in rows], rel=1e-12)
+
+
+def test_with_tls_the_client_connects_through_the_servers_certificate(tls_daemon, monkeypatch: pytest.MonkeyPatch) -> None:
+    d, cert = tls_daemon
+    with Client(d.server, d.tokens["alice"], ca_cert=str(cert)) as c:
+        assert c.settings.tls
+        assert c.server_info()["user"] == "alice"
+    monkeypatch.setenv("MUDCRACK_CA_CERT", str(cert))  # the CLI's variable turns TLS on too
+    with Client(d.server, d.tokens["alice"]) as c:
+        assert c.jobs() == []
+    monkeypatch.delenv("MUDCRACK_CA_CERT")
+    with Client(d.server, d.tokens["alice"], timeout=30) as c:  # a plain-text client cannot talk to it
+        with pytest.raises(UnavailableError, match=r"is mudcrackd running at 127\.0\.0\.1:"):
+            c.jobs()
+    with pytest.raises(InvalidArgumentError, match="cannot read the CA certificate"):
+        Client(d.server, ca_cert=str(cert) + ".missing")
