@@ -18,12 +18,13 @@ if(NOT MUDCRACK_PYTHON)
       endif()
     endif()
   endforeach()
-  if(NOT MUDCRACK_PYTHON)
-    find_program(MUDCRACK_PYTHON_FALLBACK python3)
-    set(MUDCRACK_PYTHON ${MUDCRACK_PYTHON_FALLBACK})
-    message(STATUS "mudcrack: no python3 on PATH imports grpc (apt-get install python3-grpcio; deploy/install-deps.sh)")
+  if(MUDCRACK_PYTHON)
+    set(MUDCRACK_PYTHON ${MUDCRACK_PYTHON} CACHE FILEPATH "python3 with grpc, protobuf, pandas and pytest (Debian's)")
+  else()  # not cached: the next configure looks again, once the packages are installed
+    set(MUDCRACK_PYTHON python3)
+    message(STATUS "mudcrack: no python3 on PATH imports grpc (deploy/install-deps.sh installs python3-grpcio); "
+                   "the Python client's tests will fail")
   endif()
-  set(MUDCRACK_PYTHON ${MUDCRACK_PYTHON} CACHE FILEPATH "python3 with grpc, protobuf, pandas and pytest (Debian's)")
 endif()
 
 set(GOOGLEAPIS_DIR /usr/share/gocode/src/github.com/gogo/googleapis)
