@@ -250,9 +250,11 @@ class Client:
                     if current.state.final:
                         return
             except grpc.RpcError as e:
-                if e.code() != grpc.StatusCode.UNAVAILABLE:
+                # a daemon stopping (SIGTERM) cancels its open streams: CANCELLED here is the server's
+                # doing (the job's own cancel is a JobEvent), so it is lost like UNAVAILABLE
+                if e.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.CANCELLED):
                     raise self._error(e, f"watch {job_id}") from None
-                lost = e.details() or "unavailable"
+                lost = e.details() or e.code().name
             finally:
                 call.cancel()
             tries += 1

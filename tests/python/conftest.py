@@ -6,6 +6,7 @@ machine's own settings reaches a test."""
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import os
 import re
 import signal
@@ -13,7 +14,7 @@ import subprocess
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Iterator, Sequence, Tuple
+from typing import Dict, Iterator, Optional, Sequence, Tuple
 
 import pytest
 
@@ -38,8 +39,18 @@ class Daemon:
     process: subprocess.Popen
     err_path: Path
 
+    @property
+    def port(self) -> int:
+        return int(self.server.rsplit(":", 1)[1])
+
     def stderr(self) -> str:
         return self.err_path.read_text(errors="replace")
+
+
+def _stop_with_parent() -> None:
+    """In the daemon's child process: SIGTERM when its parent thread dies, so that no daemon outlives an
+    aborted run (the reason to start daemons from a test's main thread only)."""
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
 
 
 def add_user(data: Path, name: str) -> str:
@@ -53,15 +64,19 @@ def add_user(data: Path, name: str) -> str:
 
 
 @contextlib.contextmanager
-def run_daemon(root: Path, extra: Sequence[str] = ()) -> Iterator[Daemon]:
-    """mudcrackd on 127.0.0.1:<free port> with 2 workers, data in `root`/data, users alice and bob;
-    stopped with SIGTERM at the end (and it must then exit 0)."""
+def run_daemon(root: Path, extra: Sequence[str] = (), listen: str = "127.0.0.1:0",
+               tokens: Optional[Dict[str, str]] = None, name: str = "daemon") -> Iterator[Daemon]:
+    """mudcrackd on `listen` (default: a free loopback port) with 2 workers, data in `root`/data, users
+    alice and bob (created unless their `tokens` are given: a restart on the same data); stopped with
+    SIGTERM at the end (and it must then exit 0). Its output goes to `root`/`name`.{out,err}."""
     data = root / "data"
-    tokens = {name: add_user(data, name) for name in ("alice", "bob")}
-    out_path, err_path = root / "daemon.out", root / "daemon.err"
+    if tokens is None:
+        tokens = {user: add_user(data, user) for user in ("alice", "bob")}
+    out_path, err_path = root / f"{name}.out", root / f"{name}.err"
     with open(out_path, "wb") as out, open(err_path, "wb") as err:
-        process = subprocess.Popen([str(BIN_DIR / "mudcrackd"), "--listen", "127.0.0.1:0", "--data", str(data),
-                                    "--workers", "2", "--cores", "2", *extra], stdout=out, stderr=err)
+        process = subprocess.Popen([str(BIN_DIR / "mudcrackd"), "--listen", listen, "--data", str(data),
+                                    "--workers", "2", "--cores", "2", *extra], stdout=out, stderr=err,
+                                   preexec_fn=_stop_with_parent)
     d = Daemon("", data, tokens, process, err_path)
     try:
         # a generous wait: a loaded 2-core box may take seconds to start it
@@ -106,3 +121,10 @@ def tls_daemon(tmp_path: Path) -> Iterator[Tuple[Daemon, Path]]:
     root.mkdir()
     with run_daemon(root, ["--tls-cert", str(cert), "--tls-key", str(key)]) as d:
         yield d, cert
+
+
+
+@pytest.fixture
+def daemon_runner():
+    """run_daemon itself, for a test that stops and restarts daemons of its own."""
+    return run_daemon

@@ -5,8 +5,11 @@ job and a bad override each raising their exception with the server's message; a
 resubmit; the server and token taken from the CLI's environment variables and config file."""
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
+import socket
+import threading
 from pathlib import Path
 
 import pandas as pd
@@ -242,3 +245,40 @@ def test_with_tls_the_client_connects_through_the_servers_certificate(tls_daemon
             c.jobs()
     with pytest.raises(InvalidArgumentError, match="cannot read the CA certificate"):
         Client(d.server, ca_cert=str(cert) + ".missing")
+
+
+def test_a_watch_follows_its_job_across_a_daemon_restart(daemon_runner, tmp_path: Path) -> None:
+    with socket.socket() as s:  # a fixed port, so that the restarted daemon is where the client looks
+        s.bind(("127.0.0.1", 0))
+        listen = f"127.0.0.1:{s.getsockname()[1]}"
+    with contextlib.ExitStack() as daemons:
+        d = daemons.enter_context(daemon_runner(tmp_path, listen=listen, name="first"))
+        first = daemons.pop_all()
+        with Client(d.server, d.tokens["alice"]) as c:
+            job = c.submit("demo", {"stop.end_w_pct": 130}, threads=1)  # tens of seconds: the restart lands mid-run
+            seen: list = []
+            problems: list = []
+            running = threading.Event()
+
+            def follow() -> None:
+                try:
+                    for j in c.watch(job, timeout=WAIT_S):
+                        seen.append(j)
+                        if j.state is JobState.RUNNING and j.progress.fraction > 0.05:
+                            running.set()
+                except BaseException as e:  # noqa: BLE001 - reported below
+                    problems.append(e)
+                running.set()
+
+            watcher = threading.Thread(target=follow, daemon=True)
+            watcher.start()
+            assert running.wait(WAIT_S), "the job was not seen running"
+            first.close()  # SIGTERM: the running job checkpoints and goes back to the queue
+            daemons.enter_context(daemon_runner(tmp_path, listen=listen, tokens=d.tokens, name="second"))
+            watcher.join(WAIT_S)
+            assert not watcher.is_alive(), f"the watch did not end; last seen: {seen[-1] if seen else None}"
+            assert not problems, problems
+            final = seen[-1]
+            assert final.state is JobState.SUCCEEDED, final.error
+            assert final.attempts == 2  # interrupted once, resumed by the second daemon
+            assert c.results(job).summary["status"] == "OK"
