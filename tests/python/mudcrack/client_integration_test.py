@@ -204,6 +204,19 @@ def test_resubmitting_with_the_same_request_id_returns_the_first_job(alice: Clie
     assert alice.wait(first, timeout=WAIT_S).state is JobState.SUCCEEDED
 
 
+def test_jobs_lists_ones_own_newest_first_filtered_by_state_and_limited(alice: Client, bob: Client) -> None:
+    first = alice.submit("demo", {"stop.end_time_h": 0.001, "output.hdf5": False}, name="list-1")
+    second = alice.submit("demo", {"stop.end_time_h": 0.001, "output.hdf5": False}, name="list-2")
+    assert [j.id for j in alice.jobs(limit=2)] == [second.id, first.id]
+    for job in (first, second):
+        alice.wait(job, timeout=WAIT_S)
+    mine = alice.jobs(limit=500)
+    assert [int(j.id) for j in mine] == sorted((int(j.id) for j in mine), reverse=True)
+    assert {first.id, second.id} <= {j.id for j in alice.jobs(states=[JobState.SUCCEEDED, "cancelled"], limit=500)}
+    assert not {first.id, second.id} & {j.id for j in alice.jobs(states=["queued", "running"], limit=500)}
+    assert all(j.owner == "bob" for j in bob.jobs(limit=500))
+
+
 def test_client_finds_the_server_and_token_where_the_cli_does(daemon, monkeypatch: pytest.MonkeyPatch,
                                                                tmp_path: Path) -> None:
     config = tmp_path / "config" / "mudcrack" / "config"
