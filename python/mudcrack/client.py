@@ -8,10 +8,11 @@ import json
 import numbers
 import os
 import secrets
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
-from typing import Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Union
 
 import grpc
 
@@ -21,6 +22,9 @@ from mudcrack.jobs import Artefact, Job, JobState
 from mudcrack.messages import frame, message_dict
 from mudcrack.settings import Settings, resolve_settings
 from mudcrack.stubs import case_pb2, results_pb2, service_grpc, service_pb2
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 JobRef = Union[Job, str, int]
 """A job, or its id ("42" or 42)."""
@@ -64,6 +68,31 @@ def overrides_from(sets: Optional[Mapping[str, Any]], kwargs: Mapping[str, Any])
     return out
 
 
+class _IdleWatchdog:
+    """Cancels a stream that has brought no event for `idle_s` seconds (`fired` then says so)."""
+
+    def __init__(self, call: Any, idle_s: float) -> None:
+        self._call, self._idle_s = call, idle_s
+        self._last = time.monotonic()
+        self._stopped = threading.Event()
+        self.fired = False
+        self._thread = threading.Thread(target=self._run, name="mudcrack-watch-idle", daemon=True)
+        self._thread.start()
+
+    def saw_event(self) -> None:
+        self._last = time.monotonic()
+
+    def stop(self) -> None:
+        self._stopped.set()
+
+    def _run(self) -> None:
+        while not self._stopped.wait(min(1.0, self._idle_s)):
+            if time.monotonic() - self._last > self._idle_s:
+                self.fired = True
+                self._call.cancel()
+                return
+
+
 @dataclass
 class Results:
     """A job's results as the store has them (GetResults): DataFrames of the time series (one row per
@@ -73,12 +102,12 @@ class Results:
     statistics, crack history and summary (None until the job finished after running) as dicts."""
 
     job: Job
-    series: Any                       # pandas.DataFrame
-    breaks: Any                       # pandas.DataFrame (at most max_breaks rows; breaks_total says how many)
+    series: "pd.DataFrame"
+    breaks: "pd.DataFrame"            # at most max_breaks rows; breaks_total says how many
     breaks_total: int
     cracks: Dict[str, Any]
     crack_history: Dict[str, Any]
-    log: Any                          # pandas.DataFrame: time_ms, kind, message
+    log: "pd.DataFrame"               # time_ms, kind, message
     artefacts: List[Artefact]
     summary: Optional[Dict[str, Any]]
     raw: Any = field(repr=False, default=None)
@@ -224,12 +253,13 @@ class Client:
         return Job.from_proto(self._call(f"cancel {_job_id(job)}", self._stub.CancelJob,
                                          service_pb2.CancelJobRequest(job_id=_job_id(job))))
 
-    def watch(self, job: JobRef, *, timeout: Optional[float] = None) -> Iterator[Job]:
+    def watch(self, job: JobRef, *, timeout: Optional[float] = None, idle_s: float = 30.0) -> Iterator[Job]:
         """Yields the job at each event — its latest state first, then every new sample and state
         change — and ends after it reaches a final state (SUCCEEDED, FAILED, CANCELLED). Breaking out
         of the loop ends the watch, never the job. While the daemon is unreachable it reconnects for
-        about a minute, resuming after the last event; `timeout` [s] bounds the whole watch
-        (DeadlineExceededError)."""
+        about a minute, resuming after the last event; a stream silent for `idle_s` seconds is
+        reopened the same way (after a daemon restart a stream was seen to hang without an error);
+        `timeout` [s] bounds the whole watch (DeadlineExceededError)."""
         job_id = _job_id(job)
         deadline = None if timeout is None else time.monotonic() + timeout
         seq = 0
@@ -240,9 +270,11 @@ class Client:
                 raise DeadlineExceededError(f"watch {job_id}: not final after {timeout} s", grpc.StatusCode.DEADLINE_EXCEEDED)
             call = self._stub.WatchJob(service_pb2.WatchJobRequest(job_id=job_id, resume_after_seq=seq),
                                        metadata=self._metadata(), timeout=remaining)
+            watchdog = _IdleWatchdog(call, idle_s)
             lost = "stream ended"
             try:
                 for event in call:
+                    watchdog.saw_event()
                     tries = 0
                     seq = event.seq
                     current = Job.from_proto(event.job)
@@ -251,12 +283,15 @@ class Client:
                         return
             except grpc.RpcError as e:
                 # a daemon stopping (SIGTERM) cancels its open streams: CANCELLED here is the server's
-                # doing (the job's own cancel is a JobEvent), so it is lost like UNAVAILABLE
+                # doing or the watchdog's (the job's own cancel is a JobEvent), so it is lost like UNAVAILABLE
                 if e.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.CANCELLED):
                     raise self._error(e, f"watch {job_id}") from None
                 lost = e.details() or e.code().name
             finally:
+                watchdog.stop()
                 call.cancel()
+            if watchdog.fired:
+                continue  # a silent stream, reopened at once (a queued job may be silent for hours)
             tries += 1
             if tries > _RECONNECT_TRIES:
                 raise UnavailableError(f"watch {job_id}: lost mudcrackd at {self.settings.server} ({lost})",
@@ -291,11 +326,11 @@ class Client:
                        summary=message_dict(r.summary) if r.HasField("summary") else None,
                        raw=r)
 
-    def time_series(self, job: JobRef, *, max_points: int = 0) -> Any:
+    def time_series(self, job: JobRef, *, max_points: int = 0) -> "pd.DataFrame":
         """The job's time series as a pandas DataFrame (one row per sample; see Results)."""
         return self.results(job, max_points=max_points, max_breaks=1).series
 
-    def breaks(self, job: JobRef, *, max_breaks: int = 0) -> Any:
+    def breaks(self, job: JobRef, *, max_breaks: int = 0) -> "pd.DataFrame":
         """The job's bond-break events (micro-cracks) as a pandas DataFrame (see Results)."""
         return self.results(job, max_points=1, max_breaks=max_breaks).breaks
 

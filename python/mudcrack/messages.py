@@ -3,9 +3,12 @@ int64 as int (not the JSON form's strings), enums as short lower-case names ("so
 nested messages as dicts, repeated ones as lists."""
 from __future__ import annotations
 
-from typing import Any, Dict, Iterable
+from typing import TYPE_CHECKING, Any, Dict, Iterable
 
 from google.protobuf.descriptor import FieldDescriptor
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def _enum_name(fd: FieldDescriptor, number: int) -> str:
@@ -41,7 +44,7 @@ def message_dict(msg: Any) -> Dict[str, Any]:
     return out
 
 
-def frame(messages: Iterable[Any], descriptor: Any):
+def frame(messages: Iterable[Any], descriptor: Any) -> "pd.DataFrame":
     """A pandas DataFrame with one row per message and one column per scalar field of `descriptor`
     (columns in the proto's order, typed even when there are no rows)."""
     import pandas as pd

@@ -1,13 +1,17 @@
 """Tests for python/mudcrack/client.py without a daemon: how submit() writes its overrides (the CLI's
 --set text: dotted paths, `__` for the dot, exact numbers, true/false, comma lists), a bad path
-refused before any call, and a source that is neither preset, file, dict nor Case refused by type."""
+refused before any call, a source that is neither preset, file, dict nor Case refused by type, and the
+watch's idle watchdog."""
 from __future__ import annotations
+
+import threading
+import time
 
 import numpy as np
 import pytest
 
 from mudcrack import Client
-from mudcrack.client import format_override, overrides_from
+from mudcrack.client import _IdleWatchdog, format_override, overrides_from
 
 
 def test_overrides_are_written_as_the_clis_set_text() -> None:
@@ -36,3 +40,25 @@ def test_a_path_with_an_equals_sign_or_an_odd_source_is_refused_before_any_call(
         client.jobs(limit=0)
     with pytest.raises(ValueError, match="unknown job state 'done'"):
         client.jobs(states=["done"])
+
+
+class FakeCall:
+    def __init__(self) -> None:
+        self.cancelled = threading.Event()
+
+    def cancel(self) -> None:
+        self.cancelled.set()
+
+
+def test_a_watch_stream_silent_for_its_idle_time_is_cancelled_and_one_with_events_is_not() -> None:
+    silent = FakeCall()
+    dog = _IdleWatchdog(silent, 0.3)
+    assert silent.cancelled.wait(30) and dog.fired
+    busy = FakeCall()
+    dog = _IdleWatchdog(busy, 2.0)
+    end = time.monotonic() + 3.0
+    while time.monotonic() < end:  # an event every 0.1 s keeps it open past its idle time
+        dog.saw_event()
+        time.sleep(0.1)
+    dog.stop()
+    assert not busy.cancelled.wait(3.0) and not dog.fired
