@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import numbers
 import os
+import queue
 import secrets
 import threading
 import time
@@ -68,29 +69,18 @@ def overrides_from(sets: Optional[Mapping[str, Any]], kwargs: Mapping[str, Any])
     return out
 
 
-class _IdleWatchdog:
-    """Cancels a stream that has brought no event for `idle_s` seconds (`fired` then says so)."""
+_END = object()  # the end of a stream, as queued by _pump
 
-    def __init__(self, call: Any, idle_s: float) -> None:
-        self._call, self._idle_s = call, idle_s
-        self._last = time.monotonic()
-        self._stopped = threading.Event()
-        self.fired = False
-        self._thread = threading.Thread(target=self._run, name="mudcrack-watch-idle", daemon=True)
-        self._thread.start()
 
-    def saw_event(self) -> None:
-        self._last = time.monotonic()
-
-    def stop(self) -> None:
-        self._stopped.set()
-
-    def _run(self) -> None:
-        while not self._stopped.wait(min(1.0, self._idle_s)):
-            if time.monotonic() - self._last > self._idle_s:
-                self.fired = True
-                self._call.cancel()
-                return
+def _pump(call: Any, events: "queue.Queue[Any]") -> None:
+    """Reads a stream into `events` (each message, then _END or the RpcError that ended it), so that
+    the reader of the queue can give up on a stream that hangs."""
+    try:
+        for message in call:
+            events.put(message)
+        events.put(_END)
+    except grpc.RpcError as e:
+        events.put(e)
 
 
 @dataclass
@@ -129,16 +119,20 @@ class Client:
                  settings: Optional[Settings] = None) -> None:
         self.settings = settings if settings is not None else resolve_settings(server, token, ca_cert)
         self.timeout = timeout
+        self._roots: Optional[bytes] = None
+        if self.settings.ca_cert:
+            try:
+                self._roots = Path(self.settings.ca_cert).read_bytes()
+            except OSError as e:
+                raise InvalidArgumentError(f"cannot read the CA certificate {self.settings.ca_cert}: {e.strerror}") from e
+        self._connect()
+
+    def _connect(self) -> None:
+        """A new channel (and stub) to the server; the old one, if any, is left to the garbage collector."""
         options = [("grpc.max_receive_message_length", 64 << 20),
                    ("grpc.keepalive_time_ms", 30000), ("grpc.keepalive_timeout_ms", 10000)]
         if self.settings.tls:
-            roots = None
-            if self.settings.ca_cert:
-                try:
-                    roots = Path(self.settings.ca_cert).read_bytes()
-                except OSError as e:
-                    raise InvalidArgumentError(f"cannot read the CA certificate {self.settings.ca_cert}: {e.strerror}") from e
-            creds = grpc.ssl_channel_credentials(root_certificates=roots)
+            creds = grpc.ssl_channel_credentials(root_certificates=self._roots)
             self._channel = grpc.secure_channel(self.settings.server, creds, options=options)
         else:
             self._channel = grpc.insecure_channel(self.settings.server, options=options)
@@ -270,28 +264,46 @@ class Client:
                 raise DeadlineExceededError(f"watch {job_id}: not final after {timeout} s", grpc.StatusCode.DEADLINE_EXCEEDED)
             call = self._stub.WatchJob(service_pb2.WatchJobRequest(job_id=job_id, resume_after_seq=seq),
                                        metadata=self._metadata(), timeout=remaining)
-            watchdog = _IdleWatchdog(call, idle_s)
+            events: "queue.Queue[Any]" = queue.Queue()
+            reader = threading.Thread(target=_pump, args=(call, events), name="mudcrack-watch", daemon=True)
+            reader.start()
             lost = "stream ended"
+            idle = False
+            last = time.monotonic()
             try:
-                for event in call:
-                    watchdog.saw_event()
+                while True:
+                    try:
+                        item = events.get(timeout=min(1.0, idle_s))
+                    except queue.Empty:
+                        if time.monotonic() - last > idle_s:
+                            idle = True
+                            break
+                        continue
+                    if item is _END:
+                        break
+                    if isinstance(item, grpc.RpcError):
+                        # a daemon stopping (SIGTERM) cancels its open streams: CANCELLED here is the
+                        # server's doing (the job's own cancel is a JobEvent), so it is lost like UNAVAILABLE
+                        if item.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.CANCELLED):
+                            raise self._error(item, f"watch {job_id}") from None
+                        lost = item.details() or item.code().name
+                        break
+                    last = time.monotonic()
                     tries = 0
-                    seq = event.seq
-                    current = Job.from_proto(event.job)
+                    seq = item.seq
+                    current = Job.from_proto(item.job)
                     yield current
                     if current.state.final:
                         return
-            except grpc.RpcError as e:
-                # a daemon stopping (SIGTERM) cancels its open streams: CANCELLED here is the server's
-                # doing or the watchdog's (the job's own cancel is a JobEvent), so it is lost like UNAVAILABLE
-                if e.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.CANCELLED):
-                    raise self._error(e, f"watch {job_id}") from None
-                lost = e.details() or e.code().name
             finally:
-                watchdog.stop()
                 call.cancel()
-            if watchdog.fired:
-                continue  # a silent stream, reopened at once (a queued job may be silent for hours)
+            if idle:
+                # a silent stream is reopened at once (a queued job may be silent for hours); one that a
+                # cancel does not end is wedged, with its channel: the next stream gets a new channel
+                reader.join(5.0)
+                if reader.is_alive():
+                    self._connect()
+                continue
             tries += 1
             if tries > _RECONNECT_TRIES:
                 raise UnavailableError(f"watch {job_id}: lost mudcrackd at {self.settings.server} ({lost})",

@@ -1,7 +1,7 @@
 """Tests for python/mudcrack/client.py without a daemon: how submit() writes its overrides (the CLI's
 --set text: dotted paths, `__` for the dot, exact numbers, true/false, comma lists), a bad path
-refused before any call, a source that is neither preset, file, dict nor Case refused by type, and the
-watch's idle watchdog."""
+refused before any call, a source that is neither preset, file, dict nor Case refused by type, and a
+watch reopening a stream that neither yields nor ends."""
 from __future__ import annotations
 
 import threading
@@ -10,8 +10,9 @@ import time
 import numpy as np
 import pytest
 
-from mudcrack import Client
-from mudcrack.client import _IdleWatchdog, format_override, overrides_from
+from mudcrack import Client, JobState
+from mudcrack.client import format_override, overrides_from
+from mudcrack.stubs import job_pb2
 
 
 def test_overrides_are_written_as_the_clis_set_text() -> None:
@@ -42,23 +43,52 @@ def test_a_path_with_an_equals_sign_or_an_odd_source_is_refused_before_any_call(
         client.jobs(states=["done"])
 
 
-class FakeCall:
+class WedgedCall:
+    """A stream that never yields nor ends, and that cancel() does not end either."""
+
     def __init__(self) -> None:
-        self.cancelled = threading.Event()
+        self.release = threading.Event()
+
+    def __iter__(self):
+        self.release.wait(60)
+        return iter(())
 
     def cancel(self) -> None:
-        self.cancelled.set()
+        pass
 
 
-def test_a_watch_stream_silent_for_its_idle_time_is_cancelled_and_one_with_events_is_not() -> None:
-    silent = FakeCall()
-    dog = _IdleWatchdog(silent, 0.3)
-    assert silent.cancelled.wait(30) and dog.fired
-    busy = FakeCall()
-    dog = _IdleWatchdog(busy, 2.0)
-    end = time.monotonic() + 3.0
-    while time.monotonic() < end:  # an event every 0.1 s keeps it open past its idle time
-        dog.saw_event()
-        time.sleep(0.1)
-    dog.stop()
-    assert not busy.cancelled.wait(3.0) and not dog.fired
+class FinalCall:
+    """A stream with one event: the job SUCCEEDED."""
+
+    def __iter__(self):
+        event = job_pb2.JobEvent(seq=7, kind=job_pb2.JobEvent.KIND_SNAPSHOT)
+        event.job.id, event.job.state = "1", job_pb2.JOB_STATE_SUCCEEDED
+        return iter([event])
+
+    def cancel(self) -> None:
+        pass
+
+
+def test_a_watch_reopens_a_wedged_stream_on_a_new_channel() -> None:
+    wedged = WedgedCall()
+    calls = [wedged, FinalCall()]
+    requests = []
+
+    class FakeStub:
+        def WatchJob(self, request, metadata, timeout):  # noqa: N802 - the RPC's name
+            requests.append(request)
+            return calls.pop(0)
+
+    client = Client("127.0.0.1:1", "unused")
+    client._stub = FakeStub()
+    reconnects = []
+    client._connect = lambda: reconnects.append(1)  # keep the fake stub
+    try:
+        t0 = time.monotonic()
+        seen = list(client.watch("1", idle_s=0.5, timeout=60))
+    finally:
+        wedged.release.set()
+    assert [j.state for j in seen] == [JobState.SUCCEEDED]
+    assert reconnects == [1]  # the wedged stream's channel was replaced
+    assert [r.job_id for r in requests] == ["1", "1"]
+    assert time.monotonic() - t0 < 30
