@@ -1,5 +1,5 @@
-// SimulationServiceImpl: request protos (parsed here for the unary calls) → domain calls → ToGrpcStatus;
-// the watch and download reactors.
+// SimulationServiceImpl: request protos (parsed here, from the raw API's bytes) → domain calls →
+// ToGrpcStatus; the watch and download reactors (which serialize the messages they write).
 #include "simulation_service_impl.h"
 
 #include <spdlog/spdlog.h>
@@ -28,26 +28,40 @@ grpc::ServerUnaryReactor* Done(grpc::CallbackServerContext* ctx, const ServiceSt
   return r;
 }
 
-// A unary call of the raw (ByteBuffer) API: the request parsed here, so that bytes that are not a protobuf
-// message of its type get INVALID_ARGUMENT saying so (the typed callback API answers them with UNIMPLEMENTED
-// and no message), then `handle`, then its response serialized and the call finished.
+// A request of the raw (ByteBuffer) API parsed as a `Req`: bytes that are not a protobuf message of its type
+// get INVALID_ARGUMENT saying so (the typed callback API answers them with UNIMPLEMENTED and no message).
+template <class Req>
+ServiceStatus ParseRequest(const grpc::ByteBuffer* in, Req* req) {
+  grpc::ByteBuffer copy(*in);  // Deserialize consumes its buffer
+  const size_t bytes = in->Length();
+  if (grpc::SerializationTraits<Req>::Deserialize(&copy, req).ok()) return ServiceStatus::Ok();
+  return ServiceStatus::Error(ErrorCode::kInvalidArgument, "the request (" + std::to_string(bytes) + " bytes) is not a " +
+                                                               Req::descriptor()->full_name() +
+                                                               " protobuf message; send the message of "
+                                                               "mudcrack/v1/simulation_service.proto");
+}
+
+// A response message into the raw API's buffer (replacing what it held: a stream reuses one).
+template <class Resp>
+ServiceStatus SerializeResponse(const Resp& resp, grpc::ByteBuffer* out) {
+  grpc::ByteBuffer fresh;  // gRPC's serializer writes only into an empty buffer
+  bool own = false;
+  if (!grpc::SerializationTraits<Resp>::Serialize(resp, &fresh, &own).ok())
+    return ServiceStatus::Error(ErrorCode::kInternal, "the response could not be serialized");
+  out->Swap(&fresh);
+  return ServiceStatus::Ok();
+}
+
+// A unary call of the raw API: the request parsed (ParseRequest), then `handle`, then its response
+// serialized and the call finished.
 template <class Req, class Resp, class Handle>
 grpc::ServerUnaryReactor* Unary(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in, grpc::ByteBuffer* out,
                                 const Handle& handle) {
   Req req;
-  grpc::ByteBuffer copy(*in);  // Deserialize consumes its buffer
-  const size_t bytes = in->Length();
-  ServiceStatus st = ServiceStatus::Ok();
-  if (!grpc::SerializationTraits<Req>::Deserialize(&copy, &req).ok())
-    st = ServiceStatus::Error(ErrorCode::kInvalidArgument, "the request (" + std::to_string(bytes) +
-                                                               " bytes) is not a " + Req::descriptor()->full_name() +
-                                                               " protobuf message; send the message of "
-                                                               "mudcrack/v1/simulation_service.proto");
+  ServiceStatus st = ParseRequest(in, &req);
   Resp resp;
   if (st.ok()) st = handle(&req, &resp);
-  bool own = false;
-  if (st.ok() && !grpc::SerializationTraits<Resp>::Serialize(resp, out, &own).ok())
-    st = ServiceStatus::Error(ErrorCode::kInternal, "the response could not be serialized");
+  if (st.ok()) st = SerializeResponse(resp, out);
   return Done(ctx, st);
 }
 
@@ -96,8 +110,8 @@ ServiceStatus ResolveSubmit(const v1::SubmitJobRequest& req, SubmitArgs* args) {
   return out;
 }
 
-// A server-streaming watch: writes the Watcher's updates one at a time until a final state.
-class WatchReactor : public grpc::ServerWriteReactor<v1::JobEvent> {
+// A server-streaming watch: writes the Watcher's updates (JobEvent messages) one at a time until a final state.
+class WatchReactor : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
  public:
   // The state shared with the Watcher's notify callback, which may outlive the reactor.
   struct Link {
@@ -168,11 +182,16 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::JobEvent> {
     if (writing_ || finished_ || !watcher_) return;
     JobUpdate u;
     if (watcher_->Pop(&u)) {
-      UpdateToProto(u, &event_);
+      v1::JobEvent event;
+      UpdateToProto(u, &event);
+      if (ServiceStatus st = SerializeResponse(event, &message_); !st.ok()) {
+        FinishLocked(lock, ToGrpcStatus(st));
+        return;
+      }
       final_sent_ = u.final();
       writing_ = true;
       lock.unlock();
-      StartWrite(&event_);
+      StartWrite(&message_);
       return;
     }
     if (watcher_->user_removed())
@@ -192,15 +211,15 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::JobEvent> {
   int64_t job_id_;
   std::shared_ptr<Link> link_;
   std::shared_ptr<Watcher> watcher_;
-  v1::JobEvent event_;
+  grpc::ByteBuffer message_;  // the JobEvent being written
   bool writing_ = false;
   bool finished_ = false;
   bool final_sent_ = false;
   bool cancelled_ = false;
 };
 
-// Streams one artefact in chunks.
-class DownloadReactor : public grpc::ServerWriteReactor<v1::ArtefactChunk> {
+// Streams one artefact in chunks (ArtefactChunk messages).
+class DownloadReactor : public grpc::ServerWriteReactor<grpc::ByteBuffer> {
  public:
   DownloadReactor() = default;
 
@@ -241,7 +260,11 @@ class DownloadReactor : public grpc::ServerWriteReactor<v1::ArtefactChunk> {
     if (data.empty()) offset_ = total_;  // the file shrank: end here
     *msg_.mutable_data() = std::move(data);
     sent_any_ = true;
-    StartWrite(&msg_);
+    if (ServiceStatus sst = SerializeResponse(msg_, &message_); !sst.ok()) {
+      Finish(ToGrpcStatus(sst));
+      return;
+    }
+    StartWrite(&message_);
   }
 
   std::unique_ptr<ArtefactFile> file_;
@@ -250,6 +273,7 @@ class DownloadReactor : public grpc::ServerWriteReactor<v1::ArtefactChunk> {
   int chunk_ = kDefaultChunk;
   bool sent_any_ = false;
   v1::ArtefactChunk msg_;
+  grpc::ByteBuffer message_;  // msg_ serialized, being written
 };
 
 }  // namespace
@@ -362,10 +386,13 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::CancelJob(grpc::CallbackServerC
       ctx, in, out, [&](const v1::CancelJobRequest* req, v1::Job* resp) { return HandleCancelJob(ctx, req, resp); });
 }
 
-grpc::ServerWriteReactor<v1::JobEvent>* SimulationServiceImpl::WatchJob(grpc::CallbackServerContext* ctx,
-                                                                        const v1::WatchJobRequest* req) {
+grpc::ServerWriteReactor<grpc::ByteBuffer>* SimulationServiceImpl::WatchJob(grpc::CallbackServerContext* ctx,
+                                                                           const grpc::ByteBuffer* in) {
+  v1::WatchJobRequest request;
+  const v1::WatchJobRequest* req = &request;
+  ServiceStatus st = ParseRequest(in, &request);
   User user;
-  ServiceStatus st = Begin(ctx, &user);
+  if (st.ok()) st = Begin(ctx, &user);
   int64_t id = 0;
   if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
   auto* reactor = new WatchReactor(service_, id);
@@ -426,11 +453,14 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::ListArtefacts(grpc::CallbackSer
       });
 }
 
-grpc::ServerWriteReactor<v1::ArtefactChunk>* SimulationServiceImpl::DownloadArtefact(
-    grpc::CallbackServerContext* ctx, const v1::DownloadArtefactRequest* req) {
+grpc::ServerWriteReactor<grpc::ByteBuffer>* SimulationServiceImpl::DownloadArtefact(grpc::CallbackServerContext* ctx,
+                                                                                   const grpc::ByteBuffer* in) {
   auto* reactor = new DownloadReactor();
+  v1::DownloadArtefactRequest request;
+  const v1::DownloadArtefactRequest* req = &request;
+  ServiceStatus st = ParseRequest(in, &request);
   User user;
-  ServiceStatus st = Begin(ctx, &user);
+  if (st.ok()) st = Begin(ctx, &user);
   int64_t id = 0;
   if (st.ok()) st = JobService::ParseJobId(req->job_id(), "job_id", &id);
   int chunk = req->chunk_bytes() == 0 ? kDefaultChunk : req->chunk_bytes();

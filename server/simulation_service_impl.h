@@ -13,14 +13,15 @@
 
 namespace mudcrack::server {
 
-// The unary methods use the raw (ByteBuffer) callback API and parse their requests themselves (Unary in
-// the .cpp), so that bytes that are not protobuf get a clear INVALID_ARGUMENT; the two streams are typed.
+// Every method uses the raw (ByteBuffer) callback API and parses its request itself (ParseRequest in the
+// .cpp), so that bytes that are not protobuf get a clear INVALID_ARGUMENT; the two streams serialize the
+// JobEvent and ArtefactChunk messages they write.
 using ServiceBase =
     v1::SimulationService::WithRawCallbackMethod_SubmitJob<v1::SimulationService::WithRawCallbackMethod_GetJob<
         v1::SimulationService::WithRawCallbackMethod_ListJobs<v1::SimulationService::WithRawCallbackMethod_CancelJob<
-            v1::SimulationService::WithCallbackMethod_WatchJob<v1::SimulationService::WithRawCallbackMethod_GetResults<
+            v1::SimulationService::WithRawCallbackMethod_WatchJob<v1::SimulationService::WithRawCallbackMethod_GetResults<
                 v1::SimulationService::WithRawCallbackMethod_ListArtefacts<
-                    v1::SimulationService::WithCallbackMethod_DownloadArtefact<
+                    v1::SimulationService::WithRawCallbackMethod_DownloadArtefact<
                         v1::SimulationService::WithRawCallbackMethod_GetServerInfo<
                             v1::SimulationService::Service>>>>>>>>>;
 
@@ -39,14 +40,14 @@ class SimulationServiceImpl final : public ServiceBase {
                                      grpc::ByteBuffer* out) override;
   grpc::ServerUnaryReactor* CancelJob(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
                                       grpc::ByteBuffer* out) override;
-  grpc::ServerWriteReactor<v1::JobEvent>* WatchJob(grpc::CallbackServerContext* ctx,
-                                                   const v1::WatchJobRequest* req) override;
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* WatchJob(grpc::CallbackServerContext* ctx,
+                                                      const grpc::ByteBuffer* in) override;
   grpc::ServerUnaryReactor* GetResults(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
                                        grpc::ByteBuffer* out) override;
   grpc::ServerUnaryReactor* ListArtefacts(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
                                           grpc::ByteBuffer* out) override;
-  grpc::ServerWriteReactor<v1::ArtefactChunk>* DownloadArtefact(grpc::CallbackServerContext* ctx,
-                                                                const v1::DownloadArtefactRequest* req) override;
+  grpc::ServerWriteReactor<grpc::ByteBuffer>* DownloadArtefact(grpc::CallbackServerContext* ctx,
+                                                                const grpc::ByteBuffer* in) override;
   grpc::ServerUnaryReactor* GetServerInfo(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
                                           grpc::ByteBuffer* out) override;
 

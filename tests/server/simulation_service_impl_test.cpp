@@ -5,6 +5,7 @@
 
 #include <google/rpc/error_details.pb.h>
 #include <google/rpc/status.pb.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/support/error_details.h>
 #include <gtest/gtest.h>
 
@@ -177,6 +178,58 @@ TEST_F(SimulationServiceImplTest, EveryCallWithoutAValidTokenIsUnauthenticated) 
   v1::ListJobsResponse list;
   auto ctx = Ctx("");
   EXPECT_EQ(stub_->ListJobs(ctx.get(), v1::ListJobsRequest(), &list).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_TRUE(Healthy());
+}
+
+TEST_F(SimulationServiceImplTest, BytesThatAreNotProtobufSentToAStreamAreRefusedWithAMessageSayingSo) {
+  // raw bytes that do not decode as protobuf, through a generic stub, to the two server-streaming methods
+  // (the unary ones: MudcrackdTest.BytesThatAreNotProtobufAreRefusedWithAMessageSayingSo)
+  v1::Job job = SubmitPreset(alice_);
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials());
+  grpc::GenericStub generic(channel);
+  for (const auto& [method, type] : std::vector<std::pair<std::string, std::string>>{
+           {"WatchJob", "WatchJobRequest"}, {"DownloadArtefact", "DownloadArtefactRequest"}}) {
+    grpc::CompletionQueue cq;
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + 10s);
+    ctx.AddMetadata("authorization", "Bearer " + alice_);
+    auto call = generic.PrepareCall(&ctx, "/mudcrack.v1.SimulationService/" + method, &cq);
+    void* tag = nullptr;
+    bool ok = false;
+    auto next = [&](intptr_t want) { return cq.Next(&tag, &ok) && reinterpret_cast<intptr_t>(tag) == want; };
+    call->StartCall(reinterpret_cast<void*>(1));
+    ASSERT_TRUE(next(1) && ok) << method;
+    const std::string junk = "\xff\xff\xff\xff not a protobuf message";
+    grpc::Slice slice(junk.data(), junk.size());
+    grpc::ByteBuffer request(&slice, 1), reply;
+    call->WriteLast(request, grpc::WriteOptions(), reinterpret_cast<void*>(2));
+    ASSERT_TRUE(next(2)) << method;
+    call->Read(&reply, reinterpret_cast<void*>(3));
+    ASSERT_TRUE(next(3)) << method;
+    EXPECT_FALSE(ok) << method << ": the stream wrote a message";
+    grpc::Status st;
+    call->Finish(&st, reinterpret_cast<void*>(4));
+    ASSERT_TRUE(next(4)) << method;
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << method << ": " << st.error_message();
+    EXPECT_NE(st.error_message().find("(" + std::to_string(junk.size()) + " bytes) is not a mudcrack.v1." + type +
+                                      " protobuf message"),
+              std::string::npos)
+        << method << ": " << st.error_message();
+    cq.Shutdown();
+    while (cq.Next(&tag, &ok)) {
+    }
+  }
+  // the streams still answer a well-formed request
+  ASSERT_TRUE(WaitFor([&] { return Final(alice_, job.id()); }, 10s));
+  v1::WatchJobRequest wr;
+  wr.set_job_id(job.id());
+  auto ctx = Ctx(alice_);
+  auto reader = stub_->WatchJob(ctx.get(), wr);
+  v1::JobEvent e;
+  int events = 0;
+  while (reader->Read(&e)) ++events;
+  EXPECT_TRUE(reader->Finish().ok());
+  EXPECT_GT(events, 0);
   EXPECT_TRUE(Healthy());
 }
 
