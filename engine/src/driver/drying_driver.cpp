@@ -33,6 +33,7 @@
 #include <limits>
 #include <string>
 
+#include "driver/eta_estimate.h"
 #include "driver/run_context.h"
 #include "mudcrack/simulation.h"
 #include "step/crack_analysis.h"
@@ -70,13 +71,13 @@ const char* MetStopCriterion(const Model& m, const State& s, double solids, doub
 
 class DryingRun {
  public:
-  DryingRun(const Model& m, State& s, RunContext& ctx) : m_(m), s_(s), ctx_(ctx), solids_(SolidVolume(m)) {
+  DryingRun(const Model& m, State& s, RunContext& ctx) : m_(m), s_(s), ctx_(ctx), solids_(SolidVolume(m)), eta_(m) {
     // sample k is at k · every exactly (a product, never a running sum, so that a resumed run lands
     // on the same times as one that never stopped)
     const double every = m.coupling.sample_every;
     next_index_ = every > 0.0 ? std::floor(s.time / every + 1e-9) + 1.0 : 0.0;
     next_sample_ = every > 0.0 ? next_index_ * every : kNever;
-    progress_start_ = Progress();
+    eta_.Update(s.time, EtaW(), ctx_.WallSeconds());  // where this attempt's pace is measured from
   }
 
   Status Run();
@@ -85,6 +86,8 @@ class DryingRun {
   static constexpr double kNever = std::numeric_limits<double>::infinity();
 
   double MeanW() const { return MeanWFromTotals(m_, s_, solids_); }
+  // The mean w the ETA follows: the stop criterion's (w0 throughout without hydraulic water: no drying)
+  double EtaW() const { return HasWater() ? MeanW() : m_.soil.w0; }
   bool HasWater() const { return mudcrack::HasWater(m_, s_); }
   double Progress() const;
   bool StopCriterionMet() const;
@@ -105,7 +108,7 @@ class DryingRun {
   double next_index_ = 0.0;
   double next_sample_ = kNever;
   double last_sample_time_ = -1.0;
-  double progress_start_ = 0.0;
+  EtaEstimator eta_;  // the samples' eta_seconds
 };
 
 double DryingRun::Progress() const {
@@ -185,8 +188,7 @@ void DryingRun::EmitSample() {
   sample.hydraulic_steps = s_.counters.hydraulic_steps;
   sample.wall_seconds = ctx_.WallSeconds();
   sample.progress = Progress();
-  const double gained = sample.progress - progress_start_;
-  sample.eta_seconds = gained > 1e-9 ? sample.wall_seconds * (1.0 - sample.progress) / gained : -1.0;
+  sample.eta_seconds = eta_.Update(s_.time, EtaW(), sample.wall_seconds);
   last_sample_time_ = s_.time;
   StageTimer t(ctx_.profile, StageType::kWriteOutput);
   for (Observer* o : ctx_.observers) o->OnSample(m_, s_, sample);

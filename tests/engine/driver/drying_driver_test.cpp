@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "demo_slice.h"
+#include "driver/eta_estimate.h"
 #include "driver/run_context.h"
 #include "mudcrack/scene.h"
+#include "mudcrack/simulation.h"
 #include "scenes/scenes.h"
 #include "step/crack_analysis.h"
 #include "step/hydraulics.h"
@@ -262,6 +264,43 @@ TEST_F(DryingDriverTest, StopsAtTheEndWaterContentAndWhenCancelled) {
   EXPECT_EQ(Run().code(), Status::Code::kCancelled);
   EXPECT_EQ(rec_.finishes, 1);
   EXPECT_EQ(rec_.status.code(), Status::Code::kCancelled);
+}
+
+TEST_F(DryingDriverTest, TheEtaOfARunThatStopsOnAWaterContentFollowsItsOwnDryingRateToTheEnd) {
+  // the column in a room that dries ever more slowly (0.4 mm/h to 5 h, 0.04 mm/h from 15 h), to w = 60 %
+  CaseSpec c = ColumnPreset();
+  c.evaporation.rate_mm_per_h = {{0.0, 5.0, 15.0}, {0.4, 0.4, 0.04}};
+  c.stop.end_time_h = 400.0;  // a bound only
+  c.stop.end_w_pct = 60.0;
+  ASSERT_TRUE(Build(c).ok());
+  ASSERT_TRUE(Run().ok()) << rec_.status.ToString();
+  ASSERT_EQ(StopCriterionReached(m_, s_), "end_w_pct");
+  const std::vector<Sample>& x = rec_.samples;
+  ASSERT_GT(x.size(), 100u);
+  EXPECT_EQ(x.back().eta_seconds, 0.0);  // it ended there
+  // Each sample's ETA is the estimator's on the run's own (time, mean w of the stop criterion, wall) ...
+  double solids = 0.0;
+  for (int32_t i = 0; i < m_.n_soil; ++i) solids += m_.solid_volume[i];
+  auto w_of = [&](const Sample& k) { return (s_.hydraulics.water_initial - k.evaporated) / (m_.soil.specific_gravity * solids); };
+  EtaEstimator replay(m_);
+  for (const Sample& k : x) EXPECT_EQ(replay.Update(k.time, w_of(k), k.wall_seconds), k.eta_seconds) << k.time;
+  // ... and, with the run's own work (its hydraulic steps, every one alike) as the clock, the ETA is
+  // within 25 % of the work the run still did, from a tenth of the run to its end; the previous estimate
+  // (the work so far × (1 − w's fraction) / w's fraction) was under half of it through the first half
+  EtaEstimator by_steps(m_);
+  const double total = static_cast<double>(x.back().hydraulic_steps);
+  int checked = 0, far_too_low = 0;
+  for (const Sample& k : x) {
+    const double done = static_cast<double>(k.hydraulic_steps);
+    const double eta = by_steps.Update(k.time, w_of(k), done);
+    if (done < 0.1 * total || done > 0.95 * total) continue;
+    ++checked;
+    EXPECT_GT(eta, 0.75 * (total - done)) << "at t = " << k.time / 3600.0 << " h";
+    EXPECT_LT(eta, 1.25 * (total - done)) << "at t = " << k.time / 3600.0 << " h";
+    if (done < 0.5 * total && done * (1.0 - k.progress) / k.progress < 0.5 * (total - done)) ++far_too_low;
+  }
+  EXPECT_GT(checked, 50);
+  EXPECT_GT(far_too_low, 0);
 }
 
 }  // namespace
