@@ -1,8 +1,9 @@
-// HttpConnectionGuard: the scan of the endpoint's connections, the request deadline and the per-peer
-// cap (see http_guard.h).
+// HttpConnectionGuard: the scan of the endpoint's connections, the request deadline, the request size
+// cap and the per-peer cap (see http_guard.h).
 #include "http_guard.h"
 
 #include <dirent.h>
+#include <linux/tcp.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -10,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdlib>
 #include <vector>
 
@@ -29,6 +31,16 @@ std::string HostOf(const sockaddr_storage& a, socklen_t len) {
   if (getnameinfo(reinterpret_cast<const sockaddr*>(&a), len, host, sizeof host, nullptr, 0, NI_NUMERICHOST) != 0)
     return "";
   return host;
+}
+
+// The bytes the connection on `fd` has received so far (TCP_INFO; 0 when the kernel does not say).
+uint64_t BytesReceived(int fd) {
+  tcp_info info{};
+  socklen_t len = sizeof info;
+  if (getsockopt(fd, IPPROTO_TCP, TCP_INFO, &info, &len) != 0 ||
+      len < offsetof(tcp_info, tcpi_bytes_received) + sizeof info.tcpi_bytes_received)
+    return 0;
+  return info.tcpi_bytes_received;
 }
 
 }  // namespace
@@ -109,6 +121,10 @@ void HttpConnectionGuard::Scan() {
     if (c.shut || c.served) continue;
     if (now - c.seen > deadline) {
       shut(fd, c, "no complete request within the deadline");
+      continue;
+    }
+    if (limits_.max_request_bytes > 0 && BytesReceived(fd) > static_cast<uint64_t>(limits_.max_request_bytes)) {
+      shut(fd, c, "over the request size limit without a complete request");
       continue;
     }
     by_peer[c.addr].push_back({c.seen, fd});

@@ -3,8 +3,10 @@
 // a header line every few seconds would hold a worker forever (slowloris). The guard watches the
 // endpoint's accepted connections (the process's TCP sockets on the endpoint's port, every 200 ms) and
 // shuts down any connection that has not delivered a complete request within `request_deadline_s` of
-// being seen, and, when one address has more than `max_per_peer` connections waiting for their
-// request, the oldest of them. The endpoint calls
+// being seen or has sent more than `max_request_bytes` without completing one (cpp-httplib bounds each
+// header line, not their number: one connection's endless headers grew the daemon by 260 MB in 10 s),
+// and, when one address has more than `max_per_peer` connections waiting for their request, the oldest
+// of them. The endpoint calls
 // Served() from its pre-routing handler, once a request's headers and body are in. Linux only
 // (/proc/self/fd).
 #ifndef MUDCRACK_SERVER_HTTP_GUARD_H_
@@ -12,6 +14,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <set>
@@ -26,6 +29,7 @@ struct HttpLimits {
   double request_deadline_s = 10.0; // a connection must deliver its whole request within this [s]
   int max_per_peer = 16;            // connections of one address waiting for their request (beyond: the oldest are closed)
   int read_timeout_s = 5;           // one read [s] (cpp-httplib's own timeout)
+  int64_t max_request_bytes = 1 << 20;  // a connection sending more before its request is complete is closed (0: off)
 };
 
 class HttpConnectionGuard {
@@ -37,7 +41,7 @@ class HttpConnectionGuard {
 
   // The request of the connection from (addr, port) is complete: it is no longer on the clock.
   void Served(const std::string& peer_addr, int peer_port);
-  // Connections closed so far for missing the deadline or exceeding the per-peer cap.
+  // Connections closed so far for missing the deadline or exceeding the size or the per-peer cap.
   int closed() const;
 
  private:
