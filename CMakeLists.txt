@@ -11,6 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(MUDCRACK_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# OFF: with MUDCRACK_SANITIZE, the engine library is built as in a plain build (and can come from ccache);
+# the server, CLI, proto conversion and tests are instrumented (deploy/test-sanitizers.sh)
+option(MUDCRACK_SANITIZE_ENGINE "With MUDCRACK_SANITIZE, instrument the engine library too" ON)
 option(MUDCRACK_BUILD_TESTS "Build the GoogleTest suites and benchmarks" ON)
 option(MUDCRACK_NATIVE "Tune for the build machine (-march=native)" OFF)
 

@@ -7,6 +7,14 @@ if(MUDCRACK_NATIVE)
   target_compile_options(mudcrack_options INTERFACE -march=native)
 endif()
 if(MUDCRACK_SANITIZE)
-  target_compile_options(mudcrack_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  set(MUDCRACK_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  if(MUDCRACK_SANITIZE_ENGINE)
+    target_compile_options(mudcrack_options INTERFACE ${MUDCRACK_SANITIZE_FLAGS})
+  else()
+    # every target but the engine library, whose objects are then those of a plain build; the linked
+    # programs carry the runtime, which still intercepts the engine's allocations
+    target_compile_options(mudcrack_options INTERFACE
+      "$<$<NOT:$<STREQUAL:$<TARGET_PROPERTY:NAME>,mudcrack_engine>>:${MUDCRACK_SANITIZE_FLAGS}>")
+  endif()
   target_link_options(mudcrack_options INTERFACE -fsanitize=address,undefined)
 endif()
