@@ -1,6 +1,6 @@
 # Every tests/**/*_test.cpp is one GoogleTest executable registered with CTest.
 # Labels: files under tests/server/ or tests/client_cli/ or named *_integration_test.cpp → integration;
-# named *_slow_test.cpp → slow; everything else → unit. `deploy/test.sh` runs all but slow.
+# named *_slow_test.cpp → slow; everything else → unit. `deploy/test.sh` runs them all (SKIP_SLOW=1: all but slow).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
