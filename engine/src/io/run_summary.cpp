@@ -345,7 +345,7 @@ Json RunWriter::Impl::ObservablesJson(const Model& m, const State& s) {
   double across_broken = 0.0, across_intact = 0.0;
   ShareOfCrackedCells(view, cover, &across_broken, &across_intact);
   TopView continuum;
-  ContinuumTopView(m, s, view, &continuum);
+  ContinuumTopView(m, view, cover, &continuum);
   MeasureCrackPattern(continuum, analyzer_.pattern_options(), analyzer_.BranchCells(m, continuum), true,
                       &continuum_pattern);
   const bool two_d = m.dimension == 2;

@@ -52,13 +52,14 @@ void MeasureCrackLines(const TopView& v, const BondCover& cover, int join_cells,
   // components of the joined mask (8-connected); each line's extent over its own crack cells along
   // x, y and the two diagonals
   const std::vector<uint8_t> joined = Dilate(crack, v.nx, v.ny, std::max(0, join_cells / 2));
-  std::vector<int32_t> label(cells, -1), stack;
+  std::vector<uint8_t> seen(cells, 0);
+  std::vector<int32_t> stack;
   for (size_t seed = 0; seed < cells; ++seed) {
-    if (!joined[seed] || label[seed] >= 0) continue;
+    if (!joined[seed] || seen[seed]) continue;
     double lo[4], hi[4];
     std::fill(lo, lo + 4, std::numeric_limits<double>::infinity());
     std::fill(hi, hi + 4, -std::numeric_limits<double>::infinity());
-    label[seed] = 0;
+    seen[seed] = 1;
     stack.assign(1, static_cast<int32_t>(seed));
     while (!stack.empty()) {
       const size_t c = static_cast<size_t>(stack.back());
@@ -77,8 +78,8 @@ void MeasureCrackLines(const TopView& v, const BondCover& cover, int join_cells,
           const int jx = ix + dx, jy = iy + dy;
           if (jx < 0 || jy < 0 || jx >= v.nx || jy >= v.ny) continue;
           const size_t d = static_cast<size_t>(jy) * v.nx + jx;
-          if (joined[d] && label[d] < 0) {
-            label[d] = 0;
+          if (joined[d] && !seen[d]) {
+            seen[d] = 1;
             stack.push_back(static_cast<int32_t>(d));
           }
         }
