@@ -45,15 +45,11 @@ bool JobRequest(JobService& service, const httplib::Request& req, httplib::Respo
 }
 
 json BreakJson(const BreakEvent& e) {
-  const char* mode = e.mode == BreakMode::kTensile ? "tensile"
-                     : e.mode == BreakMode::kShear ? "shear"
-                     : e.mode == BreakMode::kMixed ? "mixed"
-                                                   : "none";
   return {{"time_h", e.time / 3600.0},
           {"w_pct", e.w * 100.0},
           {"w_mean_pct", e.w_mean * 100.0},
           {"type", e.type == BondType::kSoilSoil ? "soil_soil" : "soil_boundary"},
-          {"mode", mode},
+          {"mode", BreakModeName(e.mode)},
           {"bond", e.bond},
           {"x_mm", e.position.x() * 1e3},
           {"y_mm", e.position.y() * 1e3},

@@ -15,6 +15,8 @@ namespace mudcrack {
 // Why a bond broke: which part of its yield surface it damaged on (ClassifyBreakMode in
 // engine/src/step/crack_analysis.h): the tension cap, the frictional shear branch, or in between.
 enum class BreakMode : uint8_t { kNone = 0, kTensile = 1, kShear = 2, kMixed = 3 };
+// "tensile" | "shear" | "mixed" | "none" (engine/src/step/microcracks.cpp)
+const char* BreakModeName(BreakMode mode);
 
 // A bond break (a micro-crack), stamped with physical time and the bond's water content.
 struct BreakEvent {

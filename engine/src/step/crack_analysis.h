@@ -93,7 +93,6 @@ const char* BreakModeRule();
 // mode_angle in s, kNone when the bond never yielded (the same rule everywhere: tallies, events.csv,
 // summary.json).
 BreakMode EffectiveBreakMode(const State& s, const BreakEvent& e);
-const char* BreakModeName(BreakMode mode);  // "tensile" | "shear" | "mixed" | "none"
 const char* BondTypeName(BondType type);    // "soil-soil" | "soil-boundary"
 
 struct CrackAnalysisOptions {
