@@ -112,6 +112,27 @@ class MudcrackdTest : public ::testing::Test {
   static bool Final(const v1::Job& j) {
     return j.state() == v1::JOB_STATE_SUCCEEDED || j.state() == v1::JOB_STATE_FAILED || j.state() == v1::JOB_STATE_CANCELLED;
   }
+  // Waits until every (token, id) job has ended; false after `timeout`.
+  bool WaitAllFinal(const std::vector<std::pair<std::string, std::string>>& jobs, std::chrono::seconds timeout) {
+    return WaitFor(
+        [&] {
+          for (const auto& [tok, id] : jobs)
+            if (!Final(Get(tok, id))) return false;
+          return true;
+        },
+        timeout);
+  }
+  // Every job of every user, listed by a new admin: the reported total and the distinct ids listed.
+  void ListEveryJob(int* total, std::set<std::string>* ids) {
+    const std::string root = AddUser("root", true);
+    v1::ListJobsRequest lr;
+    lr.set_all_users(true);
+    v1::ListJobsResponse list;
+    auto ctx = Ctx(root);
+    ASSERT_TRUE(stub_->ListJobs(ctx.get(), lr, &list).ok());
+    *total = list.total_size();
+    for (const v1::Job& j : list.jobs()) ids->insert(j.id());
+  }
   v1::GetResultsResponse Results(const std::string& token, const std::string& id) {
     v1::GetResultsRequest req;
     req.set_job_id(id);
@@ -741,24 +762,13 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   StartDaemon();
   std::vector<std::pair<std::string, std::string>> all = {{alice, run1.id()}, {bob, run2.id()}, {alice, queued[0].id()},
                                                           {bob, queued[1].id()}, {alice, queued[2].id()}};
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        for (auto& [tok, id] : all)
-          if (!Final(Get(tok, id))) return false;
-        return true;
-      },
-      120s));
+  ASSERT_TRUE(WaitAllFinal(all, 120s));
   for (auto& [tok, id] : all) EXPECT_EQ(Get(tok, id).state(), v1::JOB_STATE_SUCCEEDED) << "job " << id;
   // nothing lost, nothing duplicated: exactly the five accepted jobs exist
-  std::string root = AddUser("root", true);
-  v1::ListJobsRequest lr;
-  lr.set_all_users(true);
-  v1::ListJobsResponse list;
-  auto ctx = Ctx(root);
-  ASSERT_TRUE(stub_->ListJobs(ctx.get(), lr, &list).ok());
-  EXPECT_EQ(list.total_size(), 5);
+  int total = 0;
   std::set<std::string> ids;
-  for (const v1::Job& j : list.jobs()) ids.insert(j.id());
+  ASSERT_NO_FATAL_FAILURE(ListEveryJob(&total, &ids));
+  EXPECT_EQ(total, 5);
   EXPECT_EQ(ids.size(), 5u);
   // the interrupted run resumed (did not restart) and its series has each time once, in order
   v1::GetResultsResponse r = Results(alice, run1.id());
@@ -804,23 +814,12 @@ TEST_F(MudcrackdTest, ACrashLoopOfKillNineAtRandomMomentsLosesAndDuplicatesNoJob
     StartDaemon(crash_flags);
   }
   EXPECT_EQ(kills, 5);
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        for (auto& [tok, id] : jobs)
-          if (!Final(Get(tok, id))) return false;
-        return true;
-      },
-      300s));
+  ASSERT_TRUE(WaitAllFinal(jobs, 300s));
   // nothing lost, nothing duplicated: exactly the accepted jobs, each once
-  std::string root = AddUser("root", true);
-  v1::ListJobsRequest lr;
-  lr.set_all_users(true);
-  v1::ListJobsResponse list;
-  auto ctx = Ctx(root);
-  ASSERT_TRUE(stub_->ListJobs(ctx.get(), lr, &list).ok());
-  EXPECT_EQ(list.total_size(), static_cast<int>(jobs.size()));
+  int total = 0;
   std::set<std::string> ids;
-  for (const v1::Job& j : list.jobs()) ids.insert(j.id());
+  ASSERT_NO_FATAL_FAILURE(ListEveryJob(&total, &ids));
+  EXPECT_EQ(total, static_cast<int>(jobs.size()));
   EXPECT_EQ(ids.size(), jobs.size());
   // the kills hit running jobs: some job started more than once and resumed from a checkpoint
   int restarts = 0, resumes = 0;

@@ -145,6 +145,19 @@ class RunWriterTest : public ::testing::Test {
     for (int step = 1; step <= 11; ++step) ScriptStep(w, step);
     SendFinish(w, Status::Ok());
   }
+  // The scripted run resumed from `checkpoint` (the state after step 6, its crack history included)
+  // with a new writer and a new run's analyser, on to the end.
+  void ResumeAfterStep6AndFinish(const State& checkpoint) {
+    s_ = checkpoint;
+    driver_analyzer_ = CrackAnalyzer();
+    RunOutputOptions o = Options();
+    o.resume = true;
+    auto w = MakeWriter(o);
+    SendStart(w.get());
+    for (int step = 7; step <= 11; ++step) ScriptStep(w.get(), step);
+    SendFinish(w.get(), Status::Ok());
+    ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  }
   void FreshSample() {
     m_ = Model();
     s_ = State();
@@ -391,17 +404,7 @@ TEST_F(RunWriterTest, ResumedRunContinuesTheOutputsOfItsFirstPart) {
       if (step == 6) checkpoint = s_;
     }
   }
-  // resumed from the checkpoint (its crack history included) with a new writer and a new run's
-  // analyser, on to the end
-  s_ = checkpoint;
-  driver_analyzer_ = CrackAnalyzer();
-  RunOutputOptions o = Options();
-  o.resume = true;
-  auto w = MakeWriter(o);
-  SendStart(w.get());
-  for (int step = 7; step <= 11; ++step) ScriptStep(w.get(), step);
-  SendFinish(w.get(), Status::Ok());
-  ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  ASSERT_NO_FATAL_FAILURE(ResumeAfterStep6AndFinish(checkpoint));
   const Csv resumed = ReadCsv(dir_ / kTimeseriesFile);
   ASSERT_EQ(resumed.rows.size(), whole.rows.size());
   for (size_t r = 0; r < whole.rows.size(); ++r)
@@ -437,15 +440,7 @@ TEST_F(RunWriterTest, ARunCancelledInTheStepOfItsCheckpointResumesWithoutThatAtt
     checkpoint = s_;
     SendFinish(w.get(), Status::Cancelled("cancelled"));
   }
-  s_ = checkpoint;
-  driver_analyzer_ = CrackAnalyzer();
-  RunOutputOptions o = Options();
-  o.resume = true;
-  auto w = MakeWriter(o);
-  SendStart(w.get());
-  for (int step = 7; step <= 11; ++step) ScriptStep(w.get(), step);
-  SendFinish(w.get(), Status::Ok());
-  ASSERT_TRUE(w->status().ok()) << w->status().ToString();
+  ASSERT_NO_FATAL_FAILURE(ResumeAfterStep6AndFinish(checkpoint));
   const Json sum = Json::parse(ReadText(dir_ / kSummaryFile));
   ASSERT_EQ(sum["outputs"]["snapshots"].size(), whole["outputs"]["snapshots"].size());
   for (size_t k = 0; k < whole["outputs"]["snapshots"].size(); ++k) {
