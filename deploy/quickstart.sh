@@ -4,6 +4,7 @@
 # the mudcrack CLI, stream its progress, print the result summary and where the outputs are, and say how
 # to stop the daemon.
 #   MUDCRACK_DATA=<dir> (default: ./.quickstart-data)   MUDCRACK_PORT=<port> (default 7878)
+#   MUDCRACK_HTTP_PORT=<port> the dashboard's (default 9464; 0: none)
 #   BUILD_DIR=<dir> (default: build; binaries in <dir>/bin)   JOBS=<n> build jobs (default: nproc)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +16,7 @@ cmake --build "$BUILD_DIR" -j "${JOBS:-$(nproc)}" --target mudcrackd mudcrack
 
 DATA=${MUDCRACK_DATA:-$ROOT/.quickstart-data}
 PORT=${MUDCRACK_PORT:-7878}
+HTTP_PORT=${MUDCRACK_HTTP_PORT:-9464}
 mkdir -p "$DATA"
 DATA=$(cd "$DATA" && pwd)
 BIN=$(cd "$BUILD_DIR/bin" && pwd)
@@ -43,9 +45,20 @@ export MUDCRACK_TOKEN MUDCRACK_SERVER=127.0.0.1:$PORT
 if [ -s "$DATA/mudcrackd.pid" ] && kill -0 "$(cat "$DATA/mudcrackd.pid")" 2>/dev/null; then
   echo "quickstart: mudcrackd already running (pid $(cat "$DATA/mudcrackd.pid"))"
 else
+  # the dashboard on 127.0.0.1:HTTP_PORT, unless switched off or the port is taken
+  http=()
+  rm -f "$DATA/dashboard.url"
+  if [ "$HTTP_PORT" != 0 ]; then
+    if (exec 3<>"/dev/tcp/127.0.0.1/$HTTP_PORT") 2>/dev/null; then
+      echo "quickstart: port $HTTP_PORT is in use: no dashboard (set MUDCRACK_HTTP_PORT to another port)"
+    else
+      http=(--http-listen "127.0.0.1:$HTTP_PORT")
+      echo "http://127.0.0.1:$HTTP_PORT/" > "$DATA/dashboard.url"
+    fi
+  fi
   # engine threads sleep while they wait (README "Performance": spinning threads slow a shared box)
   OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive} \
-    "$BIN/mudcrackd" --listen "127.0.0.1:$PORT" --data "$DATA" --workers 1 > "$DATA/mudcrackd.log" 2>&1 &
+    "$BIN/mudcrackd" --listen "127.0.0.1:$PORT" "${http[@]}" --data "$DATA" --workers 1 > "$DATA/mudcrackd.log" 2>&1 &
   pid=$!
   echo "$pid" > "$DATA/mudcrackd.pid"
   up=0
@@ -81,5 +94,10 @@ echo "quickstart: fit the clay to your own measurements: $BIN/mudcrack calibrate
 echo "quickstart: your own case:           $BIN/mudcrack preset sr1 > my.json, edit it, $BIN/mudcrack validate my.json; every field, its unit and range: docs/case-file.md"
 echo "quickstart: the first macro-crack (time, w, where, which break) is in '$BIN/mudcrack results $JOB' above and in summary.json"
 echo "quickstart: to use the CLI yourself:  export MUDCRACK_SERVER=$MUDCRACK_SERVER MUDCRACK_TOKEN=\$(cat $DATA/quickstart.token)"
-echo "quickstart: in a browser:           start mudcrackd with --http-listen 127.0.0.1:9464 and open http://127.0.0.1:9464/ (README \"Dashboard\"); in Python: README \"Python client\""
+if [ -s "$DATA/dashboard.url" ]; then
+  echo "quickstart: in a browser:           $(cat "$DATA/dashboard.url") (sign in with the token in $DATA/quickstart.token; from another machine: ssh -L $HTTP_PORT:127.0.0.1:$HTTP_PORT HOST; README \"Dashboard\")"
+else
+  echo "quickstart: in a browser:           start mudcrackd with --http-listen 127.0.0.1:PORT and open http://127.0.0.1:PORT/ (README \"Dashboard\")"
+fi
+echo "quickstart: in Python (notebooks):  README \"Python client\" (mudcrack.Client reads the same MUDCRACK_SERVER and MUDCRACK_TOKEN)"
 echo "quickstart: to stop the daemon:       kill \$(cat $DATA/mudcrackd.pid)     (SIGTERM: running jobs checkpoint and requeue)"
