@@ -178,6 +178,10 @@ std::vector<CaseField> MakeTable() {
   add(Row(MUDCRACK_IN(bond, bond_gap_tolerance)).Unit("mean radii").In(Closed(0.0, 1.0))
           .Doc("pairs closer than this gap are bonded"));
   add(Row(MUDCRACK_IN(bond, yield_tolerance)).In(Positive(1e-2)).Doc("return-mapping tolerance on F, relative to c²"));
+  // CoV 1 is the exponential distribution (Weibull shape 1); above it the weakest bonds pile up at zero
+  add(Row(MUDCRACK_IN(bond, strength_cov)).In(Closed(0.0, 1.0))
+          .Doc("bond-strength disorder: coefficient of variation of each bond's σt0, σs0 factor (Weibull, "
+               "mean 1, drawn from `seed`; 0: every bond has the table's strength)"));
 
   add(Row(MUDCRACK_IN(contact, law)).Names(ContactLawNames<false>, "a registered law for unbonded pairs:")
           .Doc("registered law for unbonded and broken pairs"));

@@ -81,6 +81,8 @@ struct BondSpec {
   double mould_softening_factor = 0.5;   // soil–mould u0 factor [-]
   double bond_gap_tolerance = 0.05;    // pairs closer than this gap (in mean radii) are bonded [-]
   double yield_tolerance = 1e-9;       // return-mapping tolerance on F, relative to c² [-]
+  double strength_cov = 0.0;           // bond-strength disorder: CoV of each bond's σt0, σs0 factor (Weibull,
+                                       // mean 1, seeded by `seed`; 0: every bond has the table's strength) [-]
 };
 
 struct ContactSpec {

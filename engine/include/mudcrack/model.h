@@ -141,6 +141,7 @@ struct Model {
   // initial bonds (n_bonds0): pairs (i < j); a soil–boundary bond has its soil particle first
   std::vector<int32_t> bond_i, bond_j;
   std::vector<BondType> bond_type;
+  std::vector<float> bond_strength_factor;  // each bond's factor on σt0, σs0 (bond.strength_cov; empty: all 1)
 
   SoilParams soil;
   HydraulicParams hydraulics;

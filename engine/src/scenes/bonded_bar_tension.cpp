@@ -19,6 +19,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sample/bond_disorder.h"
 #include "sample/packing.h"
 #include "scenes/scenes.h"
 #include "step/mechanics.h"
@@ -68,6 +69,7 @@ Status BuildBondedBarTensionScene(const CaseSpec& c, Model* m, State* s) {
   m->bond_i = pairs.i;
   m->bond_j = pairs.j;
   m->bond_type.assign(pairs.i.size(), BondType::kSoilSoil);  // grips are part of the specimen
+  AssignBondStrengthDisorder(c, m);
   *s = MakeState(*m);
   InitMechanics(*m, *s);
   return Status::Ok();

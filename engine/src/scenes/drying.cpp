@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "sample/bond_disorder.h"
 #include "sample/packing.h"
 #include "scenes/scenes.h"
 #include "step/hydraulics.h"
@@ -107,6 +108,7 @@ Status BuildDryingScene(const CaseSpec& c, Model* m, State* s) {
     m->bond_type.push_back(pairs.type[k]);
   }
 
+  AssignBondStrengthDisorder(c, m);
   *s = MakeState(*m);
   InitHydraulics(*m, *s);
   InitMechanics(*m, *s);

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sample/bond_disorder.h"
 #include "sample/packing.h"
 #include "scenes/scenes.h"
 #include "step/mechanics.h"
@@ -146,6 +147,7 @@ Status BuildThreePointBendingScene(const CaseSpec& c, Model* m, State* s) {
     m->bond_j.push_back(pairs.j[k]);
     m->bond_type.push_back(pairs.type[k]);
   }
+  AssignBondStrengthDisorder(c, m);
   *s = MakeState(*m);
   InitMechanics(*m, *s);
   return Status::Ok();

@@ -27,6 +27,7 @@ void UpdateBondParameters(const Model& m, State& s) {
   b.area.resize(nb);
   const BondParams& bp = m.bond;
   const bool tables = !bp.young_modulus.empty() && !bp.tensile_strength.empty() && !bp.softening.empty();
+  const float* disorder = m.bond_strength_factor.empty() ? nullptr : m.bond_strength_factor.data();
 #pragma omp parallel for schedule(static) num_threads(MechanicsThreads(m, nb))
   for (int32_t k = 0; k < nb; ++k) {
     const int32_t i = m.bond_i[k], j = m.bond_j[k];
@@ -40,6 +41,7 @@ void UpdateBondParameters(const Model& m, State& s) {
       st *= bp.mould_strength_factor;
       u0 *= bp.mould_softening_factor;
     }
+    if (disorder != nullptr) st *= disorder[k];
     b.kn[k] = e / (ri + rj);
     b.strength[k] = st;
     b.softening[k] = u0;

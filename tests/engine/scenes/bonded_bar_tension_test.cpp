@@ -25,8 +25,9 @@ class BondedBarTensionTest : public ::testing::Test {
   // A small bar (resolution 0.5: radii 0.9–1.4 mm, ~400 particles), bond tables scaled by the given
   // factors, loaded to `max_strain`. The rate scales with the displacement scale so that every run takes
   // the same number of steps to the same point of its (self-similar) curve.
-  static Curve Run(double e_factor, double strength_factor, double max_strain) {
+  static Curve Run(double e_factor, double strength_factor, double max_strain, double strength_cov = 0.0) {
     CaseSpec c = BondedBarTensionPreset();
+    c.bond.strength_cov = strength_cov;
     c.geometry.length_mm = 30.0;
     c.resolution = 0.5;
     c.threads = 1;
@@ -82,6 +83,17 @@ TEST_F(BondedBarTensionTest, StrengthScalesWithTheBondStrengthWhenSofteningScale
   // the assembly's strength is of the order of the bond strength σt = 149 kPa
   EXPECT_GT(a.strength, 0.1 * 149e3);
   EXPECT_LT(a.strength, 2.0 * 149e3);
+}
+
+TEST_F(BondedBarTensionTest, DisorderedBondStrengthsLeaveTheModulusAndWeakenTheBar) {
+  // Weakest link: bonds of mean strength 1 × the table but CoV 0.5 break earlier at the weak ones, which
+  // shed load onto their neighbours, so the bar's peak stress falls; the elastic modulus does not see
+  // strengths at all.
+  const Curve uniform = Run(1.0, 1.0, 0.012), disordered = Run(1.0, 1.0, 0.012, 0.5);
+  ASSERT_GT(disordered.breaks, 0);
+  EXPECT_NEAR(disordered.modulus / uniform.modulus, 1.0, 0.02);
+  EXPECT_LT(disordered.strength, 0.95 * uniform.strength);
+  EXPECT_GT(disordered.strength, 0.3 * uniform.strength);
 }
 
 TEST_F(BondedBarTensionTest, UnknownOrMismatchedLawsAreRejectedNamingTheField) {
