@@ -9,12 +9,14 @@ namespace mudcrack {
 
 namespace {
 
-// Evaluation e5 of docs/calibration/sr1-milestones.json (its calibration.csv holds them to the bit): the
-// contact strength table × 8 (the search's upper bound), the softening table × 2.5, soil–mould bonds at
-// 0.33 of the soil–soil strength. E*(w) and every other factor keep their estimates.
-constexpr double kCalibratedStrengthScale = 8.0;
-constexpr double kCalibratedSofteningScale = 2.5;
-constexpr double kCalibratedMouldStrengthFactor = 0.32987697769322355;
+// Point I1 of the SR1 scan with bond-strength disorder (docs/calibration.md, "Bond-strength disorder: the
+// SR1 scan"; its case file docs/calibration/sr1-disorder-scan/i1.json): the contact strength table
+// × 20.8 (mean over bonds), each bond's factor Weibull with CoV 0.8, the softening table × 3.75,
+// soil–mould bonds at 0.25 of the soil–soil strength. E*(w) and every other factor keep their estimates.
+constexpr double kCalibratedStrengthScale = 20.8;
+constexpr double kCalibratedSofteningScale = 3.75;
+constexpr double kCalibratedMouldStrengthFactor = 0.25;
+constexpr double kCalibratedStrengthCov = 0.8;
 
 }  // namespace
 
@@ -23,6 +25,7 @@ void SetWerribeeClayBonds(CaseSpec* c) {
   for (double& y : c->bond.tensile_strength_kpa.y) y *= kCalibratedStrengthScale;
   for (double& y : c->bond.softening_um.y) y *= kCalibratedSofteningScale;
   c->bond.mould_strength_factor = kCalibratedMouldStrengthFactor;
+  c->bond.strength_cov = kCalibratedStrengthCov;
 }
 
 void SetEstimatedWerribeeClayBonds(CaseSpec* c) {
@@ -41,7 +44,7 @@ void SetWerribeeClaySpecimen(double length_mm, double width_mm, double height_mm
   c->geometry.r_max_mm = 0.70;
   c->geometry.boundary_layers = 1.0;  // unused: a specimen has no mould
   // The estimated tables, not the calibrated ones: the SR1 calibration saw w from 160 % down to 117 %
-  // only, and its strength factor (× 8) carried to 21.3 % would put the beam at several times the
+  // only, and its strength factor (× 20.8) carried to 21.3 % would put the beam at many times the
   // strength docs/parameters.md §3.3 estimates, with no bending test to say otherwise (docs/calibration.md).
   SetEstimatedWerribeeClayBonds(c);   // evaluated at the specimen's water content
   c->coupling.hydraulics = false;

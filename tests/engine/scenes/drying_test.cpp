@@ -80,14 +80,15 @@ TEST_F(DryingSceneTest, PresetsCarryThePapersGeometryAndInitialWater) {
   EXPECT_EQ(sr1.geometry.r_min_mm, 0.45);
   EXPECT_EQ(sr1.geometry.r_max_mm, 0.70);
   // the bond tables are docs/parameters.md §3.3's with the SR1 calibration's factors (docs/calibration.md):
-  // σt0(127 %) = 8 × 1.21 kPa, E*(127 %) = 0.201 MPa (not calibrated), u0(127 %) = 2.5 × 63.5 µm, and the
-  // soil–mould strength factor 0.33
+  // σt0(127 %) = 20.8 × 1.21 kPa on average over the bonds (Weibull CoV 0.8), E*(127 %) = 0.201 MPa (not
+  // calibrated), u0(127 %) = 3.75 × 63.5 µm, and the soil–mould strength factor 0.25
   Model m;
   ASSERT_TRUE(ModelParamsFromCase(sr1, &m).ok());
-  EXPECT_NEAR(m.bond.tensile_strength.At(1.27), 8 * 1210.0, 1e-9);
+  EXPECT_NEAR(m.bond.tensile_strength.At(1.27), 20.8 * 1210.0, 1e-9);
   EXPECT_NEAR(m.bond.young_modulus.At(1.27), 201e3, 1e-6);
-  EXPECT_NEAR(m.bond.softening.At(1.27), 2.5 * 63.5e-6, 1e-15);
-  EXPECT_NEAR(sr1.bond.mould_strength_factor, 0.3299, 1e-4);
+  EXPECT_NEAR(m.bond.softening.At(1.27), 3.75 * 63.5e-6, 1e-15);
+  EXPECT_EQ(sr1.bond.mould_strength_factor, 0.25);
+  EXPECT_EQ(sr1.bond.strength_cov, 0.8);
 }
 
 TEST_F(DryingSceneTest, EveryPresetIsValidAndUnknownNamesAreListed) {
