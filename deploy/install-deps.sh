@@ -29,6 +29,7 @@ PACKAGES=(
   python3-grpcio python3-protobuf   # the Python client (python/mudcrack) and its generated stubs
   python3-pandas                    # the Python client's time series and break events as DataFrames
   python3-pytest                    # the Python client's tests (tests/python)
+  slurm-wlm munge                   # the Slurm executor's integration tests: a one-node cluster (deploy/slurm-test-cluster.sh)
   ccache                            # compiler cache (CMake uses it as the launcher when present)
 )
 
