@@ -11,7 +11,6 @@
 #include "remote_parts.h"
 
 namespace mudcrack::cli {
-namespace {
 
 void AddConnectionFlags(CLI::App* cmd, ConnectionFlags* f) {
   cmd->add_option("--server", f->server, "mudcrackd address HOST:PORT (default: MUDCRACK_SERVER, the config, 127.0.0.1:7878)");
@@ -19,8 +18,6 @@ void AddConnectionFlags(CLI::App* cmd, ConnectionFlags* f) {
   cmd->add_option("--ca-cert", f->ca_cert, "PEM CA certificate: connect with TLS (default: MUDCRACK_CA_CERT)");
   cmd->footer(RemoteExitCodesHelp());
 }
-
-}  // namespace
 
 RemoteClient Connect(const ConnectionFlags& f) { return RemoteClient(ResolveSettings(f.server, f.token, f.ca_cert)); }
 
@@ -96,6 +93,8 @@ void AddRemoteCommands(CLI::App& app) {
   d->add_option("--out", *dl_out, "directory to write into (default: ./job-<id>)");
   AddConnectionFlags(d, dl_conn.get());
   d->callback([dl_conn, dl_id, dl_out, dl_names] { RunDownload(*dl_conn, *dl_id, *dl_out, *dl_names); });
+
+  AddStudyCommands(app);
 }
 
 }  // namespace mudcrack::cli

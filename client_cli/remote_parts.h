@@ -1,10 +1,12 @@
 // The remote commands' shared parts, one file each: the connection flags and the command wiring
 // (remote_commands.cpp), how jobs are formatted for people and scripts (remote_format.cpp), the watch
 // stream and its live view (remote_watch.cpp), and the commands — submit (remote_submit.cpp), jobs,
-// show and cancel (remote_jobs.cpp), results and download (remote_results.cpp). Internal to the CLI.
+// show and cancel (remote_jobs.cpp), results and download (remote_results.cpp), and the study commands
+// (remote_study.cpp). Internal to the CLI.
 #ifndef MUDCRACK_CLIENT_CLI_REMOTE_PARTS_H_
 #define MUDCRACK_CLIENT_CLI_REMOTE_PARTS_H_
 
+#include <CLI/CLI.hpp>
 #include <google/protobuf/message.h>
 
 #include <cstdint>
@@ -66,6 +68,14 @@ struct SubmitFlags {
   bool quiet = false;
 };
 void RunSubmit(const SubmitFlags& f);
+// "cli-<16 hex digits>", a fresh idempotency key.
+std::string RandomRequestId();
+// A case file's contents into *case_json (true), or false for a preset name; fails (exit 2) for a
+// path that looks like a file but is not one.
+bool ReadCaseSource(const std::string& source, std::string* case_json);
+
+// remote_study.cpp: mudcrack study submit | list | show | results | cancel
+void AddStudyCommands(CLI::App& app);
 
 // remote_jobs.cpp
 struct JobsFlags {
@@ -86,6 +96,8 @@ void RunDownload(const ConnectionFlags& conn, const std::string& id, std::string
 
 // remote_commands.cpp
 RemoteClient Connect(const ConnectionFlags& f);
+// Adds --server, --token, --ca-cert and the exit-code footer to a remote command.
+void AddConnectionFlags(CLI::App* cmd, ConnectionFlags* f);
 
 }  // namespace mudcrack::cli
 

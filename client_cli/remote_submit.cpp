@@ -13,7 +13,6 @@
 #include <CLI/CLI.hpp>
 
 namespace mudcrack::cli {
-namespace {
 
 namespace fs = std::filesystem;
 
@@ -24,6 +23,8 @@ std::string RandomRequestId() {
   std::snprintf(buf, sizeof buf, "cli-%016llx", static_cast<unsigned long long>(g()));
   return buf;
 }
+
+namespace {
 
 bool ReadWholeFile(const std::string& path, std::string* out) {
   std::ifstream in(path, std::ios::binary);
@@ -36,18 +37,23 @@ bool ReadWholeFile(const std::string& path, std::string* out) {
 
 }  // namespace
 
+bool ReadCaseSource(const std::string& source, std::string* case_json) {
+  std::error_code ec;
+  bool looks_like_file = source.find('/') != std::string::npos ||
+                         (source.size() > 5 && source.substr(source.size() - 5) == ".json");
+  if (fs::is_regular_file(source, ec)) {
+    if (!ReadWholeFile(source, case_json)) Fail(kRemoteInvalid, "cannot read " + source);
+    return true;
+  }
+  if (looks_like_file)
+    Fail(kRemoteInvalid, "no case file " + source + " (give a case file or a preset name; `mudcrack presets` lists them)");
+  return false;
+}
+
 void RunSubmit(const SubmitFlags& f) {
   v1::SubmitJobRequest req;
-  std::error_code ec;
-  bool looks_like_file = f.source.find('/') != std::string::npos ||
-                         (f.source.size() > 5 && f.source.substr(f.source.size() - 5) == ".json");
-  if (fs::is_regular_file(f.source, ec)) {
-    if (!ReadWholeFile(f.source, req.mutable_case_json())) Fail(kRemoteInvalid, "cannot read " + f.source);
-  } else if (looks_like_file) {
-    Fail(kRemoteInvalid, "no case file " + f.source + " (give a case file or a preset name; `mudcrack presets` lists them)");
-  } else {
-    req.set_preset(f.source);
-  }
+  if (std::string text; ReadCaseSource(f.source, &text)) req.set_case_json(std::move(text));
+  else req.set_preset(f.source);
   for (const std::string& s : f.sets) req.add_overrides(s);
   req.set_name(f.name.empty() ? fs::path(f.source).stem().string() : f.name);
   req.set_priority(f.priority);

@@ -140,6 +140,7 @@ int HttpCode(ErrorCode c) {
     case ErrorCode::kFailedPrecondition: return 409;
     case ErrorCode::kResourceExhausted: return 429;
     case ErrorCode::kUnavailable: return 503;
+    case ErrorCode::kUnimplemented: return 501;
     default: return 500;
   }
 }

@@ -90,7 +90,7 @@ ServiceStatus JobService::ParseJobId(const std::string& text, const std::string&
   return ServiceStatus::Ok();
 }
 
-ServiceStatus JobService::Submit(const User& user, SubmitArgs args, JobRecord* out) {
+ServiceStatus JobService::Admit(const User& user, SubmitArgs& args, JobRecord* job, bool* wall_capped) const {
   CaseSpec& spec = args.spec;
   // request fields
   std::vector<FieldViolation> bad;
@@ -106,12 +106,12 @@ ServiceStatus JobService::Submit(const User& user, SubmitArgs args, JobRecord* o
     bad.push_back(std::move(v));
   }
   // this server's per-job limits
-  bool wall_capped = false;
+  *wall_capped = false;
   if (limits_.max_wall_s > 0) {
     if (spec.stop.max_wall_s > limits_.max_wall_s)
       bad.push_back({"stop.max_wall_s", "must be ≤ " + Num(limits_.max_wall_s) + " s on this server (got " +
                                                  Num(spec.stop.max_wall_s) + ")"});
-    else if ((wall_capped = spec.stop.max_wall_s <= 0))
+    else if ((*wall_capped = spec.stop.max_wall_s <= 0))
       spec.stop.max_wall_s = limits_.max_wall_s;  // unbounded runs get the server's limit
   }
   if (limits_.max_particles > 0 && bad.empty()) {
@@ -128,49 +128,64 @@ ServiceStatus JobService::Submit(const User& user, SubmitArgs args, JobRecord* o
       st.message += (k ? "; " : "") + st.violations[k].field + ": " + st.violations[k].description;
     return st;
   }
+  *job = JobRecord{};
+  job->owner = user.name;
+  job->name = args.name;
+  job->request_id = args.request_id;
+  job->scene = spec.scene;
+  job->preset = spec.preset;
+  job->priority = args.priority;
+  int cores = std::max(1, limits_.cores);
+  job->threads = spec.threads <= 0 ? std::clamp(limits_.default_engine_threads, 1, cores) : std::min(spec.threads, cores);
+  job->case_json = CaseToJson(spec);
+  return ServiceStatus::Ok();
+}
 
-  // quotas
+ServiceStatus JobService::CheckQueueQuota(const User& user, int64_t adding) const {
   if (limits_.max_queued_per_user > 0) {
     int64_t n = 0;
     ServiceStatus st = store_->CountJobs(user.name, JobState::kQueued, &n);
     if (!st.ok()) return st;
-    if (n >= limits_.max_queued_per_user)
+    if (n + adding > limits_.max_queued_per_user)
       return ServiceStatus::Error(ErrorCode::kResourceExhausted,
-                                  "user " + user.name + " already has " + std::to_string(n) +
-                                      " queued jobs (the limit is " + std::to_string(limits_.max_queued_per_user) + ")");
+                                  "user " + user.name + " already has " + std::to_string(n) + " queued jobs" +
+                                      (adding == 1 ? "" : " and asks for " + std::to_string(adding) + " more") +
+                                      " (the limit is " + std::to_string(limits_.max_queued_per_user) + ")");
   }
-  if (limits_.max_queued_total > 0 && scheduler_->stats().queued >= limits_.max_queued_total)
+  if (limits_.max_queued_total > 0 && scheduler_->stats().queued + adding > limits_.max_queued_total)
     return ServiceStatus::Error(ErrorCode::kResourceExhausted,
                                 "the server's queue is full (" + std::to_string(limits_.max_queued_total) + " jobs)");
+  return ServiceStatus::Ok();
+}
 
+void JobService::Accepted(const JobRecord& job, bool wall_capped) {
+  // the case file beside the outputs, for the user's reference (the store holds the authoritative copy)
+  std::error_code ec;
+  std::string dir = JobDirectory(jobs_dir_, job.id);
+  fs::create_directories(dir, ec);
+  std::ofstream(fs::path(dir) / "case.json") << job.case_json;
+  if (wall_capped)
+    store_->AppendLog(job.id, "limit",
+                      "stop.max_wall_s set to this server's limit, " + Num(limits_.max_wall_s) +
+                          " s: the run ends there if its other stop criteria are not met first");
+  spdlog::info("job {}: submitted by {} (scene {}, preset '{}', {} threads, priority {})", job.id, job.owner, job.scene,
+               job.preset, job.threads, job.priority);
+  scheduler_->Enqueue(job);
+}
+
+ServiceStatus JobService::Submit(const User& user, SubmitArgs args, JobRecord* out) {
   JobRecord job;
-  job.owner = user.name;
-  job.name = args.name;
-  job.request_id = args.request_id;
-  job.scene = spec.scene;
-  job.preset = spec.preset;
-  job.priority = args.priority;
-  int cores = std::max(1, limits_.cores);
-  job.threads = spec.threads <= 0 ? std::clamp(limits_.default_engine_threads, 1, cores) : std::min(spec.threads, cores);
-  job.case_json = CaseToJson(spec);
+  bool wall_capped = false;
+  ServiceStatus st = Admit(user, args, &job, &wall_capped);
+  if (!st.ok()) return st;
+  if (!(st = CheckQueueQuota(user, 1)).ok()) return st;
   bool existed = false;
-  ServiceStatus st = store_->InsertJob(&job, &existed);
+  st = store_->InsertJob(&job, &existed);
   if (!st.ok()) return st;
   if (existed) {
     spdlog::info("job {}: resubmitted by {} with the same request_id; returning the existing job", job.id, user.name);
   } else {
-    // the case file beside the outputs, for the user's reference (the store holds the authoritative copy)
-    std::error_code ec;
-    std::string dir = JobDirectory(jobs_dir_, job.id);
-    fs::create_directories(dir, ec);
-    std::ofstream(fs::path(dir) / "case.json") << job.case_json;
-    if (wall_capped)
-      store_->AppendLog(job.id, "limit",
-                        "stop.max_wall_s set to this server's limit, " + Num(limits_.max_wall_s) +
-                            " s: the run ends there if its other stop criteria are not met first");
-    spdlog::info("job {}: submitted by {} (scene {}, preset '{}', {} threads, priority {})", job.id, user.name,
-                 job.scene, job.preset, job.threads, job.priority);
-    scheduler_->Enqueue(job);
+    Accepted(job, wall_capped);
   }
   job.case_json.clear();
   AddQueuePosition(&job);

@@ -34,6 +34,7 @@ struct ServiceLimits {
   int default_engine_threads = 1;   // for a case asking threads = 0 [count]
   int cores = 1;                    // engine-thread budget; a case asking more gets this many [count]
   int workers = 1;                  // [count]
+  std::string executor = "local";   // where jobs run: "local" | "slurm"
 };
 
 struct SubmitArgs {
@@ -117,6 +118,14 @@ class JobService {
   static ServiceStatus ParseJobId(const std::string& text, const std::string& field, int64_t* id);
 
   ServiceStatus Submit(const User& user, SubmitArgs args, JobRecord* out);
+  // Submit's steps, for a study's children: validates the request and the case against this server's
+  // per-job limits (capping an unbounded wall time; *wall_capped says so) and makes the job's record,
+  // not stored yet;
+  ServiceStatus Admit(const User& user, SubmitArgs& args, JobRecord* job, bool* wall_capped) const;
+  // checks that `adding` more queued jobs fit the user's and the server's queue quotas;
+  ServiceStatus CheckQueueQuota(const User& user, int64_t adding) const;
+  // after the store accepted the job: its case file, its log, the queue.
+  void Accepted(const JobRecord& job, bool wall_capped);
   ServiceStatus Get(const User& user, int64_t id, JobRecord* out);
   ServiceStatus List(const User& user, const ListArgs& args, ListResult* out);
   ServiceStatus Cancel(const User& user, int64_t id, JobRecord* out);
@@ -127,6 +136,8 @@ class JobService {
   ServiceStatus Watch(const User& user, int64_t id, uint64_t resume_after_seq, std::function<void()> notify,
                       std::shared_ptr<Watcher>* out);
   void Unwatch(int64_t id, const Watcher* w);
+  // The job's queue position when it is queued (0 otherwise).
+  void AddQueuePosition(JobRecord* j) const;
   ServiceStatus Results(const User& user, int64_t id, const ResultsArgs& args, JobResults* out);
   ServiceStatus Artefacts(const User& user, int64_t id, std::vector<ArtefactInfo>* out);
   ServiceStatus OpenArtefact(const User& user, int64_t id, const std::string& name, ArtefactFile* out);
@@ -137,7 +148,6 @@ class JobService {
  private:
   // Loads a job the user may see; kNotFound otherwise.
   ServiceStatus Visible(const User& user, int64_t id, JobRecord* out);
-  void AddQueuePosition(JobRecord* j) const;
 
   ServiceLimits limits_;
   std::string jobs_dir_;

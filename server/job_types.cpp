@@ -20,6 +20,7 @@ const char* ErrorCodeName(ErrorCode c) {
     case ErrorCode::kUnavailable: return "UNAVAILABLE";
     case ErrorCode::kCancelled: return "CANCELLED";
     case ErrorCode::kInternal: return "INTERNAL";
+    case ErrorCode::kUnimplemented: return "UNIMPLEMENTED";
   }
   return "UNKNOWN";
 }

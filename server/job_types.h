@@ -75,6 +75,33 @@ struct JobRecord {
   std::string error_message;
   std::string stopped_by;       // SUCCEEDED: the stop criterion reached ("max_wall_s": cut by the wall limit)
   int queue_position = 0;       // QUEUED: 1-based predicted start position (computed, not stored)
+  int64_t study_id = 0;         // the study this job is a child of (0: a job of its own)
+  int study_index = 0;          // its 0-based place in the study
+  std::string study_label;      // what varies for it, as overrides ("seed=3", "hydraulics.n=2; soil.x=1")
+  std::string executor_ref;     // the executor's handle of the current attempt (Slurm: the job id; "": none)
+};
+
+// What a study's children run on, and the Slurm settings a study may narrow (empty / 0: the daemon's).
+struct SlurmNarrowing {
+  std::string partition;
+  std::string account;
+  int time_limit_min = 0;  // [min]
+  int cores_per_run = 0;   // [count]
+};
+
+// A study: a parent of child jobs made from one base case (study_plan.h); its state is its children's.
+struct StudyRecord {
+  int64_t id = 0;
+  std::string owner;
+  std::string name;
+  std::string request_id;   // idempotency key ("" for none)
+  std::string kind;         // "ensemble" | "sweep"
+  std::string plan_json;    // the plan as submitted (kind, varied fields and values), for reference
+  std::string base_case_json;  // the resolved base case
+  int64_t submit_ms = 0;    // [Unix ms]
+  bool cancel_requested = false;
+  SlurmNarrowing slurm;
+  int children = 0;         // child jobs [count]
 };
 
 // Aggregates over a run's bond breaks.

@@ -136,6 +136,22 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint-min-interval-s", o.min_checkpoint_interval_s, "floor on a case's checkpoint period [s]")
       ->capture_default_str();
   app.add_option("--log-level", log_level, "trace | debug | info | warn | error")->capture_default_str();
+  // the executor (docs/slurm.md): local worker threads, or a Slurm cluster that shares --data
+  app.add_option("--executor", o.executor, "where jobs run: local (worker threads here) or slurm (sbatch)")
+      ->capture_default_str();
+  app.add_option("--slurm-partitions", o.slurm.partitions, "Slurm partitions a study may use; the first is the default")
+      ->delimiter(',');
+  app.add_option("--slurm-accounts", o.slurm.accounts, "Slurm accounts a study may use; the first is the default")
+      ->delimiter(',');
+  app.add_option("--slurm-time-limit-min", o.slurm.time_limit_min, "per-run Slurm time limit, default and maximum [min] (0: the partition's)")
+      ->capture_default_str();
+  app.add_option("--slurm-cores-per-run", o.slurm.cores_per_run, "cores (engine threads) per run, default and maximum")
+      ->capture_default_str();
+  app.add_option("--slurm-mudcrack", o.slurm.mudcrack, "the mudcrack binary as compute nodes see it (default: beside mudcrackd)");
+  app.add_option("--slurm-bin-dir", o.slurm.bin_dir, "directory of sbatch, squeue, sacct, scancel (default: PATH)");
+  app.add_option("--slurm-poll-s", o.slurm.poll_s, "how often each run is followed with squeue [s]")->capture_default_str();
+  app.add_option("--slurm-max-resubmits", o.slurm.max_resubmits, "resubmissions of a run lost to a node failure or preemption")
+      ->capture_default_str();
 
   CLI::App* user = app.add_subcommand("user", "manage users and their bearer tokens")->require_subcommand(1);
   user->fallthrough();
@@ -202,6 +218,11 @@ int main(int argc, char** argv) {
     if (!st.ok()) return Fail(st);
     for (const auto& u : users) std::printf("%s%s\n", u.name.c_str(), u.admin ? "\tadmin" : "");
     return 0;
+  }
+  if (o.executor == "slurm" && o.slurm.mudcrack.empty()) {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) o.slurm.mudcrack = (self.parent_path() / "mudcrack").string();
   }
   return RunDaemon(o);
 }

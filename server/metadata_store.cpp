@@ -157,6 +157,30 @@ UPDATE jobs SET owner = owner || '~removed' WHERE owner NOT IN (SELECT name FROM
     R"sql(
 ALTER TABLE jobs ADD COLUMN stopped_by TEXT NOT NULL DEFAULT '';  -- StopCriterionReached ('': none)
 )sql",
+    // 4 → 5: studies (a parent of child jobs) and the executor's handle of a job's current attempt.
+    R"sql(
+CREATE TABLE studies(
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  owner TEXT NOT NULL,
+  name TEXT NOT NULL DEFAULT '',
+  request_id TEXT,                          -- idempotency key; NULL for none
+  kind TEXT NOT NULL,                       -- ensemble | sweep
+  plan_json TEXT NOT NULL,                  -- the plan as submitted
+  base_case_json TEXT NOT NULL,             -- the resolved base case
+  submit_ms INTEGER NOT NULL,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  slurm_partition TEXT NOT NULL DEFAULT '', -- per-study narrowing of the daemon's Slurm settings
+  slurm_account TEXT NOT NULL DEFAULT '',
+  slurm_time_limit_min INTEGER NOT NULL DEFAULT 0,
+  slurm_cores_per_run INTEGER NOT NULL DEFAULT 0,
+  children INTEGER NOT NULL) STRICT;
+CREATE INDEX studies_owner ON studies(owner, id);
+ALTER TABLE jobs ADD COLUMN study_id INTEGER REFERENCES studies(id);   -- NULL: a job of its own
+ALTER TABLE jobs ADD COLUMN study_index INTEGER NOT NULL DEFAULT 0;     -- 0-based place in its study
+ALTER TABLE jobs ADD COLUMN study_label TEXT NOT NULL DEFAULT '';       -- what varies for it ("seed=3")
+ALTER TABLE jobs ADD COLUMN executor_ref TEXT NOT NULL DEFAULT '';      -- Slurm job id of the current attempt
+CREATE INDEX jobs_study ON jobs(study_id, study_index) WHERE study_id IS NOT NULL;
+)sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == MetadataStore::kSchemaVersion,
               "one migration per schema version");

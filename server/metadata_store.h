@@ -57,7 +57,7 @@ struct ProgressBatch {
 
 class MetadataStore {
  public:
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
 
   // Opens (creating or migrating) the store at `path`.
   static ServiceStatus Open(const std::string& path, std::unique_ptr<MetadataStore>* out);
@@ -107,6 +107,22 @@ class MetadataStore {
   // After a crash: every RUNNING job goes back to QUEUED, or to CANCELLED when a cancel was asked, or
   // to FAILED after `max_crashes` interrupted runs. Writes one log line per job and returns the ids.
   ServiceStatus RecoverInterrupted(int max_crashes, std::vector<int64_t>* requeued, std::vector<int64_t>* ended);
+
+  // --- studies (store_studies.cpp)
+  // Inserts the study and every child (QUEUED, study_id/index/label set) in one transaction synced to
+  // disk, so that an accepted study has all its children or none. When the owner already has a study
+  // with the same non-empty request_id, fills *study with that one instead and sets *existed.
+  ServiceStatus InsertStudy(StudyRecord* study, std::vector<JobRecord>* children, bool* existed);
+  ServiceStatus GetStudy(int64_t id, StudyRecord* out);
+  // The owner's studies (every owner's for ""), newest first, at most `limit`.
+  ServiceStatus ListStudies(const std::string& owner, int limit, std::vector<StudyRecord>* out);
+  // The study's children in study order (case_json included).
+  ServiceStatus StudyChildren(int64_t study_id, std::vector<JobRecord>* out);
+  // Studies whose cancel was asked and that still have a child that is not final.
+  ServiceStatus StudiesBeingCancelled(std::vector<int64_t>* out);
+  ServiceStatus SetStudyCancelRequested(int64_t id);
+  // The executor's handle of the job's current attempt (Slurm: its job id; "" clears it).
+  ServiceStatus SetExecutorRef(int64_t id, const std::string& ref);
 
   // --- results
   ServiceStatus RecordProgress(int64_t id, const ProgressBatch& batch);

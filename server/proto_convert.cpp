@@ -26,6 +26,7 @@ int RpcCode(ErrorCode c) {
     case ErrorCode::kPermissionDenied: return 7;
     case ErrorCode::kResourceExhausted: return 8;
     case ErrorCode::kFailedPrecondition: return 9;
+    case ErrorCode::kUnimplemented: return 12;
     case ErrorCode::kInternal: return 13;
     case ErrorCode::kUnavailable: return 14;
     case ErrorCode::kUnauthenticated: return 16;
@@ -78,6 +79,10 @@ void JobToProto(const JobRecord& j, v1::Job* out) {
     if (p.has_first_macro_crack) RiseToProto(p.first_macro_crack, q->mutable_first_macro_crack());
   }
   out->set_stopped_by(j.stopped_by);
+  if (j.study_id != 0) {
+    out->set_study_id(std::to_string(j.study_id));
+    out->set_study_label(j.study_label);
+  }
   if (j.error_code != ErrorCode::kOk || !j.error_message.empty()) {
     out->mutable_error()->set_code(RpcCode(j.error_code));
     out->mutable_error()->set_message(j.error_message);
@@ -204,6 +209,68 @@ void ResultsToProto(const JobResults& r, const std::vector<ArtefactInfo>& artefa
   }
   for (const ArtefactInfo& a : artefacts) ArtefactToProto(a, out->add_artefacts());
   if (r.has_summary) SummaryToProto(r.summary, out->mutable_summary());
+}
+
+void StudyToProto(const StudyView& v, bool with_children, v1::Study* out) {
+  out->Clear();
+  const StudyRecord& s = v.study;
+  out->set_id(std::to_string(s.id));
+  out->set_owner(s.owner);
+  out->set_name(s.name);
+  out->set_kind(s.kind);
+  out->set_state(StateToProto(v.counts.state));
+  out->set_submit_time_ms(s.submit_ms);
+  out->set_children_total(static_cast<int32_t>(v.children.size()));
+  out->set_children_queued(v.counts.queued);
+  out->set_children_running(v.counts.running);
+  out->set_children_succeeded(v.counts.succeeded);
+  out->set_children_failed(v.counts.failed);
+  out->set_children_cancelled(v.counts.cancelled);
+  out->set_cancel_requested(s.cancel_requested);
+  out->set_plan_json(s.plan_json);
+  v1::SlurmOptions* slurm = out->mutable_slurm();
+  slurm->set_partition(s.slurm.partition);
+  slurm->set_account(s.slurm.account);
+  slurm->set_time_limit_min(s.slurm.time_limit_min);
+  slurm->set_cores_per_run(s.slurm.cores_per_run);
+  if (!with_children) return;
+  for (const JobRecord& j : v.children) {
+    v1::StudyChild* c = out->add_children();
+    c->set_index(j.study_index);
+    c->set_label(j.study_label);
+    JobToProto(j, c->mutable_job());
+  }
+}
+
+void StudyResultsToProto(const StudyView& v, const StudyTable& t, v1::GetStudyResultsResponse* out) {
+  out->Clear();
+  StudyToProto(v, false, out->mutable_study());
+  const std::vector<StudyMetric>& metrics = StudyMetrics();
+  for (const StudyMetric& m : metrics) out->add_metrics(m.column);
+  for (const StudyRow& r : t.rows) {
+    v1::StudyResultRow* row = out->add_rows();
+    row->set_index(r.job.study_index);
+    row->set_job_id(std::to_string(r.job.id));
+    row->set_label(r.job.study_label);
+    row->set_state(StateToProto(r.job.state));
+    row->set_has_summary(r.has_summary);
+    if (r.has_summary)
+      for (double x : r.values) row->add_values(x);
+    if (r.job.error_code != ErrorCode::kOk || !r.job.error_message.empty()) {
+      row->mutable_error()->set_code(RpcCode(r.job.error_code));
+      row->mutable_error()->set_message(r.job.error_message);
+    }
+  }
+  for (size_t m = 0; m < metrics.size() && m < t.stats.size(); ++m) {
+    v1::StudyMetricStats* s = out->add_stats();
+    s->set_metric(metrics[m].column);
+    s->set_n(t.stats[m].n);
+    s->set_mean(t.stats[m].mean);
+    s->set_stddev(t.stats[m].stddev);
+    s->set_min(t.stats[m].min);
+    s->set_max(t.stats[m].max);
+  }
+  out->set_csv(StudyCsv(t));
 }
 
 }  // namespace mudcrack::server

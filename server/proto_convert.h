@@ -10,6 +10,8 @@
 #include "mudcrack/v1/job.pb.h"
 #include "mudcrack/v1/results.pb.h"
 #include "mudcrack/v1/simulation_service.pb.h"
+#include "mudcrack/v1/study.pb.h"
+#include "study_service.h"
 
 namespace mudcrack::server {
 
@@ -30,6 +32,9 @@ void CracksToProto(const CrackStats& c, v1::CrackStatistics* out);
 void SummaryToProto(const RunSummary& s, v1::Summary* out);
 void ArtefactToProto(const ArtefactInfo& a, v1::Artefact* out);
 void ResultsToProto(const JobResults& r, const std::vector<ArtefactInfo>& artefacts, v1::GetResultsResponse* out);
+// A study, its counts and (with_children) each child's job.
+void StudyToProto(const StudyView& v, bool with_children, v1::Study* out);
+void StudyResultsToProto(const StudyView& v, const StudyTable& t, v1::GetStudyResultsResponse* out);
 
 }  // namespace mudcrack::server
 

@@ -35,6 +35,18 @@ bool ReadFile(const std::string& path, std::string* out) {
 
 int MachineCores() { return std::max(1u, std::thread::hardware_concurrency()); }
 
+// A short tag (FNV-1a of the data directory's absolute path, hex) that makes this daemon's Slurm job
+// names unique on a cluster that several daemons share.
+std::string DataDirTag(const std::string& data_dir) {
+  std::error_code ec;
+  const std::string path = fs::absolute(data_dir, ec).lexically_normal().string();
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : path) h = (h ^ ch) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%08llx", static_cast<unsigned long long>(h & 0xffffffffull));
+  return buf;
+}
+
 }  // namespace
 
 std::string StorePath(const std::string& data_dir) { return (fs::path(data_dir) / "mudcrack.db").string(); }
@@ -60,6 +72,16 @@ ServiceStatus ValidateServerOptions(const ServerOptions& o) {
   range("--max-wall-s", o.max_wall_s, 0, 1e9);
   range("--max-crashes", o.max_crashes, 1, 100);
   range("--checkpoint-min-interval-s", o.min_checkpoint_interval_s, 0, 86400);
+  if (o.executor != "local" && o.executor != "slurm")
+    bad.push_back({"--executor", "one of local, slurm (got \"" + o.executor.substr(0, 40) + "\")"});
+  if (o.executor == "slurm") {
+    range("--slurm-cores-per-run", o.slurm.cores_per_run, 1, 4096);
+    range("--slurm-time-limit-min", o.slurm.time_limit_min, 0, 1 << 24);
+    range("--slurm-poll-s", o.slurm.poll_s, 0.1, 600);
+    range("--slurm-max-resubmits", o.slurm.max_resubmits, 0, 100);
+    if (o.slurm.mudcrack.empty())
+      bad.push_back({"--slurm-mudcrack", "the mudcrack binary as the compute nodes see it is required with executor = slurm"});
+  }
   if (o.tls_cert.empty() != o.tls_key.empty())
     bad.push_back({o.tls_cert.empty() ? "--tls-cert" : "--tls-key", "TLS needs both --tls-cert and --tls-key"});
   if (!o.tls_client_ca.empty() && o.tls_cert.empty()) bad.push_back({"--tls-client-ca", "needs --tls-cert and --tls-key"});
@@ -108,11 +130,18 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
   for (int64_t id : ended) spdlog::warn("job {}: ended after an unclean stop (cancel pending or too many crashes)", id);
 
   // scheduling
-  const int cores = o.cores > 0 ? o.cores : MachineCores();
-  const int per_job = o.engine_threads > 0 ? std::min(o.engine_threads, cores) : std::max(1, cores / o.workers);
+  // with Slurm, a job's threads are its cores on a compute node; the scheduler's budget never binds
+  const bool on_slurm = o.executor == "slurm";
+  const int cores = on_slurm ? std::max(1, o.slurm.cores_per_run) : o.cores > 0 ? o.cores : MachineCores();
+  const int per_job = o.engine_threads > 0 ? std::min(o.engine_threads, cores) : on_slurm ? cores : std::max(1, cores / o.workers);
   s->hub_ = std::make_unique<WatchHub>(s->boot_id_);
+  SlurmConfig slurm = o.slurm;
+  slurm.jobs_dir = jobs_dir;
+  slurm.name_tag = DataDirTag(o.data_dir);
   if (o.runner_factory) {
     s->runner_ = o.runner_factory(s->store_.get(), s->hub_.get(), jobs_dir);
+  } else if (o.executor == "slurm") {
+    s->runner_ = std::make_unique<SlurmRunner>(slurm, s->store_.get());
   } else {
     SimulationRunnerOptions ro;
     ro.jobs_dir = jobs_dir;
@@ -122,7 +151,7 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
   }
   SchedulerOptions so;
   so.workers = o.workers;
-  so.cores = cores;
+  so.cores = on_slurm ? cores * o.workers : cores;
   so.max_running_per_user = o.max_running_per_user;
   s->scheduler_ = std::make_unique<Scheduler>(so, s->store_.get(), s->runner_.get(), s->hub_.get(), s->boot_id_);
   s->auth_ = std::make_unique<Authenticator>(s->store_.get());
@@ -135,11 +164,19 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
   limits.default_engine_threads = per_job;
   limits.cores = cores;
   limits.workers = o.workers;
+  limits.executor = o.executor;
   s->service_ = std::make_unique<JobService>(limits, jobs_dir, s->store_.get(), s->scheduler_.get(), s->hub_.get(),
                                              s->auth_.get());
 
   // gRPC: the service, health checking, reflection; TLS when configured
-  s->grpc_service_ = std::make_unique<SimulationServiceImpl>(s->service_.get());
+  NarrowingCheck check = [slurm, on_slurm](const SlurmNarrowing& n) {
+    if (on_slurm) return CheckSlurmNarrowing(slurm, n);
+    if (n.partition.empty() && n.account.empty() && n.time_limit_min == 0 && n.cores_per_run == 0) return ServiceStatus::Ok();
+    return ServiceStatus::BadField("slurm", "this mudcrackd runs jobs on its own workers (executor = local); Slurm "
+                                            "options need a daemon started with executor = slurm");
+  };
+  s->studies_ = std::make_unique<StudyService>(s->service_.get(), s->store_.get(), jobs_dir, check);
+  s->grpc_service_ = std::make_unique<SimulationServiceImpl>(s->service_.get(), s->studies_.get());
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -188,6 +225,7 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
 
   st = s->scheduler_->Start();
   if (!st.ok()) return st;
+  s->studies_->FinishInterruptedCancels();
 
   if (!o.http_listen.empty()) {
     s->http_ = std::make_unique<HttpEndpoint>(s->service_.get(), o.http_limits);

@@ -16,6 +16,8 @@
 #include "job_runner.h"
 #include "job_service.h"
 #include "metadata_store.h"
+#include "slurm_runner.h"
+#include "study_service.h"
 #include "service_status.h"
 #include "watch_hub.h"
 
@@ -48,6 +50,8 @@ struct ServerOptions {
   double max_wall_s = 0.0;                // per job engine wall time [s] (0: no limit)
   int max_crashes = 3;                    // a job interrupted by this many daemon crashes fails
   double min_checkpoint_interval_s = 5.0; // floor on a case's output.checkpoint_every_s [s]
+  std::string executor = "local";         // where jobs run: "local" (worker threads here) or "slurm"
+  SlurmConfig slurm;                      // executor = slurm: the cluster's settings (jobs_dir is set here)
 
   // Tests: replaces the SimulationRunner (e.g. with a fake that needs no engine).
   std::function<std::unique_ptr<JobRunner>(MetadataStore* store, WatchHub* hub, const std::string& jobs_dir)> runner_factory;
@@ -74,6 +78,7 @@ class Server {
   uint64_t boot_id() const { return boot_id_; }
   MetadataStore* store() { return store_.get(); }
   JobService* service() { return service_.get(); }
+  StudyService* studies() { return studies_.get(); }
   const ServerOptions& options() const { return options_; }
 
  private:
@@ -90,6 +95,7 @@ class Server {
   std::unique_ptr<Scheduler> scheduler_;
   std::unique_ptr<Authenticator> auth_;
   std::unique_ptr<JobService> service_;
+  std::unique_ptr<StudyService> studies_;
   std::unique_ptr<SimulationServiceImpl> grpc_service_;
   std::unique_ptr<grpc::Server> grpc_;
   std::unique_ptr<HttpEndpoint> http_;

@@ -24,6 +24,7 @@ enum class ErrorCode {
   kUnavailable,         // shutting down
   kCancelled,           // a job's run was cancelled
   kInternal,            // a bug, an engine failure or an I/O error
+  kUnimplemented,       // a kind of request this daemon does not build yet
 };
 
 // "INVALID_ARGUMENT", … (the gRPC spelling).

@@ -65,8 +65,9 @@ grpc::ServerUnaryReactor* Unary(grpc::CallbackServerContext* ctx, const grpc::By
   return Done(ctx, st);
 }
 
-// The case of a submit request, resolved (not yet validated).
-ServiceStatus ResolveSubmit(const v1::SubmitJobRequest& req, SubmitArgs* args) {
+// The case of a submit request (a job's or a study's base case), resolved (not yet validated).
+template <class Req>
+ServiceStatus ResolveSubmit(const Req& req, CaseSpec* spec) {
   std::vector<FieldViolation> bad;
   if (req.overrides_size() > kMaxOverrides)
     bad.push_back({"overrides", "at most " + std::to_string(kMaxOverrides) + " (got " + std::to_string(req.overrides_size()) + ")"});
@@ -85,21 +86,21 @@ ServiceStatus ResolveSubmit(const v1::SubmitJobRequest& req, SubmitArgs* args) {
   Status st;
   std::string whole;  // the field that names the case as a whole
   switch (req.source_case()) {
-    case v1::SubmitJobRequest::kCase:
+    case Req::kCase:
       whole = "case";
-      st = ResolveCaseProto(req.case_(), overrides, &args->spec, &problems);
+      st = ResolveCaseProto(req.case_(), overrides, spec, &problems);
       break;
-    case v1::SubmitJobRequest::kCaseJson:
+    case Req::kCaseJson:
       whole = "case_json";
       if (req.case_json().empty()) return ServiceStatus::BadField("case_json", "the case file is empty");
-      st = ResolveCase(req.case_json(), overrides, &args->spec, &problems);
+      st = ResolveCase(req.case_json(), overrides, spec, &problems);
       break;
-    case v1::SubmitJobRequest::kPreset:
+    case Req::kPreset:
       whole = "preset";
       if (req.preset().empty()) return ServiceStatus::BadField("preset", "a preset name is required");
-      st = ResolvePreset(req.preset(), overrides, &args->spec, &problems);
+      st = ResolvePreset(req.preset(), overrides, spec, &problems);
       break;
-    case v1::SubmitJobRequest::SOURCE_NOT_SET:
+    case Req::SOURCE_NOT_SET:
       return ServiceStatus::BadField("source", "one of case, case_json or preset is required");
   }
   if (st.ok()) return ServiceStatus::Ok();
@@ -293,7 +294,7 @@ ServiceStatus SimulationServiceImpl::HandleSubmitJob(grpc::CallbackServerContext
   ServiceStatus st = Begin(ctx, &user);
   if (!st.ok()) return st;
   SubmitArgs args;
-  st = ResolveSubmit(*req, &args);
+  st = ResolveSubmit(*req, &args.spec);
   if (!st.ok()) {
     spdlog::info("submit by {} refused: {}", user.name, st.message);
     return st;
@@ -501,6 +502,7 @@ ServiceStatus SimulationServiceImpl::HandleGetServerInfo(grpc::CallbackServerCon
   resp->set_max_wall_s(l.max_wall_s);
   resp->set_queued(counts.scheduler.queued);
   resp->set_running(counts.scheduler.running);
+  resp->set_executor(service_->limits().executor);
   return st;
 }
 
@@ -509,6 +511,119 @@ grpc::ServerUnaryReactor* SimulationServiceImpl::GetServerInfo(grpc::CallbackSer
   return Unary<v1::GetServerInfoRequest, v1::ServerInfo>(
       ctx, in, out,
       [&](const v1::GetServerInfoRequest* req, v1::ServerInfo* resp) { return HandleGetServerInfo(ctx, req, resp); });
+}
+
+// --- studies
+
+namespace {
+
+ServiceStatus PlanFromProto(const v1::SubmitStudyRequest& req, StudyPlan* plan) {
+  switch (req.plan_case()) {
+    case v1::SubmitStudyRequest::kEnsemble:
+      plan->kind = StudyPlan::Kind::kEnsemble;
+      plan->members = req.ensemble().members();
+      plan->has_first_seed = req.ensemble().has_first_seed();
+      plan->first_seed = req.ensemble().first_seed();
+      return ServiceStatus::Ok();
+    case v1::SubmitStudyRequest::kSweep:
+      plan->kind = StudyPlan::Kind::kSweep;
+      for (const v1::SweepAxis& a : req.sweep().axes())
+        plan->axes.push_back(SweepAxis{a.field(), std::vector<std::string>(a.values().begin(), a.values().end())});
+      return ServiceStatus::Ok();
+    case v1::SubmitStudyRequest::kSpeedVsError: plan->kind = StudyPlan::Kind::kSpeedVsError; return ServiceStatus::Ok();
+    case v1::SubmitStudyRequest::kCalibration: plan->kind = StudyPlan::Kind::kCalibration; return ServiceStatus::Ok();
+    case v1::SubmitStudyRequest::PLAN_NOT_SET: break;
+  }
+  return ServiceStatus::BadField("plan", "one of ensemble or sweep is required");
+}
+
+}  // namespace
+
+ServiceStatus SimulationServiceImpl::HandleSubmitStudy(grpc::CallbackServerContext* ctx, const v1::SubmitStudyRequest* req,
+                                                       v1::Study* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  if (!st.ok()) return st;
+  StudySubmitArgs args;
+  if (!(st = PlanFromProto(*req, &args.plan)).ok()) return st;
+  if (!(st = ResolveSubmit(*req, &args.base)).ok()) return st;
+  args.name = req->name();
+  args.priority = req->priority();
+  args.request_id = req->request_id();
+  args.slurm = SlurmNarrowing{req->slurm().partition(), req->slurm().account(), req->slurm().time_limit_min(),
+                              req->slurm().cores_per_run()};
+  StudyView view;
+  st = studies_->Submit(user, std::move(args), &view);
+  if (!st.ok()) {
+    spdlog::info("study submit by {} refused: {}", user.name, st.ToString());
+    return st;
+  }
+  StudyToProto(view, true, resp);
+  return st;
+}
+grpc::ServerUnaryReactor* SimulationServiceImpl::SubmitStudy(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                             grpc::ByteBuffer* out) {
+  return Unary<v1::SubmitStudyRequest, v1::Study>(
+      ctx, in, out, [&](const v1::SubmitStudyRequest* req, v1::Study* resp) { return HandleSubmitStudy(ctx, req, resp); });
+}
+ServiceStatus SimulationServiceImpl::HandleStudy(grpc::CallbackServerContext* ctx, const std::string& study_id, bool cancel,
+                                                 v1::Study* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(study_id, "study_id", &id);
+  StudyView view;
+  if (st.ok()) st = cancel ? studies_->Cancel(user, id, &view) : studies_->Get(user, id, &view);
+  if (st.ok()) StudyToProto(view, true, resp);
+  return st;
+}
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetStudy(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                          grpc::ByteBuffer* out) {
+  return Unary<v1::GetStudyRequest, v1::Study>(ctx, in, out, [&](const v1::GetStudyRequest* req, v1::Study* resp) {
+    return HandleStudy(ctx, req->study_id(), false, resp);
+  });
+}
+grpc::ServerUnaryReactor* SimulationServiceImpl::CancelStudy(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                             grpc::ByteBuffer* out) {
+  return Unary<v1::CancelStudyRequest, v1::Study>(ctx, in, out, [&](const v1::CancelStudyRequest* req, v1::Study* resp) {
+    return HandleStudy(ctx, req->study_id(), true, resp);
+  });
+}
+ServiceStatus SimulationServiceImpl::HandleListStudies(grpc::CallbackServerContext* ctx, const v1::ListStudiesRequest* req,
+                                                       v1::ListStudiesResponse* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  std::vector<StudyView> views;
+  if (st.ok()) st = studies_->List(user, req->all_users(), req->page_size(), &views);
+  if (st.ok())
+    for (const StudyView& v : views) StudyToProto(v, false, resp->add_studies());
+  return st;
+}
+grpc::ServerUnaryReactor* SimulationServiceImpl::ListStudies(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                                             grpc::ByteBuffer* out) {
+  return Unary<v1::ListStudiesRequest, v1::ListStudiesResponse>(
+      ctx, in, out,
+      [&](const v1::ListStudiesRequest* req, v1::ListStudiesResponse* resp) { return HandleListStudies(ctx, req, resp); });
+}
+ServiceStatus SimulationServiceImpl::HandleGetStudyResults(grpc::CallbackServerContext* ctx,
+                                                           const v1::GetStudyResultsRequest* req,
+                                                           v1::GetStudyResultsResponse* resp) {
+  User user;
+  ServiceStatus st = Begin(ctx, &user);
+  int64_t id = 0;
+  if (st.ok()) st = JobService::ParseJobId(req->study_id(), "study_id", &id);
+  StudyView view;
+  StudyTable table;
+  if (st.ok()) st = studies_->Results(user, id, &view, &table);
+  if (st.ok()) StudyResultsToProto(view, table, resp);
+  return st;
+}
+grpc::ServerUnaryReactor* SimulationServiceImpl::GetStudyResults(grpc::CallbackServerContext* ctx,
+                                                                 const grpc::ByteBuffer* in, grpc::ByteBuffer* out) {
+  return Unary<v1::GetStudyResultsRequest, v1::GetStudyResultsResponse>(
+      ctx, in, out, [&](const v1::GetStudyResultsRequest* req, v1::GetStudyResultsResponse* resp) {
+        return HandleGetStudyResults(ctx, req, resp);
+      });
 }
 
 }  // namespace mudcrack::server

@@ -9,6 +9,7 @@
 #include <atomic>
 
 #include "job_service.h"
+#include "study_service.h"
 #include "mudcrack/v1/simulation_service.grpc.pb.h"
 
 namespace mudcrack::server {
@@ -23,11 +24,16 @@ using ServiceBase =
                 v1::SimulationService::WithRawCallbackMethod_ListArtefacts<
                     v1::SimulationService::WithRawCallbackMethod_DownloadArtefact<
                         v1::SimulationService::WithRawCallbackMethod_GetServerInfo<
-                            v1::SimulationService::Service>>>>>>>>>;
+                            v1::SimulationService::WithRawCallbackMethod_SubmitStudy<
+                                v1::SimulationService::WithRawCallbackMethod_GetStudy<
+                                    v1::SimulationService::WithRawCallbackMethod_ListStudies<
+                                        v1::SimulationService::WithRawCallbackMethod_CancelStudy<
+                                            v1::SimulationService::WithRawCallbackMethod_GetStudyResults<
+                                                v1::SimulationService::Service>>>>>>>>>>>>>>;
 
 class SimulationServiceImpl final : public ServiceBase {
  public:
-  explicit SimulationServiceImpl(JobService* service) : service_(service) {}
+  SimulationServiceImpl(JobService* service, StudyService* studies) : service_(service), studies_(studies) {}
 
   // From now on every call is refused with UNAVAILABLE (the daemon is stopping).
   void BeginShutdown() { shutting_down_ = true; }
@@ -50,6 +56,16 @@ class SimulationServiceImpl final : public ServiceBase {
                                                                 const grpc::ByteBuffer* in) override;
   grpc::ServerUnaryReactor* GetServerInfo(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
                                           grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* SubmitStudy(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                        grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* GetStudy(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                     grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* ListStudies(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                        grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* CancelStudy(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                        grpc::ByteBuffer* out) override;
+  grpc::ServerUnaryReactor* GetStudyResults(grpc::CallbackServerContext* ctx, const grpc::ByteBuffer* in,
+                                            grpc::ByteBuffer* out) override;
 
  private:
   // The unary methods on their parsed requests.
@@ -64,10 +80,18 @@ class SimulationServiceImpl final : public ServiceBase {
                                     v1::ListArtefactsResponse* resp);
   ServiceStatus HandleGetServerInfo(grpc::CallbackServerContext* ctx, const v1::GetServerInfoRequest* req,
                                     v1::ServerInfo* resp);
+  ServiceStatus HandleSubmitStudy(grpc::CallbackServerContext* ctx, const v1::SubmitStudyRequest* req, v1::Study* resp);
+  // GetStudy and CancelStudy (cancel: true).
+  ServiceStatus HandleStudy(grpc::CallbackServerContext* ctx, const std::string& study_id, bool cancel, v1::Study* resp);
+  ServiceStatus HandleListStudies(grpc::CallbackServerContext* ctx, const v1::ListStudiesRequest* req,
+                                  v1::ListStudiesResponse* resp);
+  ServiceStatus HandleGetStudyResults(grpc::CallbackServerContext* ctx, const v1::GetStudyResultsRequest* req,
+                                      v1::GetStudyResultsResponse* resp);
   // Checks shutdown and the caller's token.
   ServiceStatus Begin(grpc::CallbackServerContext* ctx, User* user) const;
 
   JobService* service_;
+  StudyService* studies_;
   std::atomic<bool> shutting_down_{false};
 };
 

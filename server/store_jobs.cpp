@@ -9,6 +9,8 @@ namespace mudcrack::server {
 
 using sql::Exec;
 using sql::Finite;
+using sql::FullSync;
+using sql::InsertJobRow;
 using sql::InsertLog;
 using sql::Internal;
 using sql::kJobColumns;
@@ -24,11 +26,7 @@ ServiceStatus MetadataStore::InsertJob(JobRecord* job, bool* existed) {
   try {
     // an accepted job survives even a power cut: this commit is synced to disk (FULL), the others
     // (progress, state changes that a restart can redo) stay NORMAL
-    Exec(writer_, "PRAGMA synchronous=FULL");
-    struct Restore {
-      sqlite3* db;
-      ~Restore() { sqlite3_exec(db, "PRAGMA synchronous=NORMAL", nullptr, nullptr, nullptr); }
-    } restore{writer_};
+    FullSync full(writer_);
     WriteTxn txn(writer_);
     if (!job->request_id.empty()) {
       Stmt q(writer_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE owner = ? AND request_id = ?").c_str());
@@ -39,22 +37,7 @@ ServiceStatus MetadataStore::InsertJob(JobRecord* job, bool* existed) {
         return ServiceStatus::Ok();
       }
     }
-    int64_t now = NowMs();
-    Stmt s(writer_,
-           "INSERT INTO jobs(owner, name, request_id, scene, preset, case_json, state, priority, threads, submit_ms, "
-           "update_ms) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id");
-    s.Bind(1, job->owner).Bind(2, job->name);
-    if (job->request_id.empty()) s.BindNull(3); else s.Bind(3, job->request_id);
-    s.Bind(4, job->scene).Bind(5, job->preset).Bind(6, job->case_json).Bind(7, static_cast<int>(JobState::kQueued));
-    s.Bind(8, job->priority).Bind(9, job->threads).Bind(10, now).Bind(11, now);
-    if (!s.Step()) throw StoreError("insert job");
-    job->id = s.Int(0);
-    s.Reset();
-    job->state = JobState::kQueued;
-    job->submit_ms = job->update_ms = now;
-    InsertLog(writer_, job->id, "submitted",
-              "accepted from " + job->owner + " (scene " + job->scene + ", " + std::to_string(job->threads) +
-                  (job->threads == 1 ? " thread)" : " threads)"));
+    InsertJobRow(writer_, job);
     txn.Commit();
   } catch (const std::exception& e) {
     return Internal(e);

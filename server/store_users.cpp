@@ -61,6 +61,8 @@ ServiceStatus MetadataStore::RemoveUser(const std::string& name) {
     }
     Stmt a(writer_, "UPDATE jobs SET owner = ? WHERE owner = ?");
     a.Bind(1, name + "~removed-" + std::to_string(user_id)).Bind(2, name).Run();
+    Stmt b(writer_, "UPDATE studies SET owner = ? WHERE owner = ?");  // their studies go with their jobs
+    b.Bind(1, name + "~removed-" + std::to_string(user_id)).Bind(2, name).Run();
     Stmt d(writer_, "DELETE FROM users WHERE id = ?");
     d.Bind(1, user_id).Run();
     return ServiceStatus::Ok();

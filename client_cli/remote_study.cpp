@@ -1,0 +1,303 @@
+// mudcrack study submit | list | show | results | cancel: studies on mudcrackd (an ensemble of packing
+// seeds or a sweep of field values run as child jobs), with the same --server/--token conventions and
+// exit codes as the other remote commands (declarations in remote_parts.h). `show --watch` follows the
+// parent by polling (children done, running, failed); each child is a job that `mudcrack watch` streams.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "display_text.h"
+#include "remote_parts.h"
+
+namespace mudcrack::cli {
+namespace {
+
+struct StudySubmitFlags {
+  ConnectionFlags conn;
+  std::string source;
+  std::vector<std::string> sets;
+  int ensemble = 0;
+  int64_t first_seed = -1;
+  std::vector<std::string> sweeps;  // "field=v1,v2,…"
+  std::string kind;                 // speed-vs-error | calibration (refused by the server: not built)
+  std::string name;
+  int priority = 0;
+  std::string request_id;
+  std::string partition;
+  std::string account;
+  int time_limit_min = 0;
+  int cores_per_run = 0;
+  bool watch = false;
+  bool json = false;
+  bool quiet = false;
+};
+
+std::string Counts(const v1::Study& s) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%d children: %d succeeded, %d failed, %d cancelled, %d running, %d queued",
+                s.children_total(), s.children_succeeded(), s.children_failed(), s.children_cancelled(),
+                s.children_running(), s.children_queued());
+  return buf;
+}
+
+v1::Study GetStudy(RemoteClient& client, const std::string& id) {
+  v1::GetStudyRequest req;
+  req.set_study_id(id);
+  v1::Study s;
+  auto ctx = client.Context();
+  grpc::Status st = client.stub().GetStudy(ctx.get(), req, &s);
+  if (!st.ok()) FailCall("study show " + id, st, client.settings());
+  return s;
+}
+
+// Polls the study until every child ended, printing a line whenever its counts change.
+v1::Study WatchStudy(RemoteClient& client, const std::string& id, bool json) {
+  std::string last;
+  for (;;) {
+    v1::Study s = GetStudy(client, id);
+    s.clear_children();
+    const std::string line = Counts(s);
+    if (line != last) {
+      if (json) std::printf("%s\n", ToJson(s).c_str());
+      else std::printf("study %s %s: %s\n", s.id().c_str(), StateName(s.state()), line.c_str());
+      std::fflush(stdout);
+      last = line;
+    }
+    if (IsFinal(s.state())) return s;
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+  }
+}
+
+void RunStudySubmit(const StudySubmitFlags& f) {
+  v1::SubmitStudyRequest req;
+  if (std::string text; ReadCaseSource(f.source, &text)) req.set_case_json(std::move(text));
+  else req.set_preset(f.source);
+  for (const std::string& s : f.sets) req.add_overrides(s);
+  const int plans = (f.ensemble > 0) + (!f.sweeps.empty()) + (!f.kind.empty());
+  if (plans != 1) Fail(kRemoteInvalid, "give exactly one of --ensemble N, --sweep FIELD=V1,V2,… or --kind");
+  if (f.ensemble > 0) {
+    req.mutable_ensemble()->set_members(f.ensemble);
+    if (f.first_seed >= 0) req.mutable_ensemble()->set_first_seed(static_cast<uint64_t>(f.first_seed));
+  } else if (!f.sweeps.empty()) {
+    for (const std::string& s : f.sweeps) {
+      const size_t eq = s.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == s.size())
+        Fail(kRemoteInvalid, "--sweep takes FIELD=V1,V2,… (e.g. hydraulics.n=1.5,2,2.5; got \"" + s + "\")");
+      v1::SweepAxis* axis = req.mutable_sweep()->add_axes();
+      axis->set_field(s.substr(0, eq));
+      for (size_t at = eq + 1;;) {
+        const size_t comma = s.find(',', at);
+        axis->add_values(s.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+        if (comma == std::string::npos) break;
+        at = comma + 1;
+      }
+    }
+  } else if (f.kind == "speed-vs-error") {
+    req.mutable_speed_vs_error();
+  } else if (f.kind == "calibration") {
+    req.mutable_calibration();
+  } else {
+    Fail(kRemoteInvalid, "--kind: speed-vs-error or calibration (ensembles and sweeps have their own flags; got \"" +
+                             f.kind + "\")");
+  }
+  req.set_name(f.name.empty() ? f.source : f.name);
+  req.set_priority(f.priority);
+  req.set_request_id(f.request_id.empty() ? RandomRequestId() : f.request_id);
+  v1::SlurmOptions* slurm = req.mutable_slurm();
+  slurm->set_partition(f.partition);
+  slurm->set_account(f.account);
+  slurm->set_time_limit_min(f.time_limit_min);
+  slurm->set_cores_per_run(f.cores_per_run);
+
+  RemoteClient client = Connect(f.conn);
+  v1::Study study;
+  grpc::Status st;
+  for (int attempt = 0;; ++attempt) {  // the request id makes a retry return the same study
+    auto ctx = client.Context();
+    st = client.stub().SubmitStudy(ctx.get(), req, &study);
+    if (st.ok() || attempt >= 2 ||
+        (st.error_code() != grpc::StatusCode::UNAVAILABLE && st.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED))
+      break;
+    std::this_thread::sleep_for(std::chrono::seconds(1 << attempt));
+  }
+  if (!st.ok()) FailCall("study submit " + f.source, st, client.settings());
+  if (f.json) std::printf("%s\n", ToJson(study).c_str());
+  else if (f.quiet) std::printf("%s\n", study.id().c_str());
+  else
+    std::printf("submitted study %s (%s, %d children: jobs %s … %s)\n", study.id().c_str(), study.kind().c_str(),
+                study.children_total(), study.children(0).job().id().c_str(),
+                study.children(study.children_size() - 1).job().id().c_str());
+  std::fflush(stdout);
+  if (!f.watch) return;
+  v1::Study final = WatchStudy(client, study.id(), f.json);
+  if (int code = ExitForState(final.state()); code != kRemoteOk) throw CLI::RuntimeError(code);
+}
+
+void RunStudyList(const ConnectionFlags& conn, bool all, bool json) {
+  RemoteClient client = Connect(conn);
+  v1::ListStudiesRequest req;
+  req.set_all_users(all);
+  v1::ListStudiesResponse r;
+  auto ctx = client.Context();
+  grpc::Status st = client.stub().ListStudies(ctx.get(), req, &r);
+  if (!st.ok()) FailCall("study list", st, client.settings());
+  if (json) {
+    std::printf("%s\n", ToJson(r).c_str());
+    return;
+  }
+  std::printf("%-6s %-10s %-9s %-10s %-5s %s\n", "ID", "STATE", "KIND", "OWNER", "AGE", "CHILDREN");
+  for (const v1::Study& s : r.studies())
+    std::printf("%-6s %-10s %-9s %-10s %-5s %s  %s\n", s.id().c_str(), StateName(s.state()), s.kind().c_str(),
+                DisplayText(s.owner(), 10).c_str(), Age(s.submit_time_ms()).c_str(), Counts(s).c_str(),
+                DisplayText(s.name(), 40).c_str());
+}
+
+void RunStudyShow(const ConnectionFlags& conn, const std::string& id, bool json, bool watch) {
+  RemoteClient client = Connect(conn);
+  if (watch) {
+    v1::Study final = WatchStudy(client, id, json);
+    if (int code = ExitForState(final.state()); code != kRemoteOk) throw CLI::RuntimeError(code);
+    return;
+  }
+  v1::Study s = GetStudy(client, id);
+  if (json) {
+    std::printf("%s\n", ToJson(s).c_str());
+    return;
+  }
+  std::printf("study      %s\n", s.id().c_str());
+  std::printf("name       %s\n", DisplayText(s.name()).c_str());
+  std::printf("owner      %s\n", DisplayText(s.owner()).c_str());
+  std::printf("kind       %s  %s\n", s.kind().c_str(), DisplayText(s.plan_json(), 400).c_str());
+  std::printf("state      %s%s\n", StateName(s.state()), s.cancel_requested() ? " (cancel requested)" : "");
+  std::printf("children   %s\n", Counts(s).c_str());
+  std::printf("submitted  %s\n", Time(s.submit_time_ms()).c_str());
+  std::printf("%-5s %-6s %-24s %s\n", "#", "JOB", "VARIES", "STATE");
+  for (const v1::StudyChild& c : s.children())
+    std::printf("%-5d %-6s %-24s %s\n", c.index(), c.job().id().c_str(), DisplayText(c.label(), 24).c_str(),
+                JobLine(c.job()).c_str());
+}
+
+void RunStudyResults(const ConnectionFlags& conn, const std::string& id, bool csv, bool json, const std::string& out) {
+  RemoteClient client = Connect(conn);
+  v1::GetStudyResultsRequest req;
+  req.set_study_id(id);
+  v1::GetStudyResultsResponse r;
+  auto ctx = client.Context();
+  grpc::Status st = client.stub().GetStudyResults(ctx.get(), req, &r);
+  if (!st.ok()) FailCall("study results " + id, st, client.settings());
+  if (!out.empty()) {
+    std::ofstream file(out, std::ios::binary | std::ios::trunc);
+    file << r.csv();
+    if (!file) Fail(kRemoteInvalid, "cannot write " + out);
+    std::fprintf(stderr, "wrote %s (%d rows)\n", out.c_str(), r.rows_size());
+    return;
+  }
+  if (json) {
+    std::printf("%s\n", ToJson(r).c_str());
+    return;
+  }
+  if (csv) {
+    std::fputs(r.csv().c_str(), stdout);
+    return;
+  }
+  std::printf("study %s (%s) %s: %s\n", r.study().id().c_str(), r.study().kind().c_str(), StateName(r.study().state()),
+              Counts(r.study()).c_str());
+  std::printf("%-28s %5s %14s %14s %14s %14s\n", "metric", "n", "mean", "stddev", "min", "max");
+  for (const v1::StudyMetricStats& m : r.stats()) {
+    if (m.n() == 0) {
+      std::printf("%-28s %5d\n", m.metric().c_str(), m.n());
+      continue;
+    }
+    std::printf("%-28s %5d %14.6g %14.6g %14.6g %14.6g\n", m.metric().c_str(), m.n(), m.mean(), m.stddev(), m.min(),
+                m.max());
+  }
+  std::printf("(per-child table: --csv, or --out FILE.csv)\n");
+}
+
+void RunStudyCancel(const ConnectionFlags& conn, const std::string& id) {
+  RemoteClient client = Connect(conn);
+  v1::CancelStudyRequest req;
+  req.set_study_id(id);
+  v1::Study s;
+  auto ctx = client.Context();
+  grpc::Status st = client.stub().CancelStudy(ctx.get(), req, &s);
+  if (!st.ok()) FailCall("study cancel " + id, st, client.settings());
+  std::printf("study %s: cancel requested (%s)\n", s.id().c_str(), Counts(s).c_str());
+}
+
+}  // namespace
+
+void AddStudyCommands(CLI::App& app) {
+  CLI::App* study = app.add_subcommand("study", "Studies on mudcrackd: an ensemble or a sweep run as child jobs")
+                        ->require_subcommand(1);
+
+  auto f = std::make_shared<StudySubmitFlags>();
+  CLI::App* s = study->add_subcommand("submit", "Submit a study over a base case file or preset (prints the study id)");
+  s->add_option("case", f->source, "base case: a case file (protobuf JSON) or preset name")->required();
+  s->add_option("--set", f->sets, "override a field of the base case: dotted.path=value (repeatable)")->allow_extra_args(false);
+  s->add_option("--ensemble", f->ensemble, "an ensemble of N packing seeds (seed, seed + 1, …)");
+  s->add_option("--first-seed", f->first_seed, "the ensemble's first seed (default: the base case's)");
+  s->add_option("--sweep", f->sweeps, "sweep FIELD over values: FIELD=V1,V2,… (repeatable: a grid)")->allow_extra_args(false);
+  s->add_option("--kind", f->kind, "speed-vs-error | calibration (not built yet: the server says so)");
+  s->add_option("--name", f->name, "label for the study (default: the case or preset)");
+  s->add_option("--priority", f->priority, "-10 … 10, every child's")->capture_default_str();
+  s->add_option("--request-id", f->request_id, "idempotency key: resubmitting it returns the same study");
+  s->add_option("--partition", f->partition, "Slurm executor: one of the daemon's partitions");
+  s->add_option("--account", f->account, "Slurm executor: one of the daemon's accounts");
+  s->add_option("--time-limit-min", f->time_limit_min, "Slurm executor: per-child time limit [min], at most the daemon's");
+  s->add_option("--cores-per-run", f->cores_per_run, "Slurm executor: cores per child, at most the daemon's");
+  s->add_flag("--watch,-w", f->watch, "then follow the study until every child ended (exit code from its state)");
+  s->add_flag("--json", f->json, "print the study as JSON");
+  s->add_flag("--quiet,-q", f->quiet, "print only the study id");
+  AddConnectionFlags(s, &f->conn);
+  s->callback([f] { RunStudySubmit(*f); });
+
+  auto list_conn = std::make_shared<ConnectionFlags>();
+  auto list_all = std::make_shared<bool>(false);
+  auto list_json = std::make_shared<bool>(false);
+  CLI::App* l = study->add_subcommand("list", "List your studies, newest first");
+  l->add_flag("--all", *list_all, "every user's studies (admins)");
+  l->add_flag("--json", *list_json, "print the list as JSON");
+  AddConnectionFlags(l, list_conn.get());
+  l->callback([list_conn, list_all, list_json] { RunStudyList(*list_conn, *list_all, *list_json); });
+
+  auto show_conn = std::make_shared<ConnectionFlags>();
+  auto show_id = std::make_shared<std::string>();
+  auto show_json = std::make_shared<bool>(false);
+  auto show_watch = std::make_shared<bool>(false);
+  CLI::App* sh = study->add_subcommand("show", "Show a study: its state, its children's counts and each child");
+  sh->add_option("study", *show_id, "study id")->required();
+  sh->add_flag("--json", *show_json, "print the study as JSON");
+  sh->add_flag("--watch,-w", *show_watch, "follow it until every child ended, a line per change");
+  AddConnectionFlags(sh, show_conn.get());
+  sh->callback([show_conn, show_id, show_json, show_watch] { RunStudyShow(*show_conn, *show_id, *show_json, *show_watch); });
+
+  auto res_conn = std::make_shared<ConnectionFlags>();
+  auto res_id = std::make_shared<std::string>();
+  auto res_csv = std::make_shared<bool>(false);
+  auto res_json = std::make_shared<bool>(false);
+  auto res_out = std::make_shared<std::string>();
+  CLI::App* r = study->add_subcommand("results", "A study's results: mean and spread per figure, the per-child table as CSV");
+  r->add_option("study", *res_id, "study id")->required();
+  r->add_flag("--csv", *res_csv, "print the per-child table (then mean/stddev/min/max/n rows) as CSV");
+  r->add_flag("--json", *res_json, "print rows and statistics as JSON");
+  r->add_option("--out", *res_out, "write the CSV table to this file");
+  AddConnectionFlags(r, res_conn.get());
+  r->callback([res_conn, res_id, res_csv, res_json, res_out] {
+    RunStudyResults(*res_conn, *res_id, *res_csv, *res_json, *res_out);
+  });
+
+  auto cancel_conn = std::make_shared<ConnectionFlags>();
+  auto cancel_id = std::make_shared<std::string>();
+  CLI::App* c = study->add_subcommand("cancel", "Cancel a study: every child that has not ended");
+  c->add_option("study", *cancel_id, "study id")->required();
+  AddConnectionFlags(c, cancel_conn.get());
+  c->callback([cancel_conn, cancel_id] { RunStudyCancel(*cancel_conn, *cancel_id); });
+}
+
+}  // namespace mudcrack::cli

@@ -1,0 +1,183 @@
+// StudyService: a study's expansion into child jobs, its atomic acceptance, cancel and results table
+// (see study_service.h).
+#include "study_service.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "case_convert.h"
+#include "job_runner.h"
+
+namespace mudcrack::server {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMaxListed = 500;
+
+// "children[3] (seed=4): " before each violation of a child's case.
+ServiceStatus ChildProblem(const PlannedChild& c, int index, ServiceStatus st) {
+  const std::string where = "children[" + std::to_string(index) + "] (" + c.label + ")";
+  for (FieldViolation& v : st.violations) v.description = where + ": " + v.description;
+  st.message = where + ": " + st.message;
+  return st;
+}
+
+}  // namespace
+
+StudyService::StudyService(JobService* jobs, MetadataStore* store, std::string jobs_dir, NarrowingCheck check_narrowing)
+    : jobs_(jobs), store_(store), jobs_dir_(std::move(jobs_dir)), check_narrowing_(std::move(check_narrowing)) {}
+
+ServiceStatus StudyService::Submit(const User& user, StudySubmitArgs args, StudyView* out) {
+  if (args.name.size() > 200)
+    return ServiceStatus::BadField("name", "at most 200 bytes (got " + std::to_string(args.name.size()) + ")");
+  std::vector<PlannedChild> planned;
+  ServiceStatus st = ExpandPlan(args.plan, args.base.seed, &planned);
+  if (!st.ok()) return st;
+  if (!(st = check_narrowing_(args.slurm)).ok()) return st;
+
+  // every child is admitted as a job would be: its resolved case validated against this server's limits
+  const std::string base_json = CaseToJson(args.base);
+  std::vector<JobRecord> children;
+  std::vector<bool> capped;
+  for (size_t k = 0; k < planned.size(); ++k) {
+    SubmitArgs child;
+    std::vector<FieldViolation> problems;
+    Status resolved = ResolveCase(base_json, planned[k].overrides, &child.spec, &problems);
+    if (!resolved.ok()) {
+      if (problems.empty()) problems.push_back({"", resolved.message()});
+      for (FieldViolation& v : problems)
+        if (v.field.empty()) v.field = "case";
+      ServiceStatus bad{ErrorCode::kInvalidArgument, problems.front().field + ": " + problems.front().description, problems};
+      return ChildProblem(planned[k], static_cast<int>(k), bad);
+    }
+    child.name = (args.name.empty() ? std::string("study") : args.name) + " #" + std::to_string(k);
+    child.priority = args.priority;
+    JobRecord job;
+    bool wall_capped = false;
+    st = jobs_->Admit(user, child, &job, &wall_capped);
+    if (!st.ok()) return ChildProblem(planned[k], static_cast<int>(k), st);
+    job.study_label = planned[k].label;
+    children.push_back(std::move(job));
+    capped.push_back(wall_capped);
+  }
+  if (args.request_id.size() > 128)
+    return ServiceStatus::BadField("request_id", "at most 128 bytes (got " + std::to_string(args.request_id.size()) + ")");
+  if (!(st = jobs_->CheckQueueQuota(user, static_cast<int64_t>(children.size()))).ok()) return st;
+
+  StudyRecord study;
+  study.owner = user.name;
+  study.name = args.name;
+  study.request_id = args.request_id;
+  study.kind = StudyKindName(args.plan.kind);
+  study.plan_json = PlanToJson(args.plan);
+  study.base_case_json = base_json;
+  study.slurm = args.slurm;
+  bool existed = false;
+  if (!(st = store_->InsertStudy(&study, &children, &existed)).ok()) return st;
+  if (existed) {
+    spdlog::info("study {}: resubmitted by {} with the same request_id; returning the existing study", study.id, user.name);
+  } else {
+    spdlog::info("study {}: submitted by {} ({}, {} children)", study.id, user.name, study.kind, children.size());
+    for (size_t k = 0; k < children.size(); ++k) jobs_->Accepted(children[k], capped[k]);
+  }
+  return Visible(user, study.id, out);
+}
+
+ServiceStatus StudyService::Visible(const User& user, int64_t id, StudyView* out) {
+  ServiceStatus st = store_->GetStudy(id, &out->study);
+  if (!st.ok()) return st;
+  if (!user.admin && out->study.owner != user.name)
+    return ServiceStatus::Error(ErrorCode::kNotFound, "study " + std::to_string(id) + " not found");
+  if (!(st = store_->StudyChildren(id, &out->children)).ok()) return st;
+  for (JobRecord& j : out->children) {
+    j.case_json.clear();
+    jobs_->AddQueuePosition(&j);
+  }
+  out->counts = CountChildren(out->children, out->study.cancel_requested);
+  return ServiceStatus::Ok();
+}
+
+ServiceStatus StudyService::Get(const User& user, int64_t id, StudyView* out) { return Visible(user, id, out); }
+
+ServiceStatus StudyService::List(const User& user, bool all_users, int limit, std::vector<StudyView>* out) {
+  if (limit < 0 || limit > kMaxListed)
+    return ServiceStatus::BadField("page_size", "must be in 0 … " + std::to_string(kMaxListed) + " (got " +
+                                                    std::to_string(limit) + ")");
+  std::vector<StudyRecord> studies;
+  ServiceStatus st = store_->ListStudies(user.admin && all_users ? "" : user.name, limit == 0 ? 50 : limit, &studies);
+  if (!st.ok()) return st;
+  out->clear();
+  for (const StudyRecord& s : studies) {
+    StudyView v;
+    if (!(st = Visible(user, s.id, &v)).ok()) return st;
+    out->push_back(std::move(v));
+  }
+  return ServiceStatus::Ok();
+}
+
+void StudyService::CancelChildren(const User& user, const std::vector<JobRecord>& children) {
+  for (const JobRecord& c : children) {
+    if (IsFinal(c.state)) continue;
+    JobRecord after;
+    ServiceStatus st = jobs_->Cancel(user, c.id, &after);
+    // a child that ended meanwhile is not an error of the study's cancel
+    if (!st.ok() && st.code != ErrorCode::kFailedPrecondition)
+      spdlog::warn("study {}: cancel of child job {} failed: {}", c.study_id, c.id, st.ToString());
+  }
+}
+
+ServiceStatus StudyService::Cancel(const User& user, int64_t id, StudyView* out) {
+  ServiceStatus st = Visible(user, id, out);
+  if (!st.ok()) return st;
+  if (out->counts.queued + out->counts.running == 0)
+    return ServiceStatus::Error(ErrorCode::kFailedPrecondition, "study " + std::to_string(id) + " already " +
+                                                                    JobStateName(out->counts.state) + "; nothing to cancel");
+  // durable first: a daemon stopped in the middle finishes the cancel when it starts again
+  if (!(st = store_->SetStudyCancelRequested(id)).ok()) return st;
+  spdlog::info("study {}: cancel by {}", id, user.name);
+  CancelChildren(user, out->children);
+  return Visible(user, id, out);
+}
+
+void StudyService::FinishInterruptedCancels() {
+  std::vector<int64_t> ids;
+  if (ServiceStatus st = store_->StudiesBeingCancelled(&ids); !st.ok()) {
+    spdlog::error("studies: cannot read the studies being cancelled: {}", st.ToString());
+    return;
+  }
+  User system;
+  system.name = "mudcrackd";
+  system.admin = true;
+  for (int64_t id : ids) {
+    StudyView v;
+    if (!Visible(system, id, &v).ok()) continue;
+    spdlog::info("study {}: finishing the cancel asked before the daemon stopped", id);
+    CancelChildren(system, v.children);
+  }
+}
+
+ServiceStatus StudyService::Results(const User& user, int64_t id, StudyView* view, StudyTable* table) {
+  ServiceStatus st = Visible(user, id, view);
+  if (!st.ok()) return st;
+  table->rows.clear();
+  for (const JobRecord& c : view->children) {
+    StudyRow row;
+    row.job = c;
+    if (c.state == JobState::kSucceeded) {
+      std::ifstream in(fs::path(JobDirectory(jobs_dir_, c.id)) / "summary.json", std::ios::binary);
+      std::stringstream text;
+      text << in.rdbuf();
+      row.has_summary = in && ReadSummaryFigures(text.str(), &row.values);
+    }
+    if (!row.has_summary) row.values.assign(StudyMetrics().size(), 0.0);
+    table->rows.push_back(std::move(row));
+  }
+  AggregateStudy(table);
+  return ServiceStatus::Ok();
+}
+
+}  // namespace mudcrack::server
