@@ -16,6 +16,7 @@
 #include "display_text.h"
 #include "http_dashboard.h"
 #include "http_job_routes.h"
+#include "http_study_routes.h"
 #include "http_json.h"
 #include "proto_convert.h"
 
@@ -183,7 +184,8 @@ ServiceStatus ParseHostPort(const std::string& addr, const std::string& field, s
   return ServiceStatus::Ok();
 }
 
-HttpEndpoint::HttpEndpoint(JobService* service, HttpLimits limits) : service_(service), limits_(limits) {}
+HttpEndpoint::HttpEndpoint(JobService* service, HttpLimits limits, StudyService* studies)
+    : service_(service), studies_(studies), limits_(limits) {}
 
 HttpEndpoint::~HttpEndpoint() { Stop(); }
 
@@ -317,6 +319,7 @@ ServiceStatus HttpEndpoint::Start(const std::string& addr) {
   });
 
   AddJobRoutes(s, service_);
+  if (studies_ != nullptr) AddStudyRoutes(s, service_, studies_);
   AddDashboardRoutes(s);
 
   if (port == 0) {

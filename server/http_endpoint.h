@@ -5,6 +5,7 @@
 //   GET /metrics            → Prometheus text format 0.0.4
 //   GET /healthz            → "ok" (the only JSON-free route without a token)
 //   the dashboard's job routes (http_job_routes.h: whoami, series, events, artefacts, cancel, resubmit)
+//   the study routes (http_study_routes.h: list, get, results, results.csv, cancel)
 //   and its page (http_dashboard.h: /, /dashboard/…, static files, no token)
 // Every other route needs `Authorization: Bearer <token>` and answers with the caller's visibility
 // (401 without a valid token). JSON uses the proto field names and units; times are Unix ms plus an
@@ -20,6 +21,7 @@
 
 #include "http_guard.h"
 #include "job_service.h"
+#include "study_service.h"
 #include "service_status.h"
 
 namespace httplib {
@@ -33,7 +35,8 @@ ServiceStatus ParseHostPort(const std::string& addr, const std::string& field, s
 
 class HttpEndpoint {
  public:
-  explicit HttpEndpoint(JobService* service, HttpLimits limits = {});
+  // studies: the study routes (http_study_routes.h) too, when given.
+  explicit HttpEndpoint(JobService* service, HttpLimits limits = {}, StudyService* studies = nullptr);
   ~HttpEndpoint();
 
   // Binds `addr` (port 0: any free port) and serves on a background thread.
@@ -46,6 +49,7 @@ class HttpEndpoint {
 
  private:
   JobService* service_;
+  StudyService* studies_;
   HttpLimits limits_;
   std::unique_ptr<httplib::Server> http_;
   std::unique_ptr<HttpConnectionGuard> guard_;

@@ -228,7 +228,7 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
   s->studies_->FinishInterruptedCancels();
 
   if (!o.http_listen.empty()) {
-    s->http_ = std::make_unique<HttpEndpoint>(s->service_.get(), o.http_limits);
+    s->http_ = std::make_unique<HttpEndpoint>(s->service_.get(), o.http_limits, s->studies_.get());
     st = s->http_->Start(o.http_listen);
     if (!st.ok()) return st;
   }
