@@ -175,7 +175,7 @@ CREATE TABLE studies(
   slurm_cores_per_run INTEGER NOT NULL DEFAULT 0,
   children INTEGER NOT NULL) STRICT;
 CREATE INDEX studies_owner ON studies(owner, id);
-ALTER TABLE jobs ADD COLUMN study_id INTEGER REFERENCES studies(id);   -- NULL: a job of its own
+ALTER TABLE jobs ADD COLUMN study_id INTEGER;                          -- studies.id; NULL: a job of its own
 ALTER TABLE jobs ADD COLUMN study_index INTEGER NOT NULL DEFAULT 0;     -- 0-based place in its study
 ALTER TABLE jobs ADD COLUMN study_label TEXT NOT NULL DEFAULT '';       -- what varies for it ("seed=3")
 ALTER TABLE jobs ADD COLUMN executor_ref TEXT NOT NULL DEFAULT '';      -- Slurm job id of the current attempt

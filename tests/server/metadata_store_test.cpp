@@ -14,6 +14,11 @@ namespace {
 
 using testing::TempDir;
 
+// Turns a store back into version 4: no studies, no study or executor columns on jobs.
+constexpr const char* kUndoVersion5 =
+    "DROP INDEX jobs_study; ALTER TABLE jobs DROP COLUMN study_id; ALTER TABLE jobs DROP COLUMN study_index; "
+    "ALTER TABLE jobs DROP COLUMN study_label; ALTER TABLE jobs DROP COLUMN executor_ref; DROP TABLE studies; ";
+
 class MetadataStoreTest : public ::testing::Test {
  protected:
   void SetUp() override { ASSERT_TRUE(MetadataStore::Open(Path(), &store_).ok()); }
@@ -260,7 +265,7 @@ TEST_F(MetadataStoreTest, VersionOneStoreIsMigratedToTheCrackHistoryKeepingItsJo
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(Path().c_str(), &db), SQLITE_OK);
-    std::string sql = "DROP TABLE block_rises; DROP TABLE crack_history;";
+    std::string sql = std::string(kUndoVersion5) + "DROP TABLE block_rises; DROP TABLE crack_history;";
     for (const char* c : {"p_max_blocks", "p_macro_blocks", "p_macro_break", "p_macro_bond", "p_macro_time", "p_macro_w",
                           "p_macro_x", "p_macro_y", "p_macro_z", "stopped_by"})
       sql += std::string(" ALTER TABLE jobs DROP COLUMN ") + c + ";";
@@ -325,13 +330,13 @@ TEST_F(MetadataStoreTest, VersionTwoStoreIsMigratedArchivingTheJobsOfUsersRemove
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(Path().c_str(), &db), SQLITE_OK);
-    const char* sql =
+    const std::string sql = std::string(kUndoVersion5) +
         "CREATE TABLE users_v2(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE, token_hash TEXT NOT NULL UNIQUE, "
         "admin INTEGER NOT NULL DEFAULT 0, created_ms INTEGER NOT NULL) STRICT;"
         "INSERT INTO users_v2 SELECT * FROM users; DROP TABLE users; ALTER TABLE users_v2 RENAME TO users;"
         "ALTER TABLE jobs DROP COLUMN stopped_by; PRAGMA user_version = 2;";
     char* err = nullptr;
-    ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
     sqlite3_close(db);
   }
   ASSERT_TRUE(MetadataStore::Open(Path(), &store_).ok());
@@ -411,8 +416,8 @@ TEST_F(MetadataStoreTest, AFinishedJobKeepsTheStopCriterionItReachedAndAVersionT
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(Path().c_str(), &db), SQLITE_OK);
     char* err = nullptr;
-    ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE jobs DROP COLUMN stopped_by; PRAGMA user_version = 3;", nullptr, nullptr, &err),
-              SQLITE_OK)
+    const std::string sql = std::string(kUndoVersion5) + "ALTER TABLE jobs DROP COLUMN stopped_by; PRAGMA user_version = 3;";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK)
         << (err ? err : "");
     sqlite3_close(db);
   }
