@@ -9,7 +9,8 @@
 #   deploy/slurm-test-cluster.sh env   [DIR]   print `export SLURM_CONF=…`
 #   deploy/slurm-test-cluster.sh check         exit 0 when the Slurm and munge binaries are installed
 # DIR defaults to $MUDCRACK_SLURM_DIR, else /tmp/mudcrack-slurm. The cluster has one partition, `debug`
-# (default), on this host with all of its CPUs; the controller listens on port 16817, slurmd on 16818.
+# (default), on this host with all of its CPUs. Its two ports (controller, slurmd) come from DIR
+# (16800 + 2 (cksum(DIR) mod 500)), so that clusters of two checkouts can run side by side.
 # Runs as root (slurmd must), or as a user that may start munged and slurmd.
 set -euo pipefail
 
@@ -35,6 +36,7 @@ running() {  # running <pidfile>
 write_config() {
   local host cpus mem
   host=$(hostname -s)
+  local base=$((16800 + 2 * ($(printf %s "$dir" | cksum | cut -d' ' -f1) % 500)))
   cpus=$(nproc)
   mem=$(awk '/MemTotal/ {printf "%d", $2 / 1024 * 0.8}' /proc/meminfo)
   mkdir -p "$dir"/{state,spool,log,munge}
@@ -43,8 +45,8 @@ write_config() {
 # written by deploy/slurm-test-cluster.sh: a one-node test cluster
 ClusterName=mudcrack-test
 SlurmctldHost=$host
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$base
+SlurmdPort=$((base + 1))
 SlurmUser=$(id -un)
 SlurmdUser=root
 AuthType=auth/munge

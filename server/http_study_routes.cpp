@@ -58,16 +58,21 @@ void AddStudyRoutes(httplib::Server& s, JobService* service, StudyService* studi
     Reply(res, st, body);
   });
 
-  s.Get(R"(/api/v1/studies/([^/]+))", [service, studies](const httplib::Request& req, httplib::Response& res) {
-    User user;
-    int64_t id = 0;
-    if (!StudyRequest(*service, req, res, &user, &id)) return;
-    StudyView v;
-    ServiceStatus st = studies->Get(user, id, &v);
-    v1::Study m;
-    if (st.ok()) StudyToProto(v, true, &m);
-    Reply(res, st, st.ok() ? json{{"study", MessageJson(m)}} : json{});
-  });
+  // the study with its children, after a cancel when `cancel`
+  auto study = [service, studies](bool cancel) {
+    return [service, studies, cancel](const httplib::Request& req, httplib::Response& res) {
+      User user;
+      int64_t id = 0;
+      if (!StudyRequest(*service, req, res, &user, &id)) return;
+      StudyView v;
+      ServiceStatus st = cancel ? studies->Cancel(user, id, &v) : studies->Get(user, id, &v);
+      v1::Study m;
+      if (st.ok()) StudyToProto(v, true, &m);
+      Reply(res, st, st.ok() ? json{{"study", MessageJson(m)}} : json{});
+    };
+  };
+  s.Get(R"(/api/v1/studies/([^/]+))", study(false));
+  s.Post(R"(/api/v1/studies/([^/]+)/cancel)", study(true));
 
   auto results = [service, studies](bool csv) {
     return [service, studies, csv](const httplib::Request& req, httplib::Response& res) {
@@ -94,17 +99,6 @@ void AddStudyRoutes(httplib::Server& s, JobService* service, StudyService* studi
   };
   s.Get(R"(/api/v1/studies/([^/]+)/results)", results(false));
   s.Get(R"(/api/v1/studies/([^/]+)/results\.csv)", results(true));
-
-  s.Post(R"(/api/v1/studies/([^/]+)/cancel)", [service, studies](const httplib::Request& req, httplib::Response& res) {
-    User user;
-    int64_t id = 0;
-    if (!StudyRequest(*service, req, res, &user, &id)) return;
-    StudyView v;
-    ServiceStatus st = studies->Cancel(user, id, &v);
-    v1::Study m;
-    if (st.ok()) StudyToProto(v, true, &m);
-    Reply(res, st, st.ok() ? json{{"study", MessageJson(m)}} : json{});
-  });
 }
 
 }  // namespace mudcrack::server

@@ -239,6 +239,11 @@ ServiceStatus Server::BuildAndStart(const ServerOptions& options, std::unique_pt
                MUDCRACK_VERSION, o.listen, s->port_, o.tls_cert.empty() ? "" : ", TLS", o.data_dir, o.workers, cores,
                per_job, s->boot_id_);
   if (s->http_) spdlog::info("dashboard HTTP endpoint on {} (port {})", o.http_listen, s->http_->port());
+  if (on_slurm)
+    spdlog::info("executor: Slurm (partition {}, {} cores per run, time limit {}); runs `{} run`; job names {}-<job id>",
+                 slurm.partitions.empty() ? "the cluster's default" : slurm.partitions[0], slurm.cores_per_run,
+                 slurm.time_limit_min > 0 ? std::to_string(slurm.time_limit_min) + " min" : "the partition's",
+                 slurm.mudcrack, SlurmJobNamePrefix(slurm));
   if (users.empty()) spdlog::warn("no users yet: add one with `mudcrackd user add NAME --data {}`", o.data_dir);
   Server* raw = s.get();
   s->sweeper_ = std::thread([raw] { raw->SweepRemovedUsers(); });

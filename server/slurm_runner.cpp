@@ -137,11 +137,13 @@ std::string SlurmRunner::Bin(const char* name) const {
   return config_.bin_dir.empty() ? std::string(name) : (fs::path(config_.bin_dir) / name).string();
 }
 
-std::string SlurmRunner::JobName(int64_t id) const {
-  return "mudcrack-" + (config_.name_tag.empty() ? std::string() : config_.name_tag + "-") + std::to_string(id);
+std::string SlurmJobNamePrefix(const SlurmConfig& config) {
+  return config.name_tag.empty() ? std::string("mudcrack") : "mudcrack-" + config.name_tag;
 }
 
-ServiceStatus SlurmRunner::Submit(const JobRecord& job, const SlurmNarrowing& n, bool resume, std::string* ref) {
+std::string SlurmRunner::JobName(int64_t id) const { return SlurmJobNamePrefix(config_) + "-" + std::to_string(id); }
+
+ServiceStatus SlurmRunner::Submit(const JobRecord& job, const SlurmNarrowing& n, std::string* ref) {
   const std::string dir = JobDirectory(config_.jobs_dir, job.id);
   const std::string partition = !n.partition.empty() ? n.partition : config_.partitions.empty() ? "" : config_.partitions[0];
   const std::string account = !n.account.empty() ? n.account : config_.accounts.empty() ? "" : config_.accounts[0];
@@ -151,9 +153,8 @@ ServiceStatus SlurmRunner::Submit(const JobRecord& job, const SlurmNarrowing& n,
   // keeps no accounting and has forgotten the job)
   std::ostringstream script;
   script << "#!/bin/sh\n"
-         << "# written by mudcrackd for job " << job.id << (resume ? " (resumed from its checkpoint)" : "") << "\n"
-         << "'" << config_.mudcrack << "' run case.json --out . --quiet --threads " << cores
-         << (resume ? " --resume" : "") << "\n"
+         << "# written by mudcrackd for job " << job.id << "\n"
+         << "'" << config_.mudcrack << "' run case.json --out . --quiet --threads " << cores << "\n"
          << "rc=$?\n"
          << "echo $rc > slurm-$SLURM_JOB_ID.exit\n"
          << "exit $rc\n";
@@ -255,14 +256,13 @@ RunOutcome SlurmRunner::Run(const JobRecord& job, RunControl& control) {
                    ? Outcome(RunOutcome::Kind::kCancelled, ErrorCode::kCancelled, "cancelled before it was submitted to Slurm")
                    : Outcome(RunOutcome::Kind::kInterrupted, ErrorCode::kOk, "");
       }
-      const bool resume = fs::exists(fs::path(dir) / SimulationRunner::kCheckpointFile);
-      ServiceStatus st = Submit(job, narrowing, resume, &ref);
+      ServiceStatus st = Submit(job, narrowing, &ref);
       if (!st.ok()) {
         spdlog::warn("job {}: {}", id, st.message);
         return Outcome(RunOutcome::Kind::kFailed, st.code, st.message);
       }
       store_->SetExecutorRef(id, ref);
-      store_->AppendLog(id, "slurm", "submitted as Slurm job " + ref + (resume ? ", resuming from its checkpoint" : ""));
+      store_->AppendLog(id, "slurm", "submitted as Slurm job " + ref + (resubmits > 0 ? " (again)" : ""));
       spdlog::info("job {}: submitted as Slurm job {}", id, ref);
       unknown_polls = 0;
     }

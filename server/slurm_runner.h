@@ -5,7 +5,7 @@
 //   COMPLETED → SUCCEEDED (the summary from the run's summary.json);  FAILED, OUT_OF_MEMORY → FAILED
 //   with the exit code and the tail of the Slurm output;  TIMEOUT, DEADLINE → FAILED naming the limit;
 //   CANCELLED (a scancel from outside) → CANCELLED;  NODE_FAIL, PREEMPTED, BOOT_FAIL → submitted again
-//   (at most max_resubmits times), resuming from the run's last checkpoint when it wrote one.
+//   (at most max_resubmits times), from the start (`mudcrack run` writes no checkpoint to resume from).
 // A user's cancel calls `scancel`. A daemon stop leaves the Slurm job running: the job goes back to the
 // queue with its Slurm id (executor_ref) and the next start re-adopts it (by id, or by its unique job
 // name when the daemon died between sbatch and storing the id), so no child runs twice.
@@ -39,6 +39,8 @@ struct SlurmConfig {
   std::string name_tag;                 // makes job names unique to this data directory
 };
 
+// "mudcrack-<name_tag>": a job's Slurm name is this, "-", its id.
+std::string SlurmJobNamePrefix(const SlurmConfig& config);
 // Checks a study's narrowing against the config: kInvalidArgument naming slurm.<field>.
 ServiceStatus CheckSlurmNarrowing(const SlurmConfig& config, const SlurmNarrowing& n);
 // Where Slurm's state names go: "run" (keep following), "succeeded", "failed", "cancelled", "lost"
@@ -59,7 +61,7 @@ class SlurmRunner : public JobRunner {
     std::string state;   // Slurm's state name (COMPLETED, …)
     int exit_code = -1;  // the run's exit code when known
   };
-  ServiceStatus Submit(const JobRecord& job, const SlurmNarrowing& n, bool resume, std::string* ref);
+  ServiceStatus Submit(const JobRecord& job, const SlurmNarrowing& n, std::string* ref);
   Query Ask(const std::string& ref, const std::string& dir) const;
   std::string FindByName(int64_t id) const;
   void Scancel(const std::string& ref) const;

@@ -5,6 +5,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+set(MUDCRACK_SLURM_DIR ${CMAKE_BINARY_DIR}/slurm-test-cluster)
 file(GLOB_RECURSE MUDCRACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${MUDCRACK_TEST_SOURCES})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
@@ -27,8 +28,20 @@ foreach(src ${MUDCRACK_TEST_SOURCES})
     MUDCRACK_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
     MUDCRACK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MUDCRACK_TESTDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  if(rel STREQUAL "server/slurm_runner_test.cpp")
+    # the Slurm executor's tests share one test cluster: one at a time, stopped after the last
+    target_compile_definitions(${name} PRIVATE MUDCRACK_SLURM_DIR="${MUDCRACK_SLURM_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} RESOURCE_LOCK slurm_cluster
+                         FIXTURES_REQUIRED slurm_cluster TIMEOUT 900)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
+
+# The one-node Slurm cluster of tests/server/slurm_runner_test.cpp (deploy/slurm-test-cluster.sh): the
+# tests start it when it is not up; this stops it after the last of them (a no-op when none started it).
+add_test(NAME slurm_test_cluster_stop COMMAND bash ${CMAKE_SOURCE_DIR}/deploy/slurm-test-cluster.sh stop ${MUDCRACK_SLURM_DIR})
+set_tests_properties(slurm_test_cluster_stop PROPERTIES LABELS integration FIXTURES_CLEANUP slurm_cluster RESOURCE_LOCK slurm_cluster)
 
 # The dashboard page in a real browser: headless Chromium driven by Selenium (Debian's chromium,
 # chromium-driver and python3-selenium, from deploy/install-deps.sh) against a real daemon and demo run.

@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -299,6 +300,61 @@ inline std::string NewUser(MetadataStore* store, const std::string& name, bool a
   std::string token = NewToken();
   return store->AddUser(name, HashToken(token), admin, nullptr).ok() ? token : "";
 }
+
+// The real mudcrackd as a child process on a free loopback port, with its data directory, for tests
+// that need several daemons (or several starts of one) side by side.
+class Daemon {
+ public:
+  // `scratch` holds its output files; `data` is its --data.
+  Daemon(std::string bin_dir, std::string scratch, std::string data)
+      : bin_(std::move(bin_dir)), scratch_(std::move(scratch)), data_(std::move(data)) {}
+
+  // Starts it with `flags` (and `env`) and waits until it listens; false (with its stderr in *why) otherwise.
+  bool Start(const std::vector<std::string>& flags, const std::vector<std::string>& env, std::string* why) {
+    process_ = std::make_unique<Subprocess>();
+    std::vector<std::string> argv = {bin_ + "/mudcrackd", "--listen", "127.0.0.1:0", "--data", data_};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    ++starts_;
+    const std::string base = scratch_ + "/" + std::filesystem::path(data_).filename().string() + std::to_string(starts_);
+    if (!process_->Start(argv, base + ".out", base + ".err", env)) return false;
+    const std::regex listening(R"(\(port (\d+)\))");
+    std::smatch m;
+    std::string out;
+    const bool up = WaitFor([&] { return std::regex_search(out = process_->out(), m, listening); }, std::chrono::seconds(30));
+    if (!up) {
+      *why = process_->err();
+      return false;
+    }
+    port_ = std::stoi(m[1]);
+    stub_ = Stub(port_);
+    return true;
+  }
+  // A new user's token (`mudcrackd user add`).
+  std::string AddUser(const std::string& name) {
+    CommandResult r = RunCommand({bin_ + "/mudcrackd", "user", "add", name, "--data", data_}, scratch_);
+    return r.out.substr(0, r.out.find('\n'));
+  }
+  void Kill9() {
+    process_->Signal(SIGKILL);
+    process_->Wait(std::chrono::seconds(10));
+  }
+  // SIGTERM; its exit code (−1 when it did not stop within 60 s).
+  int Stop() {
+    process_->Signal(SIGTERM);
+    return process_->Wait(std::chrono::seconds(60)) ? process_->exit_code() : -1;
+  }
+  std::string err() const { return process_ ? process_->err() : ""; }
+  v1::SimulationService::Stub& stub() { return *stub_; }
+  int port() const { return port_; }
+  const std::string& data() const { return data_; }
+
+ private:
+  std::string bin_, scratch_, data_;
+  std::unique_ptr<Subprocess> process_;
+  int starts_ = 0;
+  int port_ = 0;
+  std::unique_ptr<v1::SimulationService::Stub> stub_;
+};
 
 }  // namespace mudcrack::server::testing
 
