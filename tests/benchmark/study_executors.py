@@ -104,6 +104,7 @@ def main():
     ap.add_argument("--set", action="append", default=[], dest="sets")
     ap.add_argument("--out")
     a = ap.parse_args()
+    a.bin_dir = os.path.abspath(a.bin_dir)
     out = a.out or tempfile.mkdtemp(prefix="study-executors-")
     os.makedirs(out, exist_ok=True)
     cluster = os.path.join(out, "slurm")
@@ -132,8 +133,10 @@ def main():
     sover = sum(c["span_s"] - c["engine_s"] for c in schildren) / n
     print(f"{n} children, {same} identical through both executors")
     print(f"ensemble wall time (submit to last child ended): local {lwall:.1f} s, Slurm {swall:.1f} s")
-    print(f"per child, start-to-end minus the engine's own wall time: local {lover:.2f} s, Slurm {sover:.2f} s "
-          f"(Slurm's overhead per child {sover - lover:+.2f} s over the local workers')")
+    smin = min(c["span_s"] - c["engine_s"] for c in schildren)
+    print(f"per child, start-to-end minus the engine's own wall time: local mean {lover:.2f} s; Slurm mean "
+          f"{sover:.2f} s (with the wait in Slurm's queue: all children are submitted at once), least {smin:.2f} s")
+    print(f"ensemble difference per child: {(swall - lwall) / n:+.2f} s")
     print(f"outputs in {out}")
     return 0 if same == n and n == a.members else 1
 

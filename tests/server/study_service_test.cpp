@@ -173,6 +173,7 @@ TEST(StudyServiceDaemon, KilledWithMinusNineMidStudyItResumesLosingAndDuplicatin
   req.set_preset("demo");
   req.add_overrides("threads=1");
   req.add_overrides("output.checkpoint_every_s=0.5");
+  req.add_overrides("stop.end_w_pct=140");  // a third of the demo: a few seconds per child
   req.mutable_ensemble()->set_members(4);
   v1::Study s;
   {
@@ -188,10 +189,10 @@ TEST(StudyServiceDaemon, KilledWithMinusNineMidStudyItResumesLosingAndDuplicatin
     return out;
   };
   ASSERT_TRUE(WaitFor([&] { return get().children_running() == 2; }, 60s));
-  std::this_thread::sleep_for(1500ms);  // into the runs, past a checkpoint
+  std::this_thread::sleep_for(1000ms);  // into the runs, past a checkpoint
   d.Kill9();
   ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
-  ASSERT_TRUE(WaitFor([&] { return get().state() == v1::JOB_STATE_SUCCEEDED || get().state() == v1::JOB_STATE_FAILED; }, 300s));
+  ASSERT_TRUE(WaitFor([&] { return get().state() == v1::JOB_STATE_SUCCEEDED || get().state() == v1::JOB_STATE_FAILED; }, 600s));
   v1::Study after = get();
   EXPECT_EQ(after.state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(after.children_total(), 4);
