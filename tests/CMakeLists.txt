@@ -2,12 +2,20 @@
 # Labels: files under tests/server/ or tests/client_cli/ or named *_integration_test.cpp → integration;
 # named *_slow_test.cpp → slow; everything else → unit. `deploy/test.sh` runs them all (SKIP_SLOW=1: all but slow).
 # tests/python/: the Python client's pytest files, registered by tests/python/CMakeLists.txt with the same labels.
+# MUDCRACK_TEST_AREAS: the folders of tests/ whose suites this build builds and registers (default: all;
+# deploy/test-sanitizers.sh: server;client_cli;proto;python), so that `ctest` runs exactly what was built.
+set(MUDCRACK_TEST_AREAS "engine;proto;server;client_cli;python;benchmark" CACHE STRING
+    "Folders of tests/ whose suites are built and registered")
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE MUDCRACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${MUDCRACK_TEST_SOURCES})
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+  string(REGEX REPLACE "/.*" "" area ${rel})
+  if(NOT area IN_LIST MUDCRACK_TEST_AREAS)
+    continue()
+  endif()
   string(REGEX REPLACE "\\.cpp$" "" name ${rel})
   string(REPLACE "/" "_" name ${name})
   if(rel MATCHES "_slow_test\\.cpp$")
@@ -33,14 +41,18 @@ endforeach()
 # The dashboard page in a real browser: headless Chromium driven by Selenium (Debian's chromium,
 # chromium-driver and python3-selenium, from deploy/install-deps.sh) against a real daemon and demo run.
 # Debian's own python3 (/usr/bin first: a pyenv shim earlier on PATH lacks the Debian modules).
-find_program(MUDCRACK_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-find_program(MUDCRACK_SYSTEM_PYTHON3 python3 REQUIRED)
-add_test(NAME server_dashboard_browser
-         COMMAND ${MUDCRACK_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/server/dashboard/dashboard_browser_test.py ${CMAKE_BINARY_DIR}/bin)
-set_tests_properties(server_dashboard_browser PROPERTIES LABELS integration TIMEOUT 1500)
+if("server" IN_LIST MUDCRACK_TEST_AREAS)
+  find_program(MUDCRACK_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(MUDCRACK_SYSTEM_PYTHON3 python3 REQUIRED)
+  add_test(NAME server_dashboard_browser
+           COMMAND ${MUDCRACK_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/server/dashboard/dashboard_browser_test.py ${CMAKE_BINARY_DIR}/bin)
+  set_tests_properties(server_dashboard_browser PROPERTIES LABELS integration TIMEOUT 1500)
+endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/CMakeLists.txt)
+if("benchmark" IN_LIST MUDCRACK_TEST_AREAS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmark/CMakeLists.txt)
   add_subdirectory(benchmark)
 endif()
 
-add_subdirectory(python)  # the Python client's pytest suites
+if("python" IN_LIST MUDCRACK_TEST_AREAS)
+  add_subdirectory(python)  # the Python client's pytest suites
+endif()
