@@ -11,7 +11,17 @@ namespace mudcrack {
 namespace {
 
 // HDF5 prints its error stack to stderr by default; the stack (per thread) is read back instead.
-void Quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+// First, before the library's first call (every call goes through this file and starts here): no clean-up
+// of HDF5 at the process's exit. When a flush fails (a full disk), HDF5 1.10.8's H5Fclose fails and leaves
+// the file half-released ("slist already enabled?" on the next one); its exit handler H5_term_library then
+// closes it again and crashes in H5F__close_cb (a null read; seen as ASan's SEGV report in mudcrackd after
+// the full-disk test). Every file this program opens is closed by H5File, so that handler has nothing
+// else to do.
+void Quiet() {
+  static const bool no_exit_cleanup = H5dont_atexit() >= 0;
+  (void)no_exit_cleanup;
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 herr_t TakeMessage(unsigned n, const H5E_error2_t* err, void* out) {
   auto* msg = static_cast<std::string*>(out);
