@@ -398,7 +398,12 @@ TEST_F(MudcrackdTest, OnAFullDiskSubmitIsRefusedAndARunningJobFailsWithAReasonOn
                           {"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice,
                            "HOME=" + dir_.path()}));
   disk.Fill();
-  EXPECT_TRUE(WaitFor([&] { return daemon_->err().find("not stored") != std::string::npos; }, 60s)) << daemon_->err();
+  // the first write that fails: a progress flush, else at the latest the run's files or its outcome when
+  // it ends (the job then ends FAILED). No time window: under a sanitizer or a load the demo run takes
+  // minutes; the bound catches a hang only
+  EXPECT_TRUE(WaitFor(
+      [&] { return daemon_->err().find("not stored") != std::string::npos || Final(Get(alice, job.id())); }, 600s))
+      << daemon_->err();
   std::this_thread::sleep_for(2s);
   EXPECT_NE(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
   disk.Free();
