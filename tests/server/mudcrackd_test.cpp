@@ -407,7 +407,8 @@ TEST_F(MudcrackdTest, OnAFullDiskSubmitIsRefusedAndARunningJobFailsWithAReasonOn
   std::this_thread::sleep_for(2s);
   EXPECT_NE(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
   disk.Free();
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 90s)) << daemon_->err();
+  // the rest of the run (under a sanitizer it ends up to two minutes later); the bound catches a hang only
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 600s)) << daemon_->err();
   const v1::Job end = Get(alice, job.id());
   EXPECT_EQ(end.state(), v1::JOB_STATE_FAILED) << end.error().message();
   EXPECT_NE(end.error().message().find("not"), std::string::npos) << end.error().message();
