@@ -7,7 +7,11 @@ if(MUDCRACK_NATIVE)
   target_compile_options(mudcrack_options INTERFACE -march=native)
 endif()
 if(MUDCRACK_SANITIZE)
-  set(MUDCRACK_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -Wno-maybe-uninitialized: GCC's manual warns that sanitizers raise the rate of false positives of that
+  # warning; with them, GCC 12 reports std::function members inside libstdc++'s <regex> (included through
+  # httplib.h) as maybe uninitialized. The plain build keeps the warning.
+  set(MUDCRACK_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+      -Wno-maybe-uninitialized)
   if(MUDCRACK_SANITIZE_ENGINE)
     target_compile_options(mudcrack_options INTERFACE ${MUDCRACK_SANITIZE_FLAGS})
   else()
