@@ -398,11 +398,17 @@ TEST_F(MudcrackdTest, OnAFullDiskSubmitIsRefusedAndARunningJobFailsWithAReasonOn
                           {"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice,
                            "HOME=" + dir_.path()}));
   disk.Fill();
-  EXPECT_TRUE(WaitFor([&] { return daemon_->err().find("not stored") != std::string::npos; }, 60s)) << daemon_->err();
+  // the first write that fails: a progress flush, else at the latest the run's files or its outcome when
+  // it ends (the job then ends FAILED). No time window: under a sanitizer or a load the demo run takes
+  // minutes; the bound catches a hang only
+  EXPECT_TRUE(WaitFor(
+      [&] { return daemon_->err().find("not stored") != std::string::npos || Final(Get(alice, job.id())); }, 600s))
+      << daemon_->err();
   std::this_thread::sleep_for(2s);
   EXPECT_NE(Get(alice, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
   disk.Free();
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 90s)) << daemon_->err();
+  // the rest of the run (under a sanitizer it ends up to two minutes later); the bound catches a hang only
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 600s)) << daemon_->err();
   const v1::Job end = Get(alice, job.id());
   EXPECT_EQ(end.state(), v1::JOB_STATE_FAILED) << end.error().message();
   EXPECT_NE(end.error().message().find("not"), std::string::npos) << end.error().message();
