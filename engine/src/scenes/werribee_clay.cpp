@@ -33,6 +33,7 @@ void SetEstimatedWerribeeClayBonds(CaseSpec* c) {
   c->bond.young_modulus_kpa = {w, {36200, 24800, 20000, 10600, 4250, 1710, 688, 277, 201, 111, 71, 45}};
   c->bond.tensile_strength_kpa = {w, {217, 149, 120, 63.4, 25.5, 10.3, 4.13, 1.66, 1.21, 0.67, 0.42, 0.27}};
   c->bond.softening_um = {w, {10, 10.7, 13, 20, 30, 40, 50, 60, 63.5, 70, 75, 80}};
+  c->bond.strength_cov = 0.0;  // the estimates are for a uniform clay: no bond-strength disorder
 }
 
 void SetWerribeeClaySpecimen(double length_mm, double width_mm, double height_mm, CaseSpec* c) {
