@@ -87,10 +87,10 @@ echo
 echo
 echo "quickstart: the paper's cases:      $BIN/mudcrack presets; SR1 at half the paper's particle size (timed with the estimated clay: w = 95 % in under a minute of one core; the whole preset, to the paper's late-stage 18.9 % at 94 h, in under 3; the paper's size dried to 20 % in about 27 minutes on 2 cores, README \"Performance\"):"
 echo "                                      $BIN/mudcrack submit sr1 --set resolution=0.5 --watch"
-echo "quickstart: the paper's size past its first macro-crack (w 129.6 % by the block criterion with the calibrated clay; its first line of micro-cracks at 140 %) in about 4 minutes on 2 cores (fidelity=quick; docs/calibration.md):"
+echo "quickstart: the paper's size past its first macro-crack (the shipped clay's first line of micro-cracks at w 124.6 ± 2.7 % over 3 seeds; paper 124.2 %) in 8–12 minutes on one thread of a shared 2-core box, less with two (fidelity=quick; docs/calibration.md):"
 echo "                                      $BIN/mudcrack submit sr1 --set fidelity=quick --set stop.end_w_pct=117 --set threads=2 --watch"
 echo "quickstart: results beside the paper: docs/validation.md; what each speed knob costs: docs/speed-vs-error.md"
-echo "quickstart: fit the clay to your own measurements: $BIN/mudcrack calibrate docs/calibration/sr1-milestones.json --validate (the SR1 calibration the presets ship with; docs/calibration.md)"
+echo "quickstart: fit the clay to your own measurements: $BIN/mudcrack calibrate docs/calibration/sr1-disorder.json --validate (the spec of the shipped clay's SR1 calibration; docs/calibration.md)"
 echo "quickstart: your own case:           $BIN/mudcrack preset sr1 > my.json, edit it, $BIN/mudcrack validate my.json; every field, its unit and range: docs/case-file.md"
 echo "quickstart: the first macro-crack (time, w, where, which break) is in '$BIN/mudcrack results $JOB' above and in summary.json"
 echo "quickstart: to use the CLI yourself:  export MUDCRACK_SERVER=$MUDCRACK_SERVER MUDCRACK_TOKEN=\$(cat $DATA/quickstart.token)"
