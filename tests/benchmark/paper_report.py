@@ -146,61 +146,61 @@ def copy_crack_maps(case, run, seed, figdir):
     return out
 
 
-def write_report(args, runs, binary):
-    figdir = os.path.join(args.docs_dir, "figures", "paper-report")
-    os.makedirs(figdir, exist_ok=True)
-    parts = []
-    total_wall, loads, heads = 0.0, [], set()
-    for case in args.cases:
-        seed_runs = [runs[(case, s)] for s in args.seeds]
-        done = [s for s, r in zip(args.seeds, seed_runs) if sr.ok(r)]
-        for r in seed_runs:
-            rec = r.get("record") or {}
-            total_wall += float(rec.get("process_wall_s", 0.0))
-            if rec.get("loadavg_before"):
-                loads.append(rec["loadavg_before"][0])
-            if rec.get("git_head"):
-                heads.add(rec["git_head"])
-        lines, tally = case_rows(case, seed_runs)
-        parts.append(f"## {CASE_TITLES[case]}\n")
-        walls = ", ".join(sr.fmt(sr.sim_wall(r), 0) for r in seed_runs)
-        ends = ", ".join(sr.fmt(((r["summary"] or {}).get("final") or {}).get("w_mean_pct", math.nan), 1)
-                         for r in seed_runs)
-        parts.append(f"Seeds {', '.join(map(str, args.seeds))} (finished: {', '.join(map(str, done)) or 'none'}); "
-                     f"final mean w {ends} %; wall time {walls} s.\n")
-        parts.append(f"Predictions (rows not fitted): {tally['agrees']} agree, {tally['disagrees']} disagree, "
-                     f"{tally['–']} without a value.\n")
-        parts.append(sr.md_table(["the paper says", "paper", "mudcrack: mean ± sd (each seed)", "verdict", "gap (rule)",
-                                  "", "paper source"], lines))
-        extra = [[label, fmt_stat(values(m, seed_runs), 2)] for c, label, m in OURS_ONLY if c == case]
-        if extra:
-            parts.append("\nOurs, where the paper gives no number:\n")
-            parts.append(sr.md_table(["observable", "mudcrack: mean ± sd (each seed)"], extra))
-        figs = plot_case(case, seed_runs, args.seeds, figdir)
-        parts.append(f"\n![{case}: micro-cracks and compressive fractions against w](figures/paper-report/{figs['history']})\n")
-        maps = copy_crack_maps(case, seed_runs[0], args.seeds[0], figdir)
-        if maps:
-            parts.append(f"Crack maps of seed {args.seeds[0]} at the paper's water contents: " + " · ".join(
-                f"[w = {w:g} %](figures/paper-report/{n})" for w, n in maps) + "\n")
-    cmd = ("/usr/bin/python3 tests/benchmark/paper_report.py --runs-dir RUNS_DIR"
+def case_section(args, case, seed_runs, figdir):
+    """The report's section of one case: how it was run, the rows, ours-only figures, plots and maps."""
+    wall, loads, heads = 0.0, [], set()
+    for r in seed_runs:
+        rec = r.get("record") or {}
+        wall += float(rec.get("process_wall_s", 0.0))
+        if rec.get("loadavg_before"):
+            loads.append(rec["loadavg_before"][0])
+        if rec.get("git_head"):
+            heads.add(rec["git_head"])
+    done = [s for s, r in zip(args.seeds, seed_runs) if sr.ok(r)]
+    lines, tally = case_rows(case, seed_runs)
+    cmd = (f"/usr/bin/python3 tests/benchmark/paper_report.py --runs-dir RUNS_DIR --cases {case}"
            f" --seeds {','.join(map(str, args.seeds))} --fidelity {args.fidelity}"
            + "".join(f" --set {s}" for s in args.set))
-    head = (f"Produced by `{cmd}` (each run: `mudcrack run PRESET --out RUNS_DIR/PRESET-{args.fidelity}-sS --threads "
-            f"{args.threads} --set seed=S --set fidelity={args.fidelity}`), build {', '.join(sorted(heads)) or '?'}, "
-            f"the presets as they ship: the paper's particle size (radii 0.45–0.70 mm) and the clay calibrated on SR1 "
-            f"([calibration.md](calibration.md)). Runs: {total_wall / 3600:.2f} h of wall time in all, "
-            f"{args.jobs} at once, load average {min(loads) if loads else math.nan:.1f}–"
-            f"{max(loads) if loads else math.nan:.1f} at their starts on a {os.cpu_count()}-core box. "
-            "Rows marked **fitted** were targets of the SR1 calibration: they show the fit, not a prediction; "
-            "SC1 was never a target. Each rule is stated in its row; a verdict is on the seeds' mean, or on every "
-            "seed where the row says so.\n")
+    walls = ", ".join(sr.fmt(sr.sim_wall(r), 0) for r in seed_runs)
+    ends = ", ".join(sr.fmt(((r["summary"] or {}).get("final") or {}).get("w_mean_pct", math.nan), 1)
+                     for r in seed_runs)
+    parts = [f"## {CASE_TITLES[case]}\n",
+             f"Produced by `{cmd}` (each run: `mudcrack run {case} --out RUNS_DIR/{case}-{args.fidelity}-sS --threads "
+             f"{args.threads} --set seed=S --set fidelity={args.fidelity}`), build {', '.join(sorted(heads)) or '?'}. "
+             f"Seeds {', '.join(map(str, args.seeds))} (finished: {', '.join(map(str, done)) or 'none'}); final mean w "
+             f"{ends} %; wall time {walls} s ({wall / 3600:.2f} h in all, {args.jobs} runs at once, load average "
+             f"{min(loads) if loads else math.nan:.1f}–{max(loads) if loads else math.nan:.1f} at their starts on a "
+             f"{os.cpu_count()}-core box shared with builds).\n",
+             f"Predictions (rows not fitted): {tally['agrees']} agree, {tally['disagrees']} disagree, "
+             f"{tally['–']} without a value.\n",
+             sr.md_table(["the paper says", "paper", "mudcrack: mean ± sd (each seed)", "verdict", "gap (rule)", "",
+                          "paper source"], lines)]
+    extra = [[label, fmt_stat(values(m, seed_runs), 2)] for c, label, m in OURS_ONLY if c == case]
+    if extra:
+        parts += ["\nOurs, where the paper gives no number:\n",
+                  sr.md_table(["observable", "mudcrack: mean ± sd (each seed)"], extra)]
+    figs = plot_case(case, seed_runs, args.seeds, figdir)
+    parts.append(f"\n![{case}: micro-cracks and compressive fractions against w](figures/paper-report/{figs['history']})\n")
+    maps = copy_crack_maps(case, seed_runs[0], args.seeds[0], figdir)
+    if maps:
+        parts.append(f"Crack maps of seed {args.seeds[0]} at the paper's water contents: " + " · ".join(
+            f"[w = {w:g} %](figures/paper-report/{n})" for w, n in maps) + "\n")
+    return "\n".join(parts)
+
+
+def write_report(args, runs):
+    """Writes each case's section into its own block of docs/paper-report.md (other blocks are kept)."""
+    figdir = os.path.join(args.docs_dir, "figures", "paper-report")
+    os.makedirs(figdir, exist_ok=True)
     path = os.path.join(args.docs_dir, "paper-report.md")
     if not os.path.exists(path):
         with open(path, "w") as f:
             f.write("# The paper side by side, at its particle size\n\n"
                     "<!-- Written by tests/benchmark/paper_report.py; the discussion block is kept on rewrite. -->\n\n"
                     "<!-- discussion:begin -->\n<!-- discussion:end -->\n")
-    sr.replace_block(path, "paper-report", head + "\n" + "\n".join(parts))
+    for case in args.cases:
+        sr.replace_block(path, f"paper-report-{case}",
+                         case_section(args, case, [runs[(case, s)] for s in args.seeds], figdir))
     print(f"wrote {path}")
 
 
@@ -224,7 +224,7 @@ def main():
     missing = [k for k, r in runs.items() if not sr.ok(r)]
     if missing:
         print("not finished: " + ", ".join(f"{c} s{s}" for c, s in missing), file=sys.stderr)
-    write_report(args, runs, binary)
+    write_report(args, runs)
     return 1 if missing else 0
 
 
