@@ -39,7 +39,7 @@ def deterministic(d):
     ts = [[c for k, c in enumerate(r) if k != wall] for r in rows]
     with open(os.path.join(d, "summary.json")) as f:
         summary = json.load(f)
-    for k in ("wall_seconds", "stage_seconds", "output_writer_seconds"):
+    for k in ("wall_seconds", "stage_seconds", "output_writer_seconds", "performance"):
         summary.pop(k, None)
     return events, ts, summary
 

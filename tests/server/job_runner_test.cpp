@@ -96,12 +96,13 @@ class SimulationRunnerTest : public ::testing::Test {
   std::string JobFile(const JobRecord& job, const std::string& name) const {
     return testing::ReadFile(JobDirectory(dir_ / "jobs", job.id) + "/" + name);
   }
-  // summary.json without what legitimately differs between attempts: wall times, the job's directory
+  // summary.json without what legitimately differs between attempts: wall times, the job's directory,
+  // the performance section (timings, CPU seconds, the bytes held)
   static nlohmann::json Comparable(nlohmann::json j) {
     if (j.is_object()) {
       nlohmann::json out = nlohmann::json::object();
       for (auto& [k, v] : j.items())
-        if (!std::regex_search(k, std::regex("wall|seconds|stage|profile|elapsed|_s_per|rate_per_s|per_second")))
+        if (!std::regex_search(k, std::regex("wall|seconds|stage|profile|elapsed|_s_per|rate_per_s|per_second|^performance$")))
           out[k] = Comparable(v);
       return out;
     }

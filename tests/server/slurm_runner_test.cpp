@@ -162,7 +162,8 @@ class SlurmClusterTest : public ::testing::Test {
   std::string JobDir(Daemon& d, const std::string& job_id) const { return d.data() + "/jobs/" + job_id; }
 
   // A run's outputs with the wall-clock figures taken out: events.csv whole, timeseries.csv without its
-  // wall_s column, summary.json without wall_seconds, stage_seconds and output_writer_seconds.
+  // wall_s column, summary.json without wall_seconds, stage_seconds, output_writer_seconds and performance
+  // (timings, CPU seconds and the bytes held).
   static std::string Deterministic(const std::string& dir) {
     std::string out = ReadFile(dir + "/events.csv");
     std::istringstream ts(ReadFile(dir + "/timeseries.csv"));
@@ -180,7 +181,7 @@ class SlurmClusterTest : public ::testing::Test {
     }
     nlohmann::json j = nlohmann::json::parse(ReadFile(dir + "/summary.json"), nullptr, false);
     if (j.is_object())
-      for (const char* k : {"wall_seconds", "stage_seconds", "output_writer_seconds"}) j.erase(k);
+      for (const char* k : {"wall_seconds", "stage_seconds", "output_writer_seconds", "performance"}) j.erase(k);
     return out + j.dump();
   }
 

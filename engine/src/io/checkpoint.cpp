@@ -2,8 +2,8 @@
 // it belongs to (counts and a hash of the initial geometry and bond list), written to a temporary
 // file and renamed over the target. Doubles are stored as doubles, so a restored State is bit-for-bit
 // the saved one (the mechanics work arrays included, though derived). A field added to State must be
-// added to VisitState below (the checkpoint test compares sizeof(State) to catch a forgotten one), and
-// any change of the layout bumps kVersion: the root's `version` attribute, which ReadCheckpoint checks
+// added to VisitState (io/state_fields.h; the checkpoint test compares sizeof(State) to catch a forgotten
+// one), and any change of the layout bumps kVersion: the root's `version` attribute, which ReadCheckpoint checks
 // before anything else, refusing an older or a newer file with both versions in the message. The file
 // verifies itself: the root's `checksum` attribute, written last, is an FNV-1a digest of the root
 // attributes and of every dataset's name, shape and bytes; ReadCheckpoint recomputes it over what it
@@ -18,6 +18,7 @@
 
 #include "io/file_util.h"
 #include "io/hdf5_file.h"
+#include "io/state_fields.h"
 
 namespace mudcrack {
 namespace {
@@ -32,133 +33,7 @@ constexpr const char* kFormat = "mudcrack-checkpoint";
 constexpr int64_t kVersion = 3;
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are stored as n × 3 doubles");
 
-// Which model count an array's length must equal (or be empty).
-enum class Len { kParticles, kParticlesPlusOne, kSoil, kSoilPlusOne, kBonds, kAny };
-
-// VisitState's groups: each calls v(name, field, expected length) for its fields of a State (const or
-// not), in the order they are written.
-template <typename S, typename V>
-void VisitParticlesAndBonds(S& s, V& v) {
-  v("time", s.time, Len::kAny);
-  v("dt_mech", s.dt_mech, Len::kAny);
-  v("force_scale", s.force_scale, Len::kAny);
-  auto& p = s.particles;
-  v("particles/x", p.x, Len::kParticles);
-  v("particles/v", p.v, Len::kParticles);
-  v("particles/omega", p.omega, Len::kParticles);
-  v("particles/force", p.force, Len::kParticles);
-  v("particles/torque", p.torque, Len::kParticles);
-  v("particles/radius", p.radius, Len::kParticles);
-  v("particles/mass", p.mass, Len::kParticles);
-  v("particles/inertia", p.inertia, Len::kParticles);
-  v("particles/stiffness", p.stiffness, Len::kParticles);
-  auto& b = s.bonds;
-  v("bonds/broken", b.broken, Len::kBonds);
-  v("bonds/gap0", b.gap0, Len::kBonds);
-  v("bonds/un_plastic", b.un_plastic, Len::kBonds);
-  v("bonds/us", b.us, Len::kBonds);
-  v("bonds/us_plastic", b.us_plastic, Len::kBonds);
-  v("bonds/plastic_n", b.plastic_n, Len::kBonds);
-  v("bonds/plastic_s", b.plastic_s, Len::kBonds);
-  v("bonds/damage", b.damage, Len::kBonds);
-  v("bonds/mode_angle", b.mode_angle, Len::kBonds);
-  v("bonds/normal_stress", b.normal_stress, Len::kBonds);
-  v("bonds/force", b.force, Len::kBonds);
-  v("bonds/normal", b.normal, Len::kBonds);
-  v("bonds/kn", b.kn, Len::kBonds);
-  v("bonds/strength", b.strength, Len::kBonds);
-  v("bonds/softening", b.softening, Len::kBonds);
-  v("bonds/area", b.area, Len::kBonds);
-}
-
-template <typename S, typename V>
-void VisitContactsAndWater(S& s, V& v) {
-  auto& c = s.contacts;
-  v("contacts/i", c.i, Len::kAny);
-  v("contacts/j", c.j, Len::kAny);
-  v("contacts/shear", c.shear, Len::kAny);
-  v("contacts/force", c.force, Len::kAny);
-  v("contacts/x_at_build", c.x_at_build, Len::kParticles);
-  v("contacts/r_at_build", c.r_at_build, Len::kParticles);
-  v("contacts/skin", c.skin, Len::kAny);
-  v("contacts/rebuilds", c.rebuilds, Len::kAny);
-  auto& h = s.hydraulics;
-  v("hydraulics/water", h.water, Len::kSoil);
-  v("hydraulics/evap_rate", h.evap_rate, Len::kSoil);
-  v("hydraulics/surface", h.surface, Len::kSoil);
-  v("hydraulics/evaporated", h.evaporated, Len::kAny);
-  v("hydraulics/shortfall", h.shortfall, Len::kAny);
-  v("hydraulics/water_initial", h.water_initial, Len::kAny);
-  v("hydraulics/last_dt", h.last_dt, Len::kAny);
-  v("hydraulics/theta", h.theta, Len::kSoil);
-  v("hydraulics/micro_diffusivity", h.micro_diffusivity, Len::kSoil);
-  v("hydraulics/conductance", h.conductance, Len::kBonds);
-  v("hydraulics/demand", h.demand, Len::kSoil);
-  v("hydraulics/bond_offset", h.bond_offset, Len::kSoilPlusOne);
-  v("hydraulics/bond_list", h.bond_list, Len::kAny);
-  // h.solver (the implicit scheme's scratch) is not saved: every entry is overwritten before it is read
-  v("shrink/strain", s.shrink.strain, Len::kSoil);
-  v("shrink/radius_at_update", s.shrink.radius_at_update, Len::kSoil);
-  v("shrink/water_at_update", s.shrink.water_at_update, Len::kSoil);
-  v("shrink/time_at_update", s.shrink.time_at_update, Len::kAny);
-}
-
-template <typename S, typename V>
-void VisitCountersAndWork(S& s, V& v) {
-  auto& k = s.counters;
-  v("counters/hydraulic_steps", k.hydraulic_steps, Len::kAny);
-  v("counters/mechanical_steps", k.mechanical_steps, Len::kAny);
-  v("counters/relaxations", k.relaxations, Len::kAny);
-  v("counters/unconverged_relaxations", k.unconverged_relaxations, Len::kAny);
-  v("counters/fire_restarts", k.fire_restarts, Len::kAny);
-  v("counters/broken_soil_soil", k.broken_soil_soil, Len::kAny);
-  v("counters/broken_soil_boundary", k.broken_soil_boundary, Len::kAny);
-  // the mechanics work arrays are derived, but saving them too makes the restored state the saved one
-  // whatever the stages choose to rebuild
-  auto& w = s.mech;
-  v("mech/valid", w.valid, Len::kAny);
-  v("mech/rebuild_contacts", w.rebuild_contacts, Len::kAny);
-  v("mech/bond_offset", w.bond_offset, Len::kParticlesPlusOne);
-  v("mech/bond_entry", w.bond_entry, Len::kAny);
-  v("mech/bond_intact_end", w.bond_intact_end, Len::kParticles);
-  v("mech/contact_offset", w.contact_offset, Len::kParticlesPlusOne);
-  v("mech/contact_entry", w.contact_entry, Len::kAny);
-  v("mech/contact_normal", w.contact_normal, Len::kAny);
-  v("mech/contact_kn", w.contact_kn, Len::kAny);
-  v("mech/contact_area", w.contact_area, Len::kAny);
-  v("mech/contact_friction", w.contact_friction, Len::kAny);
-  v("mech/inertial_mass", w.inertial_mass, Len::kParticles);
-  v("mech/inertial_inertia", w.inertial_inertia, Len::kParticles);
-  v("mech/bond_stiffness", w.bond_stiffness, Len::kParticles);
-  v("mech/travel_bound", w.travel_bound, Len::kAny);
-  v("mech/fire_alpha", w.fire_alpha, Len::kAny);
-  v("mech/fire_scale", w.fire_scale, Len::kAny);
-  v("mech/fire_positive", w.fire_positive, Len::kAny);
-  v("mech/unbalanced", w.unbalanced, Len::kAny);
-  v("mech/kinetic_energy", w.kinetic_energy, Len::kAny);
-  v("mech/last_rebuild_step", w.last_rebuild_step, Len::kAny);
-}
-
-// The crack history's scalars (its rises are columns, WriteRises / ReadRises).
-template <typename S, typename V>
-void VisitCrackHistory(S& s, V& v) {
-  auto& ch = s.crack_history;
-  v("crack_history/started", ch.started, Len::kAny);
-  v("crack_history/initial_blocks", ch.initial_blocks, Len::kAny);
-  v("crack_history/max_blocks", ch.max_blocks, Len::kAny);
-  v("crack_history/network_particles", ch.network_particles, Len::kAny);
-  v("crack_history/min_block_particles", ch.min_block_particles, Len::kAny);
-  v("crack_history/search_from", ch.search_from, Len::kAny);
-}
-
-// Calls v(name, field, expected length) for every persistent field of a State (const or not).
-template <typename S, typename V>
-void VisitState(S& s, V&& v) {
-  VisitParticlesAndBonds(s, v);
-  VisitContactsAndWater(s, v);
-  VisitCountersAndWork(s, v);
-  VisitCrackHistory(s, v);
-}
+using Len = StateFieldLength;
 
 // FNV-1a over bytes: identifies the model's initial geometry and bond list.
 struct Fnv {

@@ -4,12 +4,17 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "io/case_json.h"
+#include "io/memory_footprint.h"
 #include "io/run_writer_impl.h"
 #include "io/tables.h"
 #include "mudcrack/simulation.h"
 #include "step/observables.h"
+#include "step/threads.h"
+#include "util/cpu_time.h"
 
 namespace mudcrack {
 namespace {
@@ -234,6 +239,43 @@ void AddStageTimes(const StageProfile* profile, Json* j) {
   (*j)["stage_calls"] = calls;
 }
 
+// performance: the DEM stage's throughput over the steps this process timed (the profile's neighbour
+// search, bond forces, contacts and integration; a resumed run: since its restart), the bytes the model
+// and state hold (io/memory_footprint.h) and the threads' utilisation, the process's CPU seconds since the
+// writer's start over wall seconds × threads (in mudcrackd every job running at the same time shares the
+// process, so there it counts theirs too).
+Json PerformanceJson(const Model& m, const State& s, const StageProfile* profile, double wall, double cpu) {
+  int64_t steps = 0;
+  double dem = 0.0;
+  if (profile != nullptr) {
+    steps = profile->calls[static_cast<int>(StageType::kIntegrateMotion)];
+    for (StageType t : {StageType::kBuildNeighborList, StageType::kComputeBondForces, StageType::kComputeContactForces,
+                        StageType::kIntegrateMotion})
+      dem += profile->seconds[static_cast<int>(t)];
+  }
+  const MemoryFootprint f = MeasureMemoryFootprint(m, s);
+  const int threads = MechanicsThreads(m, std::numeric_limits<int64_t>::max());  // a full-size loop's team
+  const double n = m.n_particles;
+  return {{"dem_steps", steps},
+          {"dem_seconds", dem},
+          {"integrated_particles", m.n_soil},
+          {"dem_particle_steps_per_s", steps > 0 && dem > 0.0 ? Number(m.n_soil * double(steps) / dem) : Json(nullptr)},
+          {"held_bytes", f.total()},
+          {"held_bytes_per_particle", n > 0 ? Number(f.total() / n) : Json(nullptr)},
+          {"held_bytes_by_group",
+           {{"model", f.model},
+            {"particles", f.particles},
+            {"bonds", f.bonds},
+            {"contacts", f.contacts},
+            {"work", f.work},
+            {"hydraulics", f.hydraulics},
+            {"cracks", f.cracks},
+            {"other", f.other}}},
+          {"threads", threads},
+          {"process_cpu_seconds", cpu},
+          {"thread_utilisation", wall > 0.0 ? Number(cpu / (wall * threads)) : Json(nullptr)}};
+}
+
 Json HydraulicsJson(const Model& m) {
   return {{"law", m.source.hydraulics.law},
           {"alpha", m.source.hydraulics.alpha},
@@ -269,6 +311,7 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   analyzer_.Analyze(m, s, &fin);
   const MicrocrackTally& tally = analyzer_.TallyBreaks(s);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  const double cpu = ProcessCpuSeconds() - cpu_start_;
   const double depth_fraction = analyzer_.options().macro_depth_fraction;
   Json j;
   j["format"] = "mudcrack-summary-1";
@@ -300,6 +343,7 @@ Json RunWriter::Impl::SummaryJson(const Model& m, const State& s, const Status& 
   j["wall_seconds"] = wall;
   AddStageTimes(profile_, &j);
   j["output_writer_seconds"] = writer_seconds_;  // this writer's callbacks, up to the summary
+  j["performance"] = PerformanceJson(m, s, profile_, wall, cpu);
   j["hydraulics"] = HydraulicsJson(m);
   j["saturation_guard"] = m.hydraulics.saturation_guard;
   j["outputs"] = OutputsJson();

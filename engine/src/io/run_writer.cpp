@@ -10,6 +10,7 @@
 #include "io/crack_map.h"
 #include "io/run_writer_impl.h"
 #include "io/tables.h"
+#include "util/cpu_time.h"
 
 namespace mudcrack {
 namespace {
@@ -65,6 +66,7 @@ void RunWriter::Impl::Start(const Model& m, const State& s) {
   started_ = true;
   ScopeTimer timer(&writer_seconds_);
   wall_start_ = std::chrono::steady_clock::now();
+  cpu_start_ = ProcessCpuSeconds();
   if (options_.from_case) {
     const OutputSpec& o = m.source.output;
     options_.hdf5 = o.hdf5;

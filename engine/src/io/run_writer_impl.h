@@ -79,6 +79,7 @@ class RunWriter::Impl {
   bool started_ = false;
   bool loading_ = false;
   std::chrono::steady_clock::time_point wall_start_;
+  double cpu_start_ = 0.0;  // the process's CPU seconds at Start (util/cpu_time.h)
 
   std::FILE* timeseries_ = nullptr;
   std::FILE* events_ = nullptr;

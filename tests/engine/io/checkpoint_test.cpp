@@ -283,7 +283,7 @@ TEST_F(CheckpointTest, EveryFieldRoundTripsBitForBit) {
 
 TEST_F(CheckpointTest, StateLayoutIsTheOneTheCheckpointKnows) {
   // A failure here means State (or one of its parts) gained or lost a field: add it to VisitState in
-  // engine/src/io/checkpoint.cpp and to EveryFieldRoundTripsBitForBit, then update these sizes.
+  // engine/src/io/state_fields.h and to EveryFieldRoundTripsBitForBit, then update these sizes.
   EXPECT_EQ(sizeof(ParticleState), 9 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(BondState), 16 * sizeof(std::vector<double>));
   EXPECT_EQ(sizeof(ContactState), 6 * sizeof(std::vector<double>) + 2 * sizeof(double));
