@@ -9,17 +9,21 @@
 #   MUDCRACK_PEERS      the peers' folder: packings, bench_yade.py, bench_liggghts.in, run_all.sh,
 #                       summarize.py [<repo>/../shared/peers]
 #   MUDCRACK_BENCH      the mudcrack_bench binary [<repo>/build/bin/mudcrack_bench]
-#   MACHINE             the machine tag written in mudcrack.csv [dev-2core-idle]
+#   MACHINE             the machine's name written in mudcrack.csv [dev-2core] (how busy it was is
+#                       measured: the bench records the load average of every row, load.txt the uptimes)
 #   STEPS, REPEAT       timed steps and repetitions [500, 3]
 # Needs: yade, liggghts, mpirun (openmpi-bin), /usr/bin/time, python3 (Debian packages; see the peers'
-# README.md). Takes about 15 minutes on 2 cores. Results of earlier sessions sit beside this script.
+# README.md). mudcrack_bench runs both its load cases (elastic, damage) and the memory-bandwidth triad.
+# The session took about 15 minutes on 2 cores before the damage case was added; mudcrack_bench on
+# pack60k alone, both cases, 3 repeats, took 7.5 minutes at load 7 (2026-12-24). Results of earlier
+# sessions sit beside this script.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../../.." && pwd)"
 peers="${MUDCRACK_PEERS:-$repo/../shared/peers}"
 bench="${MUDCRACK_BENCH:-$repo/build/bin/mudcrack_bench}"
-machine="${MACHINE:-dev-2core-idle}"
+machine="${MACHINE:-dev-2core}"
 steps="${STEPS:-500}"
 repeat="${REPEAT:-3}"
 
