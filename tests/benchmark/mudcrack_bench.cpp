@@ -15,12 +15,12 @@
 // Particle-steps/s count the integrated (soil) particles only, not the prescribed grips. Each row
 // records the 1-minute load average (/proc/loadavg, which counts this bench's own threads) just before
 // and after its timed steps. Then the triad: a = b + 3 c over three arrays of --triad-mib MiB (default
-// 128, above any last-level cache here) at each thread count, GB/s in STREAM's convention (24 bytes per
-// element; a write-allocate cache moves 8 more), the median of --triad-repeat passes after one untimed;
-// the bound on particle-steps/s it implies is triad bytes/s ÷ bytes per particle-step, where bytes per
-// particle-step = every byte the model and state hold (io/memory_footprint.h) ÷ integrated particles,
-// as if a step moved each held byte once (an estimate: arrays a step does not touch make it high, gathers
-// that miss the cache make it low).
+// 128: STREAM's 4 × the last-level cache, for caches up to 32 MiB) at each thread count, GB/s in
+// STREAM's convention (24 bytes per element; a write-allocate cache moves 8 more), the median of
+// --triad-repeat passes after one untimed. The bound on particle-steps/s it implies is triad bytes/s ÷
+// bytes per particle-step, where bytes per particle-step = every byte the model and state hold
+// (io/memory_footprint.h) ÷ integrated particles, as if a step moved each held byte once (an estimate:
+// arrays a step does not touch make it high, gathers that miss the cache make it low).
 //
 //   mudcrack_bench --pack ../shared/peers/pack60k.spheres [--threads 1,2] [--steps 500] [--warm 50]
 //                  [--repeat 3] [--load elastic,damage] [--strain 3e-4] [--damage-strain 3e-3]
@@ -70,6 +70,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -289,11 +290,11 @@ int RunHydraulicsBenchmark(const Options& o) {
 // Returns a negative value when the result is wrong (the loop did not run as written).
 double TriadGBs(int threads, int mib, int repeat, std::vector<double>* pass_gbs) {
   const int64_t n = static_cast<int64_t>(mib) * (1 << 20) / static_cast<int64_t>(sizeof(double));
-  std::vector<double> a, b, c;
-  a.reserve(n), b.reserve(n), c.reserve(n);
-  double* pa = a.data();
-  double* pb = b.data();
-  double* pc = c.data();
+  // new double[n] leaves the memory untouched: the first touch is the parallel initialisation below
+  const std::unique_ptr<double[]> a(new double[n]), b(new double[n]), c(new double[n]);
+  double* pa = a.get();
+  double* pb = b.get();
+  double* pc = c.get();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int64_t i = 0; i < n; ++i) pa[i] = 0.0, pb[i] = 1.0, pc[i] = 2.0;
   const double s = 3.0;
