@@ -126,6 +126,18 @@ def obs_at(w, path):
     return f
 
 
+def obs_count(w, path):
+    """The length of a list of the observables at snapshot w (w None: the final state)."""
+    def f(run):
+        o = final_observables(run) if w is None else snapshot(run, w)
+        for part in path.split("."):
+            if not isinstance(o, dict) or part not in o:
+                return math.nan
+            o = o[part]
+        return float(len(o)) if isinstance(o, list) else math.nan
+    return f
+
+
 def obs_diff(a, b):
     return lambda run: a(run) - b(run)
 
@@ -139,16 +151,25 @@ def water_top_minus_bottom(w):
     return f
 
 
-def strip_crack_angle_dev(run):
-    """Mean |90° − angle| of the cracks crossing the strip at the end (continuum view) [deg]."""
-    o = (final_observables(run) or {}).get("crack_pattern_continuum") or {}
-    a = [abs(90.0 - abs(float(c["angle_deg"]))) for c in o.get("strip_cracks", [])]
-    return float(np.mean(a)) if a else math.nan
+def strip_crack_angle_dev(w):
+    """Mean |90° − angle| of the cracks crossing the strip at snapshot w (continuum view) [deg]."""
+    def f(run):
+        o = (snapshot(run, w) or {}).get("crack_pattern_continuum") or {}
+        a = [abs(90.0 - abs(float(c["angle_deg"]))) for c in o.get("strip_cracks", [])]
+        return float(np.mean(a)) if a else math.nan
+    return f
 
 
-def strip_cracks_final(run):
-    o = (final_observables(run) or {}).get("crack_pattern_continuum") or {}
-    return float(len(o.get("strip_cracks", []))) if o else math.nan
+def last_block_w(run):
+    """The mean w of the last rise of the block count (summary.json blocks.rises): no new block below it."""
+    rises = (_summary(run).get("blocks") or {}).get("rises") or []
+    return float(rises[-1]["w_mean_pct"]) if rises else math.nan
+
+
+def cracks_cutting_final(run):
+    """Cracks that cut the layer into blocks at the end: blocks − 1."""
+    b = (_summary(run).get("final") or {}).get("blocks")
+    return float(b) - 1.0 if b is not None else math.nan
 
 
 def angle_share_60_120(run):
@@ -261,12 +282,13 @@ ROWS = [
         source="§1.2"),
     row("sr1", "share of all micro-cracks formed after 46.1 h (\"new micro-cracks negligible after 46.1 h\")",
         "negligible", share_after_t(46.1), at_most(0.05, ""), "", 3, source="§1.2"),
-    row("sr1", "w below which no new crack crosses the strip [%] (\"crack count stable by ≈ 92 %\")", "≈ 92 % (exp)",
-        last_rise_w("strip_cracks_continuum"), at_least(82.0, "points"), "%", 1, source="Fig. 6"),
-    row("sr1", "cracks crossing the strip at the end (continuum view)", "5 (exp, final)", strip_cracks_final,
+    row("sr1", "w of the last new block [%] (\"crack count stable by ≈ 92 %\")", "≈ 92 % (exp)",
+        last_block_w, at_least(82.0, "points"), "%", 1, source="Fig. 6"),
+    row("sr1", "cracks that cut the strip into blocks at the end (blocks − 1)", "5 (exp, final)", cracks_cutting_final,
         within(5, 1.0, "cracks"), "cracks", 1, source="§1.2"),
-    row("sr1", "cracks \"relatively parallel to the short edge\": mean deviation of their angle to the long axis from 90°, at the end",
-        "≈ 0°", strip_crack_angle_dev, at_most(20.0, "°"), "°", 1, source="Fig. 6"),
+    row("sr1", "cracks \"relatively parallel to the short edge\": mean deviation of their angle to the long axis from "
+        "90° at 100.7 % (continuum view)", "≈ 0°", strip_crack_angle_dev(100.7), at_most(20.0, "°"), "°", 1,
+        source="Fig. 6"),
     row("sr1", "at 133.9 %: tensile forces dominate (fraction of intact soil–soil bonds in tension)", "> 0.5",
         obs_at(133.9, "force_network.all.tension.fraction"), every_seed(lambda x: x > 0.5, "> 0.5"), "", 2,
         source="Fig. 18"),
@@ -343,6 +365,7 @@ OURS_ONLY = [
     ("sr1", "mean crack width at the end [mm]", obs_at(None, "crack_pattern_continuum.mean_width_mm")),
     ("sr1", "open fraction of the mould at the end (continuum CIF)", obs_at(None, "crack_pattern_continuum.open_fraction")),
     ("sr1", "blocks at the end", lambda run: float((_summary(run).get("final") or {}).get("blocks", math.nan))),
+    ("sr1", "cracks crossing the strip at 100.7 % (continuum view)", obs_count(100.7, "crack_pattern_continuum.strip_cracks")),
     ("sc1", "soil cells at the end (continuum view)", obs_at(None, "crack_pattern_continuum.soil_cells")),
     ("sc1", "median soil-cell area at the end [mm²]",
      lambda run: float(np.median((final_observables(run) or {}).get("crack_pattern_continuum", {}).get("cell_area_mm2") or [math.nan]))),

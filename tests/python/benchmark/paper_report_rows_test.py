@@ -77,3 +77,10 @@ def test_the_fitted_rows_are_exactly_the_sr1_calibration_targets():
     fitted = {r["statement"] for r in rows.ROWS if r["fitted"]}
     assert all(r["case"] == "sr1" for r in rows.ROWS if r["fitted"])
     assert len(fitted) == 4  # first soil–boundary, first soil–soil, the first line, lines at 117.6 %
+
+
+def test_the_last_new_block_and_the_cutting_cracks_come_from_the_block_history():
+    run = make_run(summary={"blocks": {"rises": [{"w_mean_pct": 101.4}, {"w_mean_pct": 60.0}]}, "final": {"blocks": 3}})
+    assert rows.last_block_w(run) == 60.0
+    assert rows.cracks_cutting_final(run) == 2.0
+    assert math.isnan(rows.last_block_w(make_run(summary={"blocks": {"rises": []}})))
