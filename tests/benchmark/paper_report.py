@@ -106,15 +106,16 @@ def plot_case(case, seed_runs, seeds, figdir):
 
     names = {}
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for seed, run in zip(seeds, seed_runs):
+    for k, (seed, run) in enumerate(zip(seeds, seed_runs)):
         ts = run["ts"]
         if "w_mean_pct" not in ts:
             continue
-        axes[0].plot(ts["w_mean_pct"], ts["microcracks_soil_boundary"], lw=1, label=f"soil–boundary, seed {seed}")
-        axes[0].plot(ts["w_mean_pct"], ts["microcracks_soil_soil"], lw=1, ls="--", label=f"soil–soil, seed {seed}")
-        axes[1].plot(ts["w_mean_pct"], ts["compression_fraction"], lw=1, label=f"compression, all, seed {seed}")
-        axes[1].plot(ts["w_mean_pct"], ts["lip_compression_fraction"], lw=0.8, ls="--", label=f"near lips, seed {seed}")
-        axes[1].plot(ts["w_mean_pct"], ts["interior_compression_fraction"], lw=0.8, ls=":",
+        c = f"C{k}"
+        axes[0].plot(ts["w_mean_pct"], ts["microcracks_soil_boundary"], c, lw=1, label=f"soil–boundary, seed {seed}")
+        axes[0].plot(ts["w_mean_pct"], ts["microcracks_soil_soil"], c, lw=1, ls="--", label=f"soil–soil, seed {seed}")
+        axes[1].plot(ts["w_mean_pct"], ts["compression_fraction"], c, lw=1.2, label=f"all, seed {seed}")
+        axes[1].plot(ts["w_mean_pct"], ts["lip_compression_fraction"], c, lw=0.8, ls="--", label=f"near lips, seed {seed}")
+        axes[1].plot(ts["w_mean_pct"], ts["interior_compression_fraction"], c, lw=0.8, ls=":",
                      label=f"interiors, seed {seed}")
     if case == "sr1":
         axes[0].plot([100.7, 100.7], [11883, 2896], "k^", ms=8, label="paper at 20 h (its 66 468 soil particles)")
@@ -124,6 +125,7 @@ def plot_case(case, seed_runs, seeds, figdir):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)
     axes[0].set_yscale("symlog", linthresh=10)
+    axes[0].set_ylim(bottom=0)
     axes[0].set_ylabel("micro-cracks (broken bonds)")
     axes[1].set_ylabel("fraction of intact soil–soil bonds in compression")
     fig.suptitle(CASE_TITLES[case], fontsize=9)
