@@ -1,8 +1,8 @@
 // RemoteClient: the CLI's connection to mudcrackd — where the server and token come from (flags, then
 // MUDCRACK_SERVER / MUDCRACK_TOKEN / MUDCRACK_CA_CERT, then ~/.config/mudcrack/config), the gRPC
 // channel (plain on loopback, TLS when a CA file or `tls = true` is configured), per-call contexts
-// with the bearer token and a deadline, and the translation of a failed call into one readable line
-// and an exit code.
+// with the bearer token and a deadline, the unary call held once (Call: context, stub method, and on
+// failure one readable line and an exit code), and that translation of a failed call.
 #ifndef MUDCRACK_CLIENT_CLI_REMOTE_CLIENT_H_
 #define MUDCRACK_CLIENT_CLI_REMOTE_CLIENT_H_
 
@@ -11,6 +11,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "mudcrack/v1/simulation_service.grpc.pb.h"
 
@@ -45,6 +46,9 @@ struct RemoteSettings {
 RemoteSettings ResolveSettings(const std::string& flag_server, const std::string& flag_token,
                                const std::string& flag_ca_cert);
 
+// Fail with the call's description and exit code; `what` says which call ("submit", "watch 42", …).
+[[noreturn]] void FailCall(const std::string& what, const grpc::Status& st, const RemoteSettings& settings);
+
 class RemoteClient {
  public:
   explicit RemoteClient(RemoteSettings settings);
@@ -53,6 +57,36 @@ class RemoteClient {
   const RemoteSettings& settings() const { return settings_; }
   // A context carrying the token, with a deadline `timeout` from now (zero: none, for streams).
   std::unique_ptr<grpc::ClientContext> Context(std::chrono::milliseconds timeout = std::chrono::seconds(30)) const;
+
+  using Stub = v1::SimulationService::Stub;
+  template <typename Request, typename Response>
+  using Method = grpc::Status (Stub::*)(grpc::ClientContext*, const Request&, Response*);
+  struct CallOptions {
+    std::chrono::milliseconds timeout = std::chrono::seconds(30);
+    // also retried (twice, after 1 s and 2 s) while the daemon is unreachable: only for a request
+    // that is idempotent (one with a request id)
+    bool retry_unavailable = false;
+  };
+
+  // One unary call, e.g. Call(&Stub::GetStudy, req, &study, "study show 4"): a fresh context, the stub's
+  // method, and on failure FailCall(what, …) (a line on stderr and CLI::RuntimeError with its exit code).
+  template <typename Request, typename Response>
+  void Call(Method<Request, Response> method, const Request& request, Response* response, const std::string& what,
+            CallOptions options) {
+    for (int attempt = 0;; ++attempt) {
+      auto ctx = Context(options.timeout);
+      const grpc::Status st = (stub_.get()->*method)(ctx.get(), request, response);
+      if (st.ok()) return;
+      const bool unreachable =
+          st.error_code() == grpc::StatusCode::UNAVAILABLE || st.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED;
+      if (!options.retry_unavailable || !unreachable || attempt >= 2) FailCall(what, st, settings_);
+      std::this_thread::sleep_for(std::chrono::seconds(1 << attempt));
+    }
+  }
+  template <typename Request, typename Response>
+  void Call(Method<Request, Response> method, const Request& request, Response* response, const std::string& what) {
+    Call(method, request, response, what, CallOptions{});
+  }
 
  private:
   RemoteSettings settings_;
@@ -66,8 +100,6 @@ std::string DescribeError(const grpc::Status& st);
 int ExitCodeFor(const grpc::Status& st);
 // Prints "mudcrack: <line>" to stderr and throws CLI::RuntimeError(code).
 [[noreturn]] void Fail(int code, const std::string& line);
-// Fail with the call's description and exit code; `what` says which call ("submit", "watch 42", …).
-[[noreturn]] void FailCall(const std::string& what, const grpc::Status& st, const RemoteSettings& settings);
 
 }  // namespace mudcrack::cli
 

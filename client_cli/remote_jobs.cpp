@@ -22,9 +22,7 @@ void RunJobs(const JobsFlags& f) {
   for (;;) {
     req.set_page_size(std::min(500, f.limit - all.jobs_size()));
     v1::ListJobsResponse page;
-    auto ctx = client.Context();
-    grpc::Status st = client.stub().ListJobs(ctx.get(), req, &page);
-    if (!st.ok()) FailCall("jobs", st, client.settings());
+    client.Call(&RemoteClient::Stub::ListJobs, req, &page, "jobs");
     for (const v1::Job& j : page.jobs()) *all.add_jobs() = j;
     all.set_total_size(page.total_size());
     if (page.next_page_token().empty() || all.jobs_size() >= f.limit) {
@@ -72,9 +70,7 @@ void RunShow(const ConnectionFlags& conn, const std::string& id, bool json) {
   req.set_max_points(1);
   req.set_max_breaks(1);
   v1::GetResultsResponse r;
-  auto ctx = client.Context();
-  grpc::Status st = client.stub().GetResults(ctx.get(), req, &r);
-  if (!st.ok()) FailCall("show " + id, st, client.settings());
+  client.Call(&RemoteClient::Stub::GetResults, req, &r, "show " + id);
   const v1::Job& j = r.job();
   if (json) {
     std::printf("%s\n", ToJson(j).c_str());
@@ -119,9 +115,7 @@ void RunCancel(const ConnectionFlags& conn, const std::string& id) {
   v1::CancelJobRequest req;
   req.set_job_id(id);
   v1::Job j;
-  auto ctx = client.Context();
-  grpc::Status st = client.stub().CancelJob(ctx.get(), req, &j);
-  if (!st.ok()) FailCall("cancel " + id, st, client.settings());
+  client.Call(&RemoteClient::Stub::CancelJob, req, &j, "cancel " + id);
   if (j.state() == v1::JOB_STATE_CANCELLED) std::printf("job %s cancelled\n", j.id().c_str());
   else std::printf("job %s: cancel requested (it is %s; it stops within seconds)\n", j.id().c_str(), StateName(j.state()));
 }

@@ -46,9 +46,7 @@ void RunResults(const ConnectionFlags& conn, const std::string& id, int points, 
   req.set_job_id(id);
   req.set_max_points(points);
   v1::GetResultsResponse r;
-  auto ctx = client.Context(std::chrono::seconds(120));
-  grpc::Status st = client.stub().GetResults(ctx.get(), req, &r);
-  if (!st.ok()) FailCall("results " + id, st, client.settings());
+  client.Call(&RemoteClient::Stub::GetResults, req, &r, "results " + id, {.timeout = std::chrono::seconds(120)});
   if (json) {
     std::printf("%s\n", ToJson(r).c_str());
     return;
@@ -87,9 +85,7 @@ void RunDownload(const ConnectionFlags& conn, const std::string& id, std::string
     v1::ListArtefactsRequest req;
     req.set_job_id(id);
     v1::ListArtefactsResponse resp;
-    auto ctx = client.Context();
-    grpc::Status st = client.stub().ListArtefacts(ctx.get(), req, &resp);
-    if (!st.ok()) FailCall("download " + id, st, client.settings());
+    client.Call(&RemoteClient::Stub::ListArtefacts, req, &resp, "download " + id);
     for (const v1::Artefact& a : resp.artefacts())
       if (names.empty() || std::find(names.begin(), names.end(), a.name()) != names.end()) wanted.push_back(a);
     for (const std::string& n : names)

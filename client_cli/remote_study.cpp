@@ -49,9 +49,7 @@ v1::Study GetStudy(RemoteClient& client, const std::string& id) {
   v1::GetStudyRequest req;
   req.set_study_id(id);
   v1::Study s;
-  auto ctx = client.Context();
-  grpc::Status st = client.stub().GetStudy(ctx.get(), req, &s);
-  if (!st.ok()) FailCall("study show " + id, st, client.settings());
+  client.Call(&RemoteClient::Stub::GetStudy, req, &s, "study show " + id);
   return s;
 }
 
@@ -116,16 +114,8 @@ void RunStudySubmit(const StudySubmitFlags& f) {
 
   RemoteClient client = Connect(f.conn);
   v1::Study study;
-  grpc::Status st;
-  for (int attempt = 0;; ++attempt) {  // the request id makes a retry return the same study
-    auto ctx = client.Context();
-    st = client.stub().SubmitStudy(ctx.get(), req, &study);
-    if (st.ok() || attempt >= 2 ||
-        (st.error_code() != grpc::StatusCode::UNAVAILABLE && st.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED))
-      break;
-    std::this_thread::sleep_for(std::chrono::seconds(1 << attempt));
-  }
-  if (!st.ok()) FailCall("study submit " + f.source, st, client.settings());
+  // the request id makes a retry return the same study
+  client.Call(&RemoteClient::Stub::SubmitStudy, req, &study, "study submit " + f.source, {.retry_unavailable = true});
   if (f.json) std::printf("%s\n", ToJson(study).c_str());
   else if (f.quiet) std::printf("%s\n", study.id().c_str());
   else
@@ -143,9 +133,7 @@ void RunStudyList(const ConnectionFlags& conn, bool all, bool json) {
   v1::ListStudiesRequest req;
   req.set_all_users(all);
   v1::ListStudiesResponse r;
-  auto ctx = client.Context();
-  grpc::Status st = client.stub().ListStudies(ctx.get(), req, &r);
-  if (!st.ok()) FailCall("study list", st, client.settings());
+  client.Call(&RemoteClient::Stub::ListStudies, req, &r, "study list");
   if (json) {
     std::printf("%s\n", ToJson(r).c_str());
     return;
@@ -187,9 +175,7 @@ void RunStudyResults(const ConnectionFlags& conn, const std::string& id, bool cs
   v1::GetStudyResultsRequest req;
   req.set_study_id(id);
   v1::GetStudyResultsResponse r;
-  auto ctx = client.Context();
-  grpc::Status st = client.stub().GetStudyResults(ctx.get(), req, &r);
-  if (!st.ok()) FailCall("study results " + id, st, client.settings());
+  client.Call(&RemoteClient::Stub::GetStudyResults, req, &r, "study results " + id);
   if (!out.empty()) {
     std::ofstream file(out, std::ios::binary | std::ios::trunc);
     file << r.csv();
@@ -224,9 +210,7 @@ void RunStudyCancel(const ConnectionFlags& conn, const std::string& id) {
   v1::CancelStudyRequest req;
   req.set_study_id(id);
   v1::Study s;
-  auto ctx = client.Context();
-  grpc::Status st = client.stub().CancelStudy(ctx.get(), req, &s);
-  if (!st.ok()) FailCall("study cancel " + id, st, client.settings());
+  client.Call(&RemoteClient::Stub::CancelStudy, req, &s, "study cancel " + id);
   std::printf("study %s: cancel requested (%s)\n", s.id().c_str(), Counts(s).c_str());
 }
 

@@ -2,13 +2,11 @@
 // daemon is unreachable), optionally watched to its end (declarations in remote_parts.h).
 #include "remote_parts.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -61,17 +59,8 @@ void RunSubmit(const SubmitFlags& f) {
 
   RemoteClient client = Connect(f.conn);
   v1::Job job;
-  grpc::Status st;
   // the request id makes a retry after a lost reply return the same job, never a second one
-  for (int attempt = 0;; ++attempt) {
-    auto ctx = client.Context();
-    st = client.stub().SubmitJob(ctx.get(), req, &job);
-    if (st.ok() || attempt >= 2 ||
-        (st.error_code() != grpc::StatusCode::UNAVAILABLE && st.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED))
-      break;
-    std::this_thread::sleep_for(std::chrono::seconds(1 << attempt));
-  }
-  if (!st.ok()) FailCall("submit " + f.source, st, client.settings());
+  client.Call(&RemoteClient::Stub::SubmitJob, req, &job, "submit " + f.source, {.retry_unavailable = true});
   if (f.json) std::printf("%s\n", ToJson(job).c_str());
   else if (f.quiet) std::printf("%s\n", job.id().c_str());
   else
