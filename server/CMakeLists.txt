@@ -12,7 +12,8 @@ target_link_libraries(mudcrack_server_lib PUBLIC
   mudcrack_proto_convert mudcrack_proto mudcrack_engine gRPC::grpc++ gRPC::grpc++_reflection
   SQLite::SQLite3 spdlog::spdlog OpenSSL::Crypto OpenSSL::SSL ${HTTPLIB_LIBRARY} nlohmann_json::nlohmann_json
   CLI11::CLI11 Threads::Threads
-  PRIVATE mudcrack_options)
+  # the engine internals it shares: io/csv.h (CSV cells)
+  PRIVATE mudcrack_engine_internal mudcrack_options)
 add_executable(mudcrackd main.cpp)
 target_compile_definitions(mudcrackd PRIVATE MUDCRACK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mudcrackd PRIVATE mudcrack_server_lib mudcrack_options -Wl,--no-as-needed gRPC::grpc++_reflection -Wl,--as-needed)

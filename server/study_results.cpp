@@ -4,8 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
+
+#include "io/csv.h"
 
 namespace mudcrack::server {
 
@@ -88,39 +89,16 @@ void AggregateStudy(StudyTable* table) {
   }
 }
 
-namespace {
-
-std::string Cell(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-// RFC 4180: quoted when it holds a comma, quote or line break.
-std::string Quoted(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"') out.push_back('"');
-    out.push_back(ch);
-  }
-  out.push_back('"');
-  return out;
-}
-
-}  // namespace
-
 std::string StudyCsv(const StudyTable& table) {
   std::string out = "index,job_id,label,state";
   for (const StudyMetric& m : StudyMetrics()) out += std::string(",") + m.column;
   out += "\n";
   for (const StudyRow& r : table.rows) {
     out.append(std::to_string(r.job.study_index)).append(",").append(std::to_string(r.job.id)).append(",");
-    out.append(Quoted(r.job.study_label)).append(",").append(JobStateName(r.job.state));
+    out.append(CsvText(r.job.study_label, CsvQuoting::kWhenNeeded)).append(",").append(JobStateName(r.job.state));
     for (size_t m = 0; m < StudyMetrics().size(); ++m) {
       out.push_back(',');
-      if (r.has_summary) out.append(Cell(r.values[m]));
+      if (r.has_summary) out.append(CsvNumber(r.values[m]));
     }
     out.push_back('\n');
   }
@@ -130,7 +108,7 @@ std::string StudyCsv(const StudyTable& table) {
     for (const MetricStats& s : table.stats) {
       const double v = k == 0 ? s.mean : k == 1 ? s.stddev : k == 2 ? s.min : k == 3 ? s.max : s.n;
       out.push_back(',');
-      if (s.n > 0 || k == 4) out.append(Cell(v));
+      if (s.n > 0 || k == 4) out.append(CsvNumber(v));
     }
     out.push_back('\n');
   }

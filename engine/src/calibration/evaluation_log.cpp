@@ -8,51 +8,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/csv.h"
+
 namespace mudcrack {
 namespace {
-
-std::string Cell(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string Quoted(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return q + "\"";
-}
-
-// Splits a CSV line (double-quoted cells may hold commas and "" for a quote); false when a quote is
-// left open (a torn line).
-bool SplitCsv(const std::string& line, std::vector<std::string>* cells) {
-  cells->assign(1, "");
-  bool quoted = false;
-  for (size_t k = 0; k < line.size(); ++k) {
-    const char c = line[k];
-    if (quoted) {
-      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
-        cells->back() += '"';
-        ++k;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cells->back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells->push_back("");
-    } else {
-      cells->back() += c;
-    }
-  }
-  return !quoted;
-}
 
 bool ReadNumber(const std::string& s, double* v) {
   if (s.empty()) {
@@ -75,26 +34,26 @@ std::string EvaluationLogHeader(const CalibrationSpec& spec) {
 }
 
 std::string EvaluationLogRow(const CalibrationSpec& spec, const EvaluationRecord& r) {
-  std::string row = std::to_string(r.index) + "," + Cell(r.objective) + "," + Cell(r.wall_s);
+  std::string row = std::to_string(r.index) + "," + CsvNumber(r.objective) + "," + CsvNumber(r.wall_s);
   auto add = [&row](const std::string& cell) {
     row += ',';
     row += cell;
   };
-  for (size_t k = 0; k < spec.parameters.size(); ++k) add(Cell(k < r.x.size() ? r.x[k] : std::nan("")));
+  for (size_t k = 0; k < spec.parameters.size(); ++k) add(CsvNumber(k < r.x.size() ? r.x[k] : std::nan("")));
   for (size_t t = 0; t < spec.targets.size(); ++t) {
     std::string seeds;
     const auto& values = t < r.measurement.per_seed.size() ? r.measurement.per_seed[t] : std::vector<std::optional<double>>{};
     for (size_t k = 0; k < values.size(); ++k) {
       if (k > 0) seeds += ';';
-      seeds += values[k] ? Cell(*values[k]) : std::string("na");
+      seeds += values[k] ? CsvNumber(*values[k]) : std::string("na");
     }
-    add(Cell(r.mean[t]));
-    add(Cell(r.sd[t]));
+    add(CsvNumber(r.mean[t]));
+    add(CsvNumber(r.sd[t]));
     add(std::to_string(r.missing[t]));
-    add(Cell(r.residual[t]));
+    add(CsvNumber(r.residual[t]));
     add(seeds);
   }
-  add(Quoted(r.failures));
+  add(CsvText(r.failures, CsvQuoting::kAlwaysOneLine));
   return row;
 }
 
@@ -107,8 +66,8 @@ Status ReadEvaluationLog(const std::string& path, const CalibrationSpec& spec, s
   const std::string want = EvaluationLogHeader(spec);
   if (line != want) {
     std::vector<std::string> have_cells, want_cells;
-    SplitCsv(line, &have_cells);
-    SplitCsv(want, &want_cells);
+    SplitCsvLine(line, &have_cells);
+    SplitCsvLine(want, &want_cells);
     size_t k = 0;
     while (k < have_cells.size() && k < want_cells.size() && have_cells[k] == want_cells[k]) ++k;
     const std::string got = k < have_cells.size() ? "\"" + have_cells[k] + "\"" : "nothing";
@@ -121,7 +80,7 @@ Status ReadEvaluationLog(const std::string& path, const CalibrationSpec& spec, s
   const size_t cells_per_row = 3 + np + 5 * nt + 1;
   std::vector<std::string> cells;
   while (std::getline(in, line)) {
-    if (!SplitCsv(line, &cells) || cells.size() != cells_per_row) break;  // torn by a kill: dropped
+    if (!SplitCsvLine(line, &cells) || cells.size() != cells_per_row) break;  // torn by a kill: dropped
     EvaluationRecord r;
     double v = 0.0;
     bool ok = ReadNumber(cells[0], &v) && std::isfinite(v);
