@@ -1,15 +1,21 @@
 // mudcrack study submit | list | show | results | cancel: studies on mudcrackd (an ensemble of packing
-// seeds or a sweep of field values run as child jobs), with the same --server/--token conventions and
-// exit codes as the other remote commands (declarations in remote_parts.h). `show --watch` follows the
-// parent by polling (children done, running, failed); each child is a job that `mudcrack watch` streams.
+// seeds or a sweep of field values run as child jobs, or a calibration whose optimiser the daemon runs,
+// each evaluation's runs its children), with the same --server/--token conventions and exit codes as the
+// other remote commands (declarations in remote_parts.h). `show --watch` follows the parent by polling
+// (children done, running, failed; a calibration's best objective so far); each child is a job that
+// `mudcrack watch` streams.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "display_text.h"
 #include "remote_parts.h"
@@ -24,7 +30,8 @@ struct StudySubmitFlags {
   int ensemble = 0;
   int64_t first_seed = -1;
   std::vector<std::string> sweeps;  // "field=v1,v2,…"
-  std::string kind;                 // speed-vs-error | calibration (refused by the server: not built)
+  std::string calibration;          // a `mudcrack calibrate` spec file
+  std::string kind;                 // speed-vs-error (refused by the server: not built)
   std::string name;
   int priority = 0;
   std::string request_id;
@@ -42,7 +49,41 @@ std::string Counts(const v1::Study& s) {
   std::snprintf(buf, sizeof buf, "%d children: %d succeeded, %d failed, %d cancelled, %d running, %d queued",
                 s.children_total(), s.children_succeeded(), s.children_failed(), s.children_cancelled(),
                 s.children_running(), s.children_queued());
-  return buf;
+  if (!s.has_calibration()) return buf;
+  const v1::CalibrationProgress& c = s.calibration();
+  std::string line = std::string(buf) + "; " + std::to_string(c.evaluations()) + " of at most " +
+                     std::to_string(c.max_evaluations()) + " evaluations";
+  if (c.best_evaluation() >= 0) line += ", best objective " + Fmt("%.6g", c.best_objective()) + " (e" + std::to_string(c.best_evaluation()) + ")";
+  if (c.finished()) line += c.error().empty() ? ", stopped: " + c.stop_reason() : ", failed: " + DisplayText(c.error(), 400);
+  return line;
+}
+
+// A calibration spec file as the daemon takes it: each experiment's case_file (relative to the spec)
+// read and inlined as `case`, since mudcrackd reads no client file.
+std::string InlinedCalibrationSpec(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path)) Fail(kRemoteInvalid, "cannot read the calibration spec " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json spec = nlohmann::json::parse(text.str(), nullptr, false);
+  if (!spec.is_object()) Fail(kRemoteInvalid, path + ": not a JSON object (a `mudcrack calibrate` spec)");
+  if (spec.contains("experiments") && spec["experiments"].is_array()) {
+    for (size_t k = 0; k < spec["experiments"].size(); ++k) {
+      nlohmann::json& e = spec["experiments"][k];
+      if (!e.is_object() || !e.contains("case_file") || !e["case_file"].is_string()) continue;
+      const std::filesystem::path file = std::filesystem::path(path).parent_path() / e["case_file"].get<std::string>();
+      std::ifstream cf(file, std::ios::binary);
+      std::stringstream case_text;
+      case_text << cf.rdbuf();
+      nlohmann::json c = nlohmann::json::parse(case_text.str(), nullptr, false);
+      if (!cf || !c.is_object())
+        Fail(kRemoteInvalid, path + ": experiments[" + std::to_string(k) + "].case_file: cannot read " + file.string() +
+                                 " as a case file");
+      e.erase("case_file");
+      e["case"] = c;
+    }
+  }
+  return spec.dump();
 }
 
 v1::Study GetStudy(RemoteClient& client, const std::string& id) {
@@ -73,12 +114,23 @@ v1::Study WatchStudy(RemoteClient& client, const std::string& id, bool json) {
 
 void RunStudySubmit(const StudySubmitFlags& f) {
   v1::SubmitStudyRequest req;
-  if (std::string text; ReadCaseSource(f.source, &text)) req.set_case_json(std::move(text));
-  else req.set_preset(f.source);
+  const int plans = (f.ensemble > 0) + (!f.sweeps.empty()) + (!f.calibration.empty()) + (!f.kind.empty());
+  if (plans != 1)
+    Fail(kRemoteInvalid, "give exactly one of --ensemble N, --sweep FIELD=V1,V2,…, --calibration SPEC or --kind");
+  if (!f.calibration.empty()) {
+    if (!f.source.empty() || !f.sets.empty())
+      Fail(kRemoteInvalid, "--calibration: the spec's experiments name their cases; give no base case or --set");
+  } else if (f.source.empty()) {
+    Fail(kRemoteInvalid, "a base case file or preset is required (e.g. `mudcrack study submit demo --ensemble 4`)");
+  } else if (std::string text; ReadCaseSource(f.source, &text)) {
+    req.set_case_json(std::move(text));
+  } else {
+    req.set_preset(f.source);
+  }
   for (const std::string& s : f.sets) req.add_overrides(s);
-  const int plans = (f.ensemble > 0) + (!f.sweeps.empty()) + (!f.kind.empty());
-  if (plans != 1) Fail(kRemoteInvalid, "give exactly one of --ensemble N, --sweep FIELD=V1,V2,… or --kind");
-  if (f.ensemble > 0) {
+  if (!f.calibration.empty()) {
+    req.mutable_calibration()->set_spec_json(InlinedCalibrationSpec(f.calibration));
+  } else if (f.ensemble > 0) {
     req.mutable_ensemble()->set_members(f.ensemble);
     if (f.first_seed >= 0) req.mutable_ensemble()->set_first_seed(static_cast<uint64_t>(f.first_seed));
   } else if (!f.sweeps.empty()) {
@@ -97,13 +149,12 @@ void RunStudySubmit(const StudySubmitFlags& f) {
     }
   } else if (f.kind == "speed-vs-error") {
     req.mutable_speed_vs_error();
-  } else if (f.kind == "calibration") {
-    req.mutable_calibration();
   } else {
-    Fail(kRemoteInvalid, "--kind: speed-vs-error or calibration (ensembles and sweeps have their own flags; got \"" +
+    Fail(kRemoteInvalid, "--kind: speed-vs-error (ensembles, sweeps and calibrations have their own flags; got \"" +
                              f.kind + "\")");
   }
-  req.set_name(f.name.empty() ? f.source : f.name);
+  // a calibration without --name takes the spec's name (the daemon's default)
+  req.set_name(!f.name.empty() ? f.name : f.calibration.empty() ? f.source : "");
   req.set_priority(f.priority);
   req.set_request_id(f.request_id.empty() ? RandomRequestId() : f.request_id);
   v1::SlurmOptions* slurm = req.mutable_slurm();
@@ -118,6 +169,9 @@ void RunStudySubmit(const StudySubmitFlags& f) {
   client.Call(&RemoteClient::Stub::SubmitStudy, req, &study, "study submit " + f.source, {.retry_unavailable = true});
   if (f.json) std::printf("%s\n", ToJson(study).c_str());
   else if (f.quiet) std::printf("%s\n", study.id().c_str());
+  else if (study.children_size() == 0)  // a calibration: its optimiser submits the children
+    std::printf("submitted study %s (%s, at most %d evaluations; `mudcrack study show %s --watch` follows it)\n",
+                study.id().c_str(), study.kind().c_str(), study.calibration().max_evaluations(), study.id().c_str());
   else
     std::printf("submitted study %s (%s, %d children: jobs %s … %s)\n", study.id().c_str(), study.kind().c_str(),
                 study.children_total(), study.children(0).job().id().c_str(),
@@ -170,6 +224,33 @@ void RunStudyShow(const ConnectionFlags& conn, const std::string& id, bool json,
                 JobLine(c.job()).c_str());
 }
 
+// A calibration's best point: its parameters, then each target's mean, scatter and seeds there.
+void PrintFit(const v1::CalibrationFit& fit) {
+  if (fit.parameters_size() == 0) {
+    std::printf("calibration: no evaluation yet\n");
+    return;
+  }
+  const v1::CalibrationProgress& p = fit.progress();
+  std::printf("calibration %s: best e%d, objective %.6g, after %d evaluations%s\n", p.finished() ? "fit" : "best so far",
+              p.best_evaluation(), p.best_objective(), p.evaluations(),
+              p.finished() ? (" (" + (p.error().empty() ? p.stop_reason() : "failed: " + DisplayText(p.error(), 400)) + ")").c_str()
+                           : "");
+  for (const v1::CalibrationFitParameter& q : fit.parameters())
+    std::printf("  %-24s %.6g\n", DisplayText(q.name(), 24).c_str(), q.value());
+  std::printf("%-20s %12s %10s %12s %10s %8s %9s  %s\n", "target", "value", "tolerance", "mean", "sd", "missing", "residual",
+              "seeds");
+  for (const v1::CalibrationFitTarget& t : fit.targets()) {
+    std::string seeds;
+    for (double v : t.seeds()) {
+      if (!seeds.empty()) seeds += ' ';
+      seeds += std::isfinite(v) ? Fmt("%.6g", v) : std::string("na");
+    }
+    std::printf("%-20s %12.6g %10.4g %12.6g %10.4g %8d %9.4g  %s\n", DisplayText(t.name(), 20).c_str(), t.value(),
+                t.tolerance(), t.mean(), t.sd(), t.missing(), t.residual(), seeds.c_str());
+  }
+  std::printf("\n");
+}
+
 void RunStudyResults(const ConnectionFlags& conn, const std::string& id, bool csv, bool json, const std::string& out) {
   RemoteClient client = Connect(conn);
   v1::GetStudyResultsRequest req;
@@ -193,6 +274,7 @@ void RunStudyResults(const ConnectionFlags& conn, const std::string& id, bool cs
   }
   std::printf("study %s (%s) %s: %s\n", r.study().id().c_str(), r.study().kind().c_str(), StateName(r.study().state()),
               Counts(r.study()).c_str());
+  if (r.has_fit()) PrintFit(r.fit());
   std::printf("%-28s %5s %14s %14s %14s %14s\n", "metric", "n", "mean", "stddev", "min", "max");
   for (const v1::StudyMetricStats& m : r.stats()) {
     if (m.n() == 0) {
@@ -217,17 +299,19 @@ void RunStudyCancel(const ConnectionFlags& conn, const std::string& id) {
 }  // namespace
 
 void AddStudyCommands(CLI::App& app) {
-  CLI::App* study = app.add_subcommand("study", "Studies on mudcrackd: an ensemble or a sweep run as child jobs")
+  CLI::App* study = app.add_subcommand("study", "Studies on mudcrackd: an ensemble, a sweep or a calibration run as child jobs")
                         ->require_subcommand(1);
 
   auto f = std::make_shared<StudySubmitFlags>();
   CLI::App* s = study->add_subcommand("submit", "Submit a study over a base case file or preset (prints the study id)");
-  s->add_option("case", f->source, "base case: a case file (protobuf JSON) or preset name")->required();
+  s->add_option("case", f->source, "base case: a case file (protobuf JSON) or preset name (not with --calibration)");
   s->add_option("--set", f->sets, "override a field of the base case: dotted.path=value (repeatable)")->allow_extra_args(false);
   s->add_option("--ensemble", f->ensemble, "an ensemble of N packing seeds (seed, seed + 1, …)");
   s->add_option("--first-seed", f->first_seed, "the ensemble's first seed (default: the base case's)");
   s->add_option("--sweep", f->sweeps, "sweep FIELD over values: FIELD=V1,V2,… (repeatable: a grid)")->allow_extra_args(false);
-  s->add_option("--kind", f->kind, "speed-vs-error | calibration (not built yet: the server says so)");
+  s->add_option("--calibration", f->calibration,
+                "a calibration: a `mudcrack calibrate` spec file (docs/calibration.md), run by the daemon");
+  s->add_option("--kind", f->kind, "speed-vs-error (not built yet: the server says so)");
   s->add_option("--name", f->name, "label for the study (default: the case or preset)");
   s->add_option("--priority", f->priority, "-10 … 10, every child's")->capture_default_str();
   s->add_option("--request-id", f->request_id, "idempotency key: resubmitting it returns the same study");

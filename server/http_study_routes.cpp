@@ -4,7 +4,9 @@
 #include <google/protobuf/util/json_util.h>
 #include <httplib.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "http_json.h"
@@ -97,6 +99,26 @@ void AddStudyRoutes(httplib::Server& s, JobService* service, StudyService* studi
       Reply(res, st, MessageJson(m));
     };
   };
+  s.Get(R"(/api/v1/studies/([^/]+)/files/([^/]+))", [service, studies](const httplib::Request& req, httplib::Response& res) {
+    User user;
+    int64_t id = 0;
+    if (!StudyRequest(*service, req, res, &user, &id)) return;
+    std::string path;
+    const std::string name = req.matches[2];
+    ServiceStatus st = studies->CalibrationFile(user, id, name, &path);
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!st.ok() || !in) {
+      Reply(res, st.ok() ? ServiceStatus::Error(ErrorCode::kInternal, "cannot read " + name) : st, {});
+      return;
+    }
+    const bool svg = name.size() > 4 && name.substr(name.size() - 4) == ".svg";
+    const bool csv = name.size() > 4 && name.substr(name.size() - 4) == ".csv";
+    res.set_header("X-Content-Type-Options", "nosniff");
+    if (csv) res.set_header("Content-Disposition", "attachment; filename=\"study-" + std::to_string(id) + "-" + name + "\"");
+    res.set_content(text.str(), svg ? "image/svg+xml" : csv ? "text/csv; charset=utf-8" : "application/json");
+  });
   s.Get(R"(/api/v1/studies/([^/]+)/results)", results(false));
   s.Get(R"(/api/v1/studies/([^/]+)/results\.csv)", results(true));
 }

@@ -4,8 +4,10 @@
 // study whose children all ended). Bodies are the mudcrack.v1 messages as JSON (proto field names).
 //   GET  /api/v1/studies[?all=1&page_size=N]   → {"studies": [...]}  (newest first, without children)
 //   GET  /api/v1/studies/{id}                  → {"study": {... "children": [...]}}
-//   GET  /api/v1/studies/{id}/results          → GetStudyResultsResponse: rows, stats, csv
+//   GET  /api/v1/studies/{id}/results          → GetStudyResultsResponse: rows, stats, csv (a calibration: fit)
 //   GET  /api/v1/studies/{id}/results.csv      → the table as text/csv (a download)
+//   GET  /api/v1/studies/{id}/files/{name}     → a calibration's output: calibration.csv, calibration.json,
+//                                                calibration_objective.svg, calibration_targets.svg
 //   POST /api/v1/studies/{id}/cancel           → {"study": {...}}
 #ifndef MUDCRACK_SERVER_HTTP_STUDY_ROUTES_H_
 #define MUDCRACK_SERVER_HTTP_STUDY_ROUTES_H_

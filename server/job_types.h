@@ -95,13 +95,14 @@ struct StudyRecord {
   std::string owner;
   std::string name;
   std::string request_id;   // idempotency key ("" for none)
-  std::string kind;         // "ensemble" | "sweep"
+  std::string kind;         // "ensemble" | "sweep" | "calibration"
   std::string plan_json;    // the plan as submitted (kind, varied fields and values), for reference
   std::string base_case_json;  // the resolved base case
   int64_t submit_ms = 0;    // [Unix ms]
   bool cancel_requested = false;
   SlurmNarrowing slurm;
   int children = 0;         // child jobs [count]
+  std::string progress_json;  // calibration: its driver's progress (study_calibration.h); "" otherwise
 };
 
 // Aggregates over a run's bond breaks.

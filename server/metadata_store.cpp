@@ -181,6 +181,10 @@ ALTER TABLE jobs ADD COLUMN study_label TEXT NOT NULL DEFAULT '';       -- what 
 ALTER TABLE jobs ADD COLUMN executor_ref TEXT NOT NULL DEFAULT '';      -- Slurm job id of the current attempt
 CREATE INDEX jobs_study ON jobs(study_id, study_index) WHERE study_id IS NOT NULL;
 )sql",
+    // 5 → 6: a calibration study's progress (its optimiser's state: evaluations, best so far, finished).
+    R"sql(
+ALTER TABLE studies ADD COLUMN progress_json TEXT NOT NULL DEFAULT '';  -- calibration: study_calibration.h
+)sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == MetadataStore::kSchemaVersion,
               "one migration per schema version");

@@ -57,7 +57,7 @@ struct ProgressBatch {
 
 class MetadataStore {
  public:
-  static constexpr int kSchemaVersion = 5;
+  static constexpr int kSchemaVersion = 6;
 
   // Opens (creating or migrating) the store at `path`.
   static ServiceStatus Open(const std::string& path, std::unique_ptr<MetadataStore>* out);
@@ -121,6 +121,12 @@ class MetadataStore {
   // Studies whose cancel was asked and that still have a child that is not final.
   ServiceStatus StudiesBeingCancelled(std::vector<int64_t>* out);
   ServiceStatus SetStudyCancelRequested(int64_t id);
+  // Adds children to a study that grows (a calibration's evaluations), each with its study_index and
+  // label set, in one synced transaction; the study's child count follows.
+  ServiceStatus AddStudyChildren(int64_t study_id, std::vector<JobRecord>* children);
+  ServiceStatus SetStudyProgress(int64_t id, const std::string& progress_json);
+  // Every study of `kind`, oldest first.
+  ServiceStatus StudiesOfKind(const std::string& kind, std::vector<StudyRecord>* out);
   // The executor's handle of the job's current attempt (Slurm: its job id; "" clears it).
   ServiceStatus SetExecutorRef(int64_t id, const std::string& ref);
 

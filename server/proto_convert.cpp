@@ -211,6 +211,16 @@ void ResultsToProto(const JobResults& r, const std::vector<ArtefactInfo>& artefa
   if (r.has_summary) SummaryToProto(r.summary, out->mutable_summary());
 }
 
+void CalibrationProgressToProto(const CalibrationState& s, v1::CalibrationProgress* out) {
+  out->set_evaluations(s.evaluations);
+  out->set_max_evaluations(s.max_evaluations);
+  out->set_best_evaluation(s.best);
+  out->set_best_objective(s.best_objective);
+  out->set_finished(s.finished);
+  out->set_stop_reason(s.stop_reason);
+  out->set_error(s.error);
+}
+
 void StudyToProto(const StudyView& v, bool with_children, v1::Study* out) {
   out->Clear();
   const StudyRecord& s = v.study;
@@ -233,6 +243,7 @@ void StudyToProto(const StudyView& v, bool with_children, v1::Study* out) {
   slurm->set_account(s.slurm.account);
   slurm->set_time_limit_min(s.slurm.time_limit_min);
   slurm->set_cores_per_run(s.slurm.cores_per_run);
+  if (v.has_calibration) CalibrationProgressToProto(v.calibration, out->mutable_calibration());
   if (!with_children) return;
   for (const JobRecord& j : v.children) {
     v1::StudyChild* c = out->add_children();
@@ -271,6 +282,27 @@ void StudyResultsToProto(const StudyView& v, const StudyTable& t, v1::GetStudyRe
     s->set_max(t.stats[m].max);
   }
   out->set_csv(StudyCsv(t));
+  if (!v.has_calibration) return;
+  const CalibrationState& c = v.calibration;
+  v1::CalibrationFit* fit = out->mutable_fit();
+  CalibrationProgressToProto(c, fit->mutable_progress());
+  if (c.best < 0) return;
+  for (size_t k = 0; k < c.parameters.size() && k < c.best_x.size(); ++k) {
+    v1::CalibrationFitParameter* p = fit->add_parameters();
+    p->set_name(c.parameters[k]);
+    p->set_value(c.best_x[k]);
+  }
+  for (const CalibrationState::Target& t : c.targets) {
+    v1::CalibrationFitTarget* f = fit->add_targets();
+    f->set_name(t.name);
+    f->set_value(t.value);
+    f->set_tolerance(t.tolerance);
+    f->set_mean(t.mean);
+    f->set_sd(t.sd);
+    f->set_missing(t.missing);
+    f->set_residual(t.residual);
+    for (double seed : t.seeds) f->add_seeds(seed);
+  }
 }
 
 }  // namespace mudcrack::server

@@ -33,6 +33,7 @@ void SummaryToProto(const RunSummary& s, v1::Summary* out);
 void ArtefactToProto(const ArtefactInfo& a, v1::Artefact* out);
 void ResultsToProto(const JobResults& r, const std::vector<ArtefactInfo>& artefacts, v1::GetResultsResponse* out);
 // A study, its counts and (with_children) each child's job.
+void CalibrationProgressToProto(const CalibrationState& s, v1::CalibrationProgress* out);
 void StudyToProto(const StudyView& v, bool with_children, v1::Study* out);
 void StudyResultsToProto(const StudyView& v, const StudyTable& t, v1::GetStudyResultsResponse* out);
 

@@ -271,6 +271,7 @@ void Server::Shutdown() {
   shut_down_ = true;
   spdlog::info("shutting down: interrupting running jobs (they checkpoint and go back to the queue)");
   if (grpc_service_) grpc_service_->BeginShutdown();
+  if (studies_) studies_->Shutdown();  // calibration drivers first: they wait on children
   if (grpc_ && grpc_->GetHealthCheckService() != nullptr) grpc_->GetHealthCheckService()->SetServingStatus(false);
   if (scheduler_) scheduler_->Shutdown();
   {

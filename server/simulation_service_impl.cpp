@@ -2,6 +2,7 @@
 // ToGrpcStatus; the watch and download reactors (which serialize the messages they write).
 #include "simulation_service_impl.h"
 
+#include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -531,10 +532,28 @@ ServiceStatus PlanFromProto(const v1::SubmitStudyRequest& req, StudyPlan* plan) 
         plan->axes.push_back(SweepAxis{a.field(), std::vector<std::string>(a.values().begin(), a.values().end())});
       return ServiceStatus::Ok();
     case v1::SubmitStudyRequest::kSpeedVsError: plan->kind = StudyPlan::Kind::kSpeedVsError; return ServiceStatus::Ok();
-    case v1::SubmitStudyRequest::kCalibration: plan->kind = StudyPlan::Kind::kCalibration; return ServiceStatus::Ok();
+    case v1::SubmitStudyRequest::kCalibration: {
+      plan->kind = StudyPlan::Kind::kCalibration;
+      const v1::CalibrationPlan& c = req.calibration();
+      if (c.spec_source_case() == v1::CalibrationPlan::kSpecJson) {
+        plan->calibration_json = c.spec_json();
+      } else if (c.spec_source_case() == v1::CalibrationPlan::kSpec) {
+        google::protobuf::util::JsonPrintOptions o;
+        o.preserve_proto_field_names = true;  // the spec file's names (table_scale, first_seed, …)
+        if (!google::protobuf::util::MessageToJsonString(c.spec(), &plan->calibration_json, o).ok())
+          return ServiceStatus::BadField("calibration.spec", "cannot be read as a calibration spec");
+      } else {
+        return ServiceStatus::BadField("calibration", "one of spec or spec_json (a `mudcrack calibrate` spec) is required");
+      }
+      if (req.source_case() != v1::SubmitStudyRequest::SOURCE_NOT_SET || req.overrides_size() > 0)
+        return ServiceStatus::BadField(req.overrides_size() > 0 ? "overrides" : "source",
+                                       "a calibration's experiments name their cases and overrides: leave the base "
+                                       "case (case, case_json, preset) and overrides unset");
+      return ServiceStatus::Ok();
+    }
     case v1::SubmitStudyRequest::PLAN_NOT_SET: break;
   }
-  return ServiceStatus::BadField("plan", "one of ensemble or sweep is required");
+  return ServiceStatus::BadField("plan", "one of ensemble, sweep or calibration is required");
 }
 
 }  // namespace
@@ -546,7 +565,7 @@ ServiceStatus SimulationServiceImpl::HandleSubmitStudy(grpc::CallbackServerConte
   if (!st.ok()) return st;
   StudySubmitArgs args;
   if (!(st = PlanFromProto(*req, &args.plan)).ok()) return st;
-  if (!(st = ResolveSubmit(*req, &args.base)).ok()) return st;
+  if (args.plan.kind != StudyPlan::Kind::kCalibration && !(st = ResolveSubmit(*req, &args.base)).ok()) return st;
   args.name = req->name();
   args.priority = req->priority();
   args.request_id = req->request_id();

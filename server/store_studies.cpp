@@ -1,6 +1,7 @@
 // MetadataStore: studies — a study and all its children inserted in one synced transaction (idempotent
-// by request id), reading a study and its children, the cancel mark, and a job's executor handle
-// (contract in metadata_store.h).
+// by request id), children added to a growing study (a calibration's evaluations), reading a study and
+// its children, the cancel mark, a calibration's progress, and a job's executor handle (contract in
+// metadata_store.h).
 #include "metadata_store.h"
 
 #include "store_rows.h"
@@ -20,7 +21,7 @@ namespace {
 
 constexpr const char* kStudyColumns =
     "id, owner, name, COALESCE(request_id, ''), kind, plan_json, base_case_json, submit_ms, cancel_requested, "
-    "slurm_partition, slurm_account, slurm_time_limit_min, slurm_cores_per_run, children";
+    "slurm_partition, slurm_account, slurm_time_limit_min, slurm_cores_per_run, children, progress_json";
 
 StudyRecord ReadStudy(const Stmt& s) {
   StudyRecord r;
@@ -39,6 +40,7 @@ StudyRecord ReadStudy(const Stmt& s) {
   r.slurm.time_limit_min = static_cast<int>(s.Int(c++));
   r.slurm.cores_per_run = static_cast<int>(s.Int(c++));
   r.children = static_cast<int>(s.Int(c++));
+  r.progress_json = s.Text(c++);
   return r;
 }
 
@@ -63,13 +65,13 @@ ServiceStatus MetadataStore::InsertStudy(StudyRecord* study, std::vector<JobReco
     study->children = static_cast<int>(children->size());
     Stmt s(writer_,
            "INSERT INTO studies(owner, name, request_id, kind, plan_json, base_case_json, submit_ms, slurm_partition, "
-           "slurm_account, slurm_time_limit_min, slurm_cores_per_run, children) "
-           "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id");
+           "slurm_account, slurm_time_limit_min, slurm_cores_per_run, children, progress_json) "
+           "VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id");
     s.Bind(1, study->owner).Bind(2, study->name);
     if (study->request_id.empty()) s.BindNull(3); else s.Bind(3, study->request_id);
     s.Bind(4, study->kind).Bind(5, study->plan_json).Bind(6, study->base_case_json).Bind(7, study->submit_ms);
     s.Bind(8, study->slurm.partition).Bind(9, study->slurm.account).Bind(10, study->slurm.time_limit_min);
-    s.Bind(11, study->slurm.cores_per_run).Bind(12, study->children);
+    s.Bind(11, study->slurm.cores_per_run).Bind(12, study->children).Bind(13, study->progress_json);
     if (!s.Step()) throw StoreError("insert study");
     study->id = s.Int(0);
     s.Reset();
@@ -135,6 +137,44 @@ ServiceStatus MetadataStore::SetStudyCancelRequested(int64_t id) {
     Stmt s(writer_, "UPDATE studies SET cancel_requested = 1 WHERE id = ?");
     s.Bind(1, id).Run();
     if (sqlite3_changes(writer_) == 0) return ServiceStatus::Error(ErrorCode::kNotFound, "study " + std::to_string(id) + " not found");
+    return ServiceStatus::Ok();
+  });
+}
+
+ServiceStatus MetadataStore::AddStudyChildren(int64_t study_id, std::vector<JobRecord>* children) {
+  std::lock_guard<std::mutex> lock(write_mu_);
+  try {
+    FullSync full(writer_);  // as InsertStudy: an accepted child survives a power cut
+    WriteTxn txn(writer_);
+    for (JobRecord& child : *children) {
+      child.study_id = study_id;
+      InsertJobRow(writer_, &child);
+    }
+    Stmt s(writer_, "UPDATE studies SET children = (SELECT COUNT(*) FROM jobs WHERE study_id = ?1) WHERE id = ?1");
+    s.Bind(1, study_id).Run();
+    if (sqlite3_changes(writer_) == 0) throw StoreError("study " + std::to_string(study_id) + " not found");
+    txn.Commit();
+  } catch (const std::exception& e) {
+    return Internal(e);
+  }
+  return ServiceStatus::Ok();
+}
+
+ServiceStatus MetadataStore::SetStudyProgress(int64_t id, const std::string& progress_json) {
+  return Write([&] {
+    Stmt s(writer_, "UPDATE studies SET progress_json = ? WHERE id = ?");
+    s.Bind(1, progress_json).Bind(2, id).Run();
+    if (sqlite3_changes(writer_) == 0) return ServiceStatus::Error(ErrorCode::kNotFound, "study " + std::to_string(id) + " not found");
+    return ServiceStatus::Ok();
+  });
+}
+
+ServiceStatus MetadataStore::StudiesOfKind(const std::string& kind, std::vector<StudyRecord>* out) {
+  out->clear();
+  return Read([&] {
+    Stmt s(reader_, (std::string("SELECT ") + kStudyColumns + " FROM studies WHERE kind = ? ORDER BY id").c_str());
+    s.Bind(1, kind);
+    while (s.Step()) out->push_back(ReadStudy(s));
     return ServiceStatus::Ok();
   });
 }

@@ -85,13 +85,10 @@ ServiceStatus ExpandPlan(const StudyPlan& plan, uint64_t base_seed, std::vector<
     case StudyPlan::Kind::kSpeedVsError:
       return ServiceStatus::Error(ErrorCode::kUnimplemented,
                                   "speed-vs-error studies are not built yet in mudcrackd (run tests/benchmark/study.py "
-                                  "instead); the study kinds built are ensemble and sweep");
-    case StudyPlan::Kind::kCalibration:
-      return ServiceStatus::Error(ErrorCode::kUnimplemented,
-                                  "calibration studies are not built yet in mudcrackd (run `mudcrack calibrate` "
-                                  "instead); the study kinds built are ensemble and sweep");
+                                  "instead); the study kinds built are ensemble, sweep and calibration");
+    case StudyPlan::Kind::kCalibration: return ServiceStatus::Ok();  // its optimiser submits the children
   }
-  return ServiceStatus::BadField("kind", "one of ensemble, sweep");
+  return ServiceStatus::BadField("kind", "one of ensemble, sweep, calibration");
 }
 
 std::string PlanToJson(const StudyPlan& plan) {
@@ -103,6 +100,9 @@ std::string PlanToJson(const StudyPlan& plan) {
   } else if (plan.kind == StudyPlan::Kind::kSweep) {
     j["axes"] = nlohmann::json::array();
     for (const SweepAxis& a : plan.axes) j["axes"].push_back({{"field", a.field}, {"values", a.values}});
+  } else if (plan.kind == StudyPlan::Kind::kCalibration) {
+    j["priority"] = plan.priority;
+    j["spec"] = nlohmann::json::parse(plan.calibration_json, nullptr, false);
   }
   return j.dump();
 }

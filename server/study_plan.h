@@ -2,8 +2,9 @@
 // repeats the base case with `members` packing seeds (first_seed, first_seed + 1, …); a sweep runs every
 // combination of its axes' values (a grid; one axis is a list), the first axis varying slowest. Each
 // child is the base case with its overrides ("dotted.path=value", the case-file paths of `--set`).
-// The kinds speed_vs_error and calibration are named so that a request for them is refused clearly:
-// they are not built yet. Pure functions, no I/O.
+// A calibration has no children up front: its optimiser submits each evaluation's runs
+// (study_calibration.h); its plan carries the spec. The kind speed_vs_error is named so that a request
+// for it is refused clearly: it is not built yet. Pure functions, no I/O.
 #ifndef MUDCRACK_SERVER_STUDY_PLAN_H_
 #define MUDCRACK_SERVER_STUDY_PLAN_H_
 
@@ -27,6 +28,8 @@ struct StudyPlan {
   bool has_first_seed = false;      // ensemble: false: the base case's seed
   uint64_t first_seed = 0;
   std::vector<SweepAxis> axes;      // sweep
+  std::string calibration_json;     // calibration: the spec (mudcrack.v1.Calibration as JSON)
+  int priority = 0;                 // calibration: every child's (recorded in the plan for its later children)
 };
 
 struct PlannedChild {
@@ -42,7 +45,7 @@ const char* StudyKindName(StudyPlan::Kind k);
 
 // The children of `plan` over a base case whose seed is `base_seed`, in study order. kInvalidArgument
 // naming the field (members, axes[k].field, axes[k].values, …) for a plan out of range;
-// kUnimplemented for the kinds not built yet.
+// kUnimplemented for speed_vs_error (not built yet); none for a calibration.
 ServiceStatus ExpandPlan(const StudyPlan& plan, uint64_t base_seed, std::vector<PlannedChild>* out);
 
 // The plan as JSON, for the study's record.

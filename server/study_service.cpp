@@ -1,13 +1,18 @@
-// StudyService: a study's expansion into child jobs, its atomic acceptance, cancel and results table
-// (see study_service.h).
+// StudyService: a study's expansion into child jobs, its atomic acceptance, a calibration's checks
+// and its driver, cancel, results table and a calibration's files (see study_service.h).
 #include "study_service.h"
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "calibration/optimizer.h"
+#include "calibration_convert.h"
 #include "case_convert.h"
 #include "job_runner.h"
 
@@ -26,14 +31,95 @@ ServiceStatus ChildProblem(const PlannedChild& c, int index, ServiceStatus st) {
   return st;
 }
 
+// "calibration." before each violation's path: the request's field.
+ServiceStatus SpecProblems(std::vector<FieldViolation> problems, const std::string& prefix) {
+  for (FieldViolation& v : problems) v.field = prefix + (v.field.empty() ? "" : "." + v.field);
+  std::string message = problems.size() == 1 ? "invalid field " : std::to_string(problems.size()) + " invalid fields: ";
+  for (size_t k = 0; k < problems.size(); ++k)
+    message += (k ? "; " : "") + problems[k].field + ": " + problems[k].description;
+  return ServiceStatus{ErrorCode::kInvalidArgument, message, std::move(problems)};
+}
+
 }  // namespace
 
 StudyService::StudyService(JobService* jobs, MetadataStore* store, std::string jobs_dir, NarrowingCheck check_narrowing)
-    : jobs_(jobs), store_(store), jobs_dir_(std::move(jobs_dir)), check_narrowing_(std::move(check_narrowing)) {}
+    : jobs_(jobs), store_(store), jobs_dir_(std::move(jobs_dir)), check_narrowing_(std::move(check_narrowing)) {
+  studies_dir_ = (fs::path(jobs_dir_).parent_path() / "studies").string();
+  calibrations_ = std::make_unique<CalibrationDrivers>(jobs_, store_, jobs_dir_, studies_dir_);
+}
+
+ServiceStatus StudyService::SubmitCalibration(const User& user, StudySubmitArgs& args, StudyView* out) {
+  // the daemon reads no client file: a case_file would be a path on the daemon's machine
+  const nlohmann::json j = nlohmann::json::parse(args.plan.calibration_json, nullptr, false);
+  if (j.is_object() && j.contains("experiments") && j["experiments"].is_array())
+    for (size_t k = 0; k < j["experiments"].size(); ++k)
+      if (j["experiments"][k].is_object() && j["experiments"][k].contains("case_file"))
+        return ServiceStatus::BadField("calibration.experiments[" + std::to_string(k) + "].case_file",
+                                       "mudcrackd reads no client file: give the case inline as `case` "
+                                       "(`mudcrack study submit --calibration SPEC` inlines case_file)");
+  CalibrationSpec spec;
+  std::vector<FieldViolation> problems;
+  if (!ResolveCalibration(args.plan.calibration_json, ".", &spec, &problems).ok())
+    return SpecProblems(std::move(problems), "calibration");
+  int per_evaluation = 0;
+  for (const CalibrationExperiment& e : spec.experiments) per_evaluation += e.seeds;
+  if (static_cast<int64_t>(spec.budget.max_evaluations) * per_evaluation > kMaxStudyChildren)
+    return ServiceStatus::BadField("calibration.budget.max_evaluations",
+                                   "max_evaluations × runs per evaluation (" + std::to_string(per_evaluation) +
+                                       ") must be ≤ " + std::to_string(kMaxStudyChildren) + " children");
+  // each experiment's case, at the initial point, admitted as a job would be (limits, particle count)
+  const std::vector<double> x0 = InitialPoint(spec);
+  for (size_t e = 0; e < spec.experiments.size(); ++e) {
+    SubmitArgs child;
+    child.spec = CaseAtPoint(spec, spec.experiments[e], x0, spec.experiments[e].first_seed);
+    child.priority = args.priority;
+    JobRecord job;
+    bool capped = false;
+    ServiceStatus st = jobs_->Admit(user, child, &job, &capped);
+    if (!st.ok()) {
+      const std::string where = "calibration.experiments[" + std::to_string(e) + "].case";
+      for (FieldViolation& v : st.violations) v.field = v.field == "name" || v.field == "priority" ? v.field : where + "." + v.field;
+      st.message = where + " (at the initial point): " + st.message;
+      return st;
+    }
+  }
+  if (args.request_id.size() > 128)
+    return ServiceStatus::BadField("request_id", "at most 128 bytes (got " + std::to_string(args.request_id.size()) + ")");
+  if (args.priority < -10 || args.priority > 10)
+    return ServiceStatus::BadField("priority", "must be in −10 … 10 (got " + std::to_string(args.priority) + ")");
+
+  args.plan.calibration_json = spec.source_json;  // canonical: what the driver resolves again
+  args.plan.priority = args.priority;
+  StudyRecord study;
+  study.owner = user.name;
+  study.name = args.name.empty() ? spec.name : args.name;
+  study.request_id = args.request_id;
+  study.kind = StudyKindName(args.plan.kind);
+  study.plan_json = PlanToJson(args.plan);
+  study.base_case_json = "{}";
+  study.slurm = args.slurm;
+  study.progress_json = CalibrationStateToJson(InitialCalibrationState(spec));
+  std::vector<JobRecord> none;  // the optimiser submits them, evaluation by evaluation
+  bool existed = false;
+  ServiceStatus st = store_->InsertStudy(&study, &none, &existed);
+  if (!st.ok()) return st;
+  if (existed) {
+    spdlog::info("study {}: resubmitted by {} with the same request_id; returning the existing study", study.id, user.name);
+  } else {
+    spdlog::info("study {}: calibration submitted by {} ({} parameters, {} runs per evaluation, at most {} evaluations)",
+                 study.id, user.name, spec.parameters.size(), per_evaluation, spec.budget.max_evaluations);
+    calibrations_->Start(study);
+  }
+  return Visible(user, study.id, out);
+}
 
 ServiceStatus StudyService::Submit(const User& user, StudySubmitArgs args, StudyView* out) {
   if (args.name.size() > 200)
     return ServiceStatus::BadField("name", "at most 200 bytes (got " + std::to_string(args.name.size()) + ")");
+  if (args.plan.kind == StudyPlan::Kind::kCalibration) {
+    ServiceStatus st = check_narrowing_(args.slurm);
+    return st.ok() ? SubmitCalibration(user, args, out) : st;
+  }
   std::vector<PlannedChild> planned;
   ServiceStatus st = ExpandPlan(args.plan, args.base.seed, &planned);
   if (!st.ok()) return st;
@@ -98,6 +184,11 @@ ServiceStatus StudyService::Visible(const User& user, int64_t id, StudyView* out
     jobs_->AddQueuePosition(&j);
   }
   out->counts = CountChildren(out->children, out->study.cancel_requested);
+  out->has_calibration = out->study.kind == StudyKindName(StudyPlan::Kind::kCalibration);
+  if (out->has_calibration) {
+    CalibrationStateFromJson(out->study.progress_json, &out->calibration);
+    out->counts.state = CalibrationStudyState(out->calibration);
+  }
   return ServiceStatus::Ok();
 }
 
@@ -120,25 +211,20 @@ ServiceStatus StudyService::List(const User& user, bool all_users, int limit, st
 }
 
 void StudyService::CancelChildren(const User& user, const std::vector<JobRecord>& children) {
-  for (const JobRecord& c : children) {
-    if (IsFinal(c.state)) continue;
-    JobRecord after;
-    ServiceStatus st = jobs_->Cancel(user, c.id, &after);
-    // a child that ended meanwhile is not an error of the study's cancel
-    if (!st.ok() && st.code != ErrorCode::kFailedPrecondition)
-      spdlog::warn("study {}: cancel of child job {} failed: {}", c.study_id, c.id, st.ToString());
-  }
+  CancelStudyChildren(jobs_, user, children);
 }
 
 ServiceStatus StudyService::Cancel(const User& user, int64_t id, StudyView* out) {
   ServiceStatus st = Visible(user, id, out);
   if (!st.ok()) return st;
-  if (out->counts.queued + out->counts.running == 0)
+  const bool optimising = out->has_calibration && !out->calibration.finished;
+  if (out->counts.queued + out->counts.running == 0 && !optimising)
     return ServiceStatus::Error(ErrorCode::kFailedPrecondition, "study " + std::to_string(id) + " already " +
                                                                     JobStateName(out->counts.state) + "; nothing to cancel");
   // durable first: a daemon stopped in the middle finishes the cancel when it starts again
   if (!(st = store_->SetStudyCancelRequested(id)).ok()) return st;
   spdlog::info("study {}: cancel by {}", id, user.name);
+  if (out->has_calibration) calibrations_->Cancel(id);  // no evaluation after this one
   CancelChildren(user, out->children);
   return Visible(user, id, out);
 }
@@ -158,6 +244,31 @@ void StudyService::FinishInterruptedCancels() {
     spdlog::info("study {}: finishing the cancel asked before the daemon stopped", id);
     CancelChildren(system, v.children);
   }
+  calibrations_->ResumeAll();
+}
+
+void StudyService::Shutdown() { calibrations_->Shutdown(); }
+
+const std::vector<std::string>& CalibrationOutputs() {
+  static const std::vector<std::string> names = {"calibration.csv", "calibration.json", "calibration_objective.svg",
+                                                 "calibration_targets.svg"};
+  return names;
+}
+
+ServiceStatus StudyService::CalibrationFile(const User& user, int64_t id, const std::string& name, std::string* path) {
+  StudyView v;
+  ServiceStatus st = Visible(user, id, &v);
+  if (!st.ok()) return st;
+  const std::vector<std::string>& names = CalibrationOutputs();
+  if (!v.has_calibration || std::find(names.begin(), names.end(), name) == names.end())
+    return ServiceStatus::Error(ErrorCode::kNotFound, "study " + std::to_string(id) + " has no file \"" + name.substr(0, 80) +
+                                                          "\" (a calibration study has calibration.csv, calibration.json "
+                                                          "and the two .svg plots)");
+  *path = (fs::path(StudyDirectory(studies_dir_, id)) / name).string();
+  if (!fs::is_regular_file(*path))
+    return ServiceStatus::Error(ErrorCode::kNotFound, "study " + std::to_string(id) + ": " + name +
+                                                          " is not written yet (calibration.json and the plots come at the end)");
+  return ServiceStatus::Ok();
 }
 
 ServiceStatus StudyService::Results(const User& user, int64_t id, StudyView* view, StudyTable* table) {

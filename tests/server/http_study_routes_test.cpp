@@ -1,5 +1,6 @@
 // Tests for server/http_study_routes.cpp: a study listed, fetched with its children, its results as JSON
-// and as a CSV download, and cancelled, on an in-process Server (fake runner), with the API's refusals.
+// and as a CSV download, and cancelled, a calibration's fit and files, on an in-process Server (fake
+// runner), with the API's refusals.
 #include "http_study_routes.h"
 
 #include <httplib.h>
@@ -78,6 +79,53 @@ TEST_F(HttpStudyRoutesTest, AStudyIsListedAndFetchedWithItsChildren) {
   EXPECT_EQ(s["children_succeeded"], 2);
   ASSERT_EQ(s["children"].size(), 2u);
   EXPECT_EQ(s["children"][1]["label"], "seed=2");
+}
+
+TEST_F(HttpStudyRoutesTest, ACalibrationGivesItsFitAndItsPlotsAndLog) {
+  auto stub = testing::Stub(server_->port());
+  v1::SubmitStudyRequest req;
+  req.mutable_calibration()->set_spec_json(R"({"name": "http-fit",
+    "parameters": [{"name": "end_h", "field": "stop.end_time_h", "lower": 1, "upper": 3}],
+    "experiments": [{"name": "col", "case": {"preset": "column"}}],
+    "targets": [{"name": "w_end", "experiment": "col", "observable": "summary.final.w_mean_pct", "value": 50, "tolerance": 1}],
+    "budget": {"max_evaluations": 2}})");
+  v1::Study s;
+  {
+    auto ctx = testing::Ctx(alice_);
+    ASSERT_TRUE(stub->SubmitStudy(ctx.get(), req, &s).ok());
+  }
+  ASSERT_TRUE(testing::WaitFor(
+      [&] {
+        auto r = Get("/api/v1/studies/" + s.id(), alice_);
+        return r && r->status == 200 && json::parse(r->body)["study"]["calibration"]["finished"] == true;
+      },
+      30s));
+  auto r = Get("/api/v1/studies/" + s.id() + "/results", alice_);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  json fit = json::parse(r->body)["fit"];
+  EXPECT_EQ(fit["progress"]["best_evaluation"], 0);
+  EXPECT_EQ(fit["parameters"][0]["name"], "end_h");
+  EXPECT_EQ(fit["targets"][0]["name"], "w_end");
+  r = Get("/api/v1/studies/" + s.id() + "/files/calibration_targets.svg", alice_);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/svg+xml");
+  EXPECT_NE(r->body.find("<svg"), std::string::npos);
+  r = Get("/api/v1/studies/" + s.id() + "/files/calibration.csv", alice_);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(r->body.rfind("evaluation,objective,wall_s,end_h,w_end", 0), 0u) << r->body;
+  // only the calibration's outputs, only of a calibration, only to its owner
+  r = Get("/api/v1/studies/" + s.id() + "/files/calibration_spec.json.tmp", alice_);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  r = Get("/api/v1/studies/" + s.id() + "/files/calibration.csv", bob_);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
+  r = Get("/api/v1/studies/" + RunStudy() + "/files/calibration.csv", alice_);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 404);
 }
 
 TEST_F(HttpStudyRoutesTest, ResultsComeAsJsonAndAsACsvDownload) {

@@ -144,5 +144,34 @@ TEST_F(StoreStudiesTest, ListingShowsOnlyTheOwnersStudiesNewestFirst) {
   EXPECT_EQ(list.size(), 3u);
 }
 
+TEST_F(StoreStudiesTest, AGrowingStudyTakesChildrenAtTheirIndicesAndKeepsItsProgress) {
+  StudyRecord s = Study();
+  s.kind = "calibration";
+  s.progress_json = R"({"evaluations":0})";
+  std::vector<JobRecord> none;
+  bool existed = false;
+  ASSERT_TRUE(store_->InsertStudy(&s, &none, &existed).ok());
+  std::vector<JobRecord> later = Children(2);
+  later[0].study_index = 4;
+  later[1].study_index = 5;
+  ASSERT_TRUE(store_->AddStudyChildren(s.id, &later).ok());
+  EXPECT_GT(later[1].id, later[0].id);
+  ASSERT_TRUE(store_->SetStudyProgress(s.id, R"({"evaluations":3})").ok());
+  StudyRecord back;
+  ASSERT_TRUE(store_->GetStudy(s.id, &back).ok());
+  EXPECT_EQ(back.children, 2);
+  EXPECT_EQ(back.progress_json, R"({"evaluations":3})");
+  std::vector<JobRecord> children;
+  ASSERT_TRUE(store_->StudyChildren(s.id, &children).ok());
+  ASSERT_EQ(children.size(), 2u);
+  EXPECT_EQ(children[0].study_index, 4);
+  EXPECT_EQ(children[1].study_label, "seed=2");
+  std::vector<StudyRecord> calibrations;
+  ASSERT_TRUE(store_->StudiesOfKind("calibration", &calibrations).ok());
+  ASSERT_EQ(calibrations.size(), 1u);
+  EXPECT_EQ(calibrations[0].id, s.id);
+  EXPECT_EQ(store_->AddStudyChildren(s.id + 1, &later).code, ErrorCode::kInternal);  // no such study
+}
+
 }  // namespace
 }  // namespace mudcrack::server

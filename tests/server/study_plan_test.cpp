@@ -70,16 +70,25 @@ TEST(StudyPlan, ASweepWithARepeatedFieldNoValuesOrAnOversizedGridIsRefused) {
   EXPECT_NE(st.message.find("more than 1000 runs"), std::string::npos) << st.message;
 }
 
-TEST(StudyPlan, SpeedVsErrorAndCalibrationStudiesAreRefusedAsNotBuiltYet) {
-  for (StudyPlan::Kind k : {StudyPlan::Kind::kSpeedVsError, StudyPlan::Kind::kCalibration}) {
-    StudyPlan p;
-    p.kind = k;
-    std::vector<PlannedChild> c;
-    ServiceStatus st = ExpandPlan(p, 1, &c);
-    EXPECT_EQ(st.code, ErrorCode::kUnimplemented);
-    EXPECT_NE(st.message.find("not built yet"), std::string::npos) << st.message;
-    EXPECT_TRUE(c.empty());
-  }
+TEST(StudyPlan, SpeedVsErrorStudiesAreRefusedAsNotBuiltYet) {
+  StudyPlan p;
+  p.kind = StudyPlan::Kind::kSpeedVsError;
+  std::vector<PlannedChild> c;
+  ServiceStatus st = ExpandPlan(p, 1, &c);
+  EXPECT_EQ(st.code, ErrorCode::kUnimplemented);
+  EXPECT_NE(st.message.find("not built yet"), std::string::npos) << st.message;
+  EXPECT_TRUE(c.empty());
+}
+
+TEST(StudyPlan, ACalibrationHasNoChildrenUpFrontAndItsPlanCarriesTheSpecAndPriority) {
+  StudyPlan p;
+  p.kind = StudyPlan::Kind::kCalibration;
+  p.calibration_json = R"({"name":"fit"})";
+  p.priority = 3;
+  std::vector<PlannedChild> c = {PlannedChild{}};
+  EXPECT_TRUE(ExpandPlan(p, 1, &c).ok());
+  EXPECT_TRUE(c.empty());
+  EXPECT_EQ(PlanToJson(p), R"({"kind":"calibration","priority":3,"spec":{"name":"fit"}})");
 }
 
 TEST(StudyPlan, ThePlanIsRecordedAsJson) {

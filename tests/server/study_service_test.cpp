@@ -1,9 +1,12 @@
 // Tests for server/study_service.cpp: studies through the in-process daemon with the FakeRunner (no
-// engine), then the real daemon killed with -9 in the middle of a demo ensemble.
+// engine), then the real daemon killed with -9 in the middle of a demo ensemble and of a demo
+// calibration.
 #include "study_service.h"
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "test_support.h"
@@ -15,6 +18,14 @@ using namespace std::chrono_literals;
 using testing::Ctx;
 using testing::TempDir;
 using testing::WaitFor;
+
+// The lines of a text file (0 when there is none).
+int Lines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
 
 class StudyServiceTest : public ::testing::Test {
  protected:
@@ -45,6 +56,12 @@ class StudyServiceTest : public ::testing::Test {
   }
   bool Final(const v1::Study& s) {
     return s.state() == v1::JOB_STATE_SUCCEEDED || s.state() == v1::JOB_STATE_FAILED || s.state() == v1::JOB_STATE_CANCELLED;
+  }
+  grpc::Status SubmitCalibration(const std::string& token, const std::string& spec_json, v1::Study* out) {
+    v1::SubmitStudyRequest req;
+    req.mutable_calibration()->set_spec_json(spec_json);
+    auto ctx = Ctx(token);
+    return stub_->SubmitStudy(ctx.get(), req, out);
   }
 
   TempDir dir_;
@@ -108,11 +125,118 @@ TEST_F(StudyServiceTest, AChildWithABadFieldIsRefusedNamingTheChildAndTheField) 
   EXPECT_NE(st.error_message().find("stop.end_time_h"), std::string::npos) << st.error_message();
 }
 
-TEST_F(StudyServiceTest, SpeedVsErrorAndCalibrationStudiesAreRefusedAsNotBuilt) {
+// A calibration over the column preset: one parameter, two seeds, three evaluations at most. The
+// FakeRunner writes no summary.json, so every run is a failed one (the missing penalty): the objective
+// is flat, but the plumbing — children per evaluation, labels, progress, the outputs — is the real one.
+std::string ColumnSpec(int max_evaluations, const std::string& tolerance = "1") {
+  return R"({"name": "column-fit", "parameters": [{"name": "end_h", "field": "stop.end_time_h", "lower": 1, "upper": 3}],
+    "experiments": [{"name": "col", "case": {"preset": "column"}, "seeds": 2, "first_seed": 5}],
+    "targets": [{"name": "w_end", "experiment": "col", "observable": "summary.final.w_mean_pct", "value": 50,
+                 "tolerance": )" + tolerance + R"(}],
+    "budget": {"max_evaluations": )" + std::to_string(max_evaluations) + "}}";
+}
+
+TEST_F(StudyServiceTest, ACalibrationRunsEachEvaluationAsChildJobsAndEndsWithItsProgress) {
+  ASSERT_NO_FATAL_FAILURE(Start({}));
+  v1::Study s;
+  grpc::Status st = SubmitCalibration(alice_, ColumnSpec(3), &s);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  EXPECT_EQ(s.kind(), "calibration");
+  EXPECT_EQ(s.name(), "column-fit");
+  EXPECT_EQ(s.calibration().max_evaluations(), 3);
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice_, s.id())); }, 30s));
+  const v1::Study after = Get(alice_, s.id());
+  EXPECT_EQ(after.state(), v1::JOB_STATE_SUCCEEDED) << after.calibration().error();
+  const v1::CalibrationProgress& c = after.calibration();
+  EXPECT_TRUE(c.finished());
+  EXPECT_GE(c.evaluations(), 1);
+  EXPECT_LE(c.evaluations(), 3);
+  EXPECT_FALSE(c.stop_reason().empty());
+  EXPECT_EQ(c.best_evaluation(), 0);  // a flat objective: the first stays the best
+  // the outputs of `mudcrack calibrate`, in the study's directory; one logged row per point measured
+  const std::filesystem::path out = std::filesystem::path(dir_.path()) / "studies" / s.id();
+  EXPECT_TRUE(std::filesystem::exists(out / "calibration.json"));
+  EXPECT_TRUE(std::filesystem::exists(out / "calibration_objective.svg"));
+  const int lines = Lines(out / "calibration.csv");
+  EXPECT_GE(lines - 1, 1);
+  EXPECT_LE(lines - 1, c.evaluations());  // a point the optimiser asks for again is replayed, not measured
+  // two children per point measured, in study order, labelled with their evaluation, seed and point
+  ASSERT_EQ(after.children_total(), 2 * (lines - 1));
+  for (const v1::StudyChild& child : after.children()) {
+    const int k = child.index();
+    EXPECT_EQ(child.job().state(), v1::JOB_STATE_SUCCEEDED);
+    EXPECT_EQ(child.job().owner(), "alice");
+    EXPECT_EQ(child.label().rfind("e" + std::to_string(k / 2) + " col seed=" + std::to_string(5 + k % 2) + " end_h=", 0), 0u)
+        << child.label();
+  }
+  // the fit: the best point with each target's seeds (none produced: the FakeRunner writes no summary)
+  v1::GetStudyResultsRequest rr;
+  rr.set_study_id(s.id());
+  v1::GetStudyResultsResponse r;
+  auto ctx = Ctx(alice_);
+  ASSERT_TRUE(stub_->GetStudyResults(ctx.get(), rr, &r).ok());
+  ASSERT_EQ(r.fit().parameters_size(), 1);
+  EXPECT_EQ(r.fit().parameters(0).name(), "end_h");
+  EXPECT_EQ(r.fit().parameters(0).value(), 2.0);  // the middle of the range: the initial point
+  ASSERT_EQ(r.fit().targets_size(), 1);
+  EXPECT_EQ(r.fit().targets(0).missing(), 2);
+  EXPECT_EQ(r.fit().targets(0).seeds_size(), 2);
+  EXPECT_EQ(r.rows_size(), after.children_total());
+}
+
+TEST_F(StudyServiceTest, ACalibrationSpecWithAProblemIsRefusedNamingItsFieldPath) {
+  ASSERT_NO_FATAL_FAILURE(Start({}));
+  v1::Study s;
+  grpc::Status st = SubmitCalibration(alice_, ColumnSpec(3, "0"), &s);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("calibration.targets[0].tolerance"), std::string::npos) << st.error_message();
+  // a case file would be a path on the daemon's machine
+  std::string with_file = ColumnSpec(3);
+  const std::string inline_case = R"("case": {"preset": "column"})";
+  with_file.replace(with_file.find(inline_case), inline_case.size(), R"("case_file": "column.json")");
+  st = SubmitCalibration(alice_, with_file, &s);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("calibration.experiments[0].case_file"), std::string::npos) << st.error_message();
+  // more children than a study may have
+  st = SubmitCalibration(alice_, ColumnSpec(600), &s);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("calibration.budget.max_evaluations"), std::string::npos) << st.error_message();
+  v1::ListStudiesRequest lr;
+  v1::ListStudiesResponse list;
+  auto ctx = Ctx(alice_);
+  ASSERT_TRUE(stub_->ListStudies(ctx.get(), lr, &list).ok());
+  EXPECT_EQ(list.studies_size(), 0);
+}
+
+TEST_F(StudyServiceTest, CancellingACalibrationStopsItsOptimiserAndCancelsItsChildren) {
+  testing::FakeRunner::Options slow;
+  slow.steps = 2000;  // 10 s per child: still running when cancelled
+  ASSERT_NO_FATAL_FAILURE(Start(slow));
+  v1::Study s;
+  ASSERT_TRUE(SubmitCalibration(alice_, ColumnSpec(5), &s).ok());
+  ASSERT_TRUE(WaitFor([&] { return Get(alice_, s.id()).children_running() == 2; }, 10s));
+  v1::CancelStudyRequest req;
+  req.set_study_id(s.id());
+  v1::Study c;
+  {
+    auto ctx = Ctx(alice_);
+    ASSERT_TRUE(stub_->CancelStudy(ctx.get(), req, &c).ok());
+  }
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice_, s.id())); }, 10s));
+  const v1::Study after = Get(alice_, s.id());
+  EXPECT_EQ(after.state(), v1::JOB_STATE_CANCELLED);
+  EXPECT_TRUE(after.calibration().finished());
+  EXPECT_EQ(after.calibration().stop_reason(), "cancelled");
+  EXPECT_EQ(after.calibration().evaluations(), 0);  // the one in flight is not logged
+  EXPECT_EQ(after.children_total(), 2);             // and no evaluation followed it
+  EXPECT_EQ(after.children_cancelled(), 2);
+}
+
+TEST_F(StudyServiceTest, SpeedVsErrorStudiesAreRefusedAsNotBuilt) {
   ASSERT_NO_FATAL_FAILURE(Start({}));
   v1::SubmitStudyRequest req;
   req.set_preset("column");
-  req.mutable_calibration();
+  req.mutable_speed_vs_error();
   v1::Study s;
   auto ctx = Ctx(alice_);
   grpc::Status st = stub_->SubmitStudy(ctx.get(), req, &s);
@@ -206,6 +330,75 @@ TEST(StudyServiceDaemon, KilledWithMinusNineMidStudyItResumesLosingAndDuplicatin
   int resumed_or_reran = 0;
   for (const v1::StudyChild& c : after.children()) resumed_or_reran += c.job().attempts() == 2;
   EXPECT_GE(resumed_or_reran, 1) << "a child was running at the kill and ran again after it";
+  EXPECT_EQ(d.Stop(), 0);
+}
+
+// The demo at a third of its drying (a few seconds a run), one parameter (the end moisture itself: the
+// objective then depends on it for sure), two seeds, four evaluations at most.
+constexpr const char* kDemoSpec = R"({"name": "demo-fit",
+  "parameters": [{"name": "end_w", "field": "stop.end_w_pct", "lower": 138, "upper": 144}],
+  "experiments": [{"name": "demo", "case": {"preset": "demo"}, "seeds": 2,
+                   "set": ["threads=1", "output.checkpoint_every_s=0.5"]}],
+  "targets": [{"name": "w_end", "experiment": "demo", "observable": "summary.final.w_mean_pct", "value": 139, "tolerance": 1}],
+  "budget": {"max_evaluations": 4}})";
+
+TEST(StudyServiceDaemon, KilledWithMinusNineMidCalibrationItResumesRunningNoChildTwice) {
+  TempDir dir;
+  testing::Daemon d(MUDCRACK_BIN_DIR, dir.path(), dir / "data");
+  const std::string token = d.AddUser("alice");
+  std::string why;
+  const std::vector<std::string> flags = {"--workers", "2", "--cores", "2", "--checkpoint-min-interval-s", "0.2"};
+  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
+  v1::SubmitStudyRequest req;
+  req.mutable_calibration()->set_spec_json(kDemoSpec);
+  v1::Study s;
+  {
+    auto ctx = Ctx(token);
+    grpc::Status st = d.stub().SubmitStudy(ctx.get(), req, &s);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+  }
+  auto get = [&] {
+    v1::GetStudyRequest g;
+    g.set_study_id(s.id());
+    v1::Study out;
+    auto ctx = Ctx(token);
+    d.stub().GetStudy(ctx.get(), g, &out);
+    return out;
+  };
+  // killed with the first evaluation logged and the second one's children running
+  ASSERT_TRUE(WaitFor([&] { const v1::Study g = get(); return g.calibration().evaluations() >= 1 && g.children_running() == 2; }, 120s));
+  std::this_thread::sleep_for(1000ms);  // into the runs, past a checkpoint
+  const v1::Study before = get();
+  d.Kill9();
+  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
+  ASSERT_TRUE(WaitFor([&] { return get().calibration().finished(); }, 600s));
+  const v1::Study after = get();
+  EXPECT_EQ(after.state(), v1::JOB_STATE_SUCCEEDED) << after.calibration().error();
+  // one logged row per point measured: the replayed ones were not measured twice
+  const int measured = Lines(std::filesystem::path(d.data()) / "studies" / s.id() / "calibration.csv") - 1;
+  EXPECT_GE(measured, 2);
+  EXPECT_LE(measured, after.calibration().evaluations());
+  // two children per point measured (none lost, none added), each a job of its own with one result
+  EXPECT_EQ(after.children_total(), 2 * measured);
+  std::set<std::string> labels;
+  for (const v1::StudyChild& c : after.children()) {
+    labels.insert(c.label());
+    EXPECT_EQ(c.job().state(), v1::JOB_STATE_SUCCEEDED) << c.label();
+  }
+  EXPECT_EQ(labels.size(), after.children().size());
+  v1::ListJobsRequest lr;
+  v1::ListJobsResponse list;
+  auto ctx = Ctx(token);
+  ASSERT_TRUE(d.stub().ListJobs(ctx.get(), lr, &list).ok());
+  EXPECT_EQ(list.total_size(), after.children_total());
+  // the children done before the kill were not run again; those running then ran on after it
+  int done_before = 0;
+  for (int k = 0; k < before.children_size(); ++k) {
+    if (before.children(k).job().state() != v1::JOB_STATE_SUCCEEDED) continue;
+    ++done_before;
+    EXPECT_EQ(after.children(k).job().attempts(), 1) << after.children(k).label();
+  }
+  EXPECT_GE(done_before, 2);
   EXPECT_EQ(d.Stop(), 0);
 }
 

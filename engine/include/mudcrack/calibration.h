@@ -96,6 +96,20 @@ struct Measurement {
   double wall_s = 0.0;
 };
 
+// One run of an evaluation as an Evaluator got it: which experiment and seed, and either why it gave no
+// outputs or its summary.json and timeseries.csv.
+struct RunOutputs {
+  size_t experiment = 0;     // index into CalibrationSpec::experiments
+  uint64_t seed = 1;
+  std::string failure;       // "" when the run gave its outputs
+  std::string summary, timeseries;
+};
+
+// The measurement of an evaluation from its runs' outputs: each target's observable read from each run
+// of its experiment (in the order given), a failed run noted in `failures` and its values nullopt, an
+// observable naming what no run has set as spec_error. wall_s is left 0.
+Measurement MeasurementFromRuns(const CalibrationSpec& spec, const std::vector<RunOutputs>& runs);
+
 // Measures points. The engine implementation runs the cases; tests give analytic ones.
 class Evaluator {
  public:

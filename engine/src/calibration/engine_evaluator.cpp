@@ -1,6 +1,7 @@
 // MakeEngineEvaluator: measures a point by running every experiment at every seed with the engine, as
 // many runs at once as there are threads (the threads shared among them), each into its own directory,
-// and reading each target's observable from the run's summary.json and timeseries.csv.
+// and reading each target's observable from the run's summary.json and timeseries.csv
+// (MeasurementFromRuns, which the daemon's calibration studies share: server/study_evaluator.cpp).
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -26,10 +27,11 @@ struct RunJob {
   fs::path dir;
 };
 
-struct RunOutput {
-  std::string failure;  // "" when the run gave its outputs
-  std::string summary, timeseries;
-};
+RunOutputs Failed(std::string why) {
+  RunOutputs out;
+  out.failure = std::move(why);
+  return out;
+}
 
 class EngineEvaluator : public Evaluator {
  public:
@@ -51,7 +53,7 @@ class EngineEvaluator : public Evaluator {
       }
     const int workers = std::max(1, std::min<int>(threads_, static_cast<int>(jobs.size())));
     const int run_threads = std::max(1, threads_ / workers);
-    std::vector<RunOutput> outputs(jobs.size());
+    std::vector<RunOutputs> outputs(jobs.size());
     std::atomic<size_t> next{0};
     std::vector<std::thread> pool;
     for (int w = 0; w < workers; ++w)
@@ -59,27 +61,11 @@ class EngineEvaluator : public Evaluator {
         for (size_t k; (k = next++) < jobs.size();) outputs[k] = Run(jobs[k], x, run_threads);
       });
     for (std::thread& t : pool) t.join();
-
-    Measurement m;
-    m.per_seed.resize(spec_.targets.size());
-    for (size_t k = 0; k < jobs.size(); ++k)
-      if (!outputs[k].failure.empty())
-        m.failures.push_back(spec_.experiments[jobs[k].experiment].name + " seed " + std::to_string(jobs[k].seed) +
-                             ": " + outputs[k].failure);
-    for (size_t t = 0; t < spec_.targets.size(); ++t) {
-      const CalibrationTarget& target = spec_.targets[t];
-      Observable o;
-      ParseObservable(target.observable, &o);  // validated with the spec
-      for (size_t k = 0; k < jobs.size(); ++k) {
-        if (spec_.experiments[jobs[k].experiment].name != target.experiment) continue;
-        std::optional<double> v;
-        if (outputs[k].failure.empty()) {
-          const Status s = ReadObservable(o, outputs[k].summary, outputs[k].timeseries, &v);
-          if (!s.ok() && m.spec_error.empty()) m.spec_error = "targets[" + std::to_string(t) + "].observable: " + s.message();
-        }
-        m.per_seed[t].push_back(v);
-      }
+    for (size_t k = 0; k < jobs.size(); ++k) {
+      outputs[k].experiment = jobs[k].experiment;
+      outputs[k].seed = jobs[k].seed;
     }
+    Measurement m = MeasurementFromRuns(spec_, outputs);
     if (!keep_runs_) fs::remove_all(fs::path(runs_dir_) / name);
     m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return m;
@@ -87,12 +73,12 @@ class EngineEvaluator : public Evaluator {
 
  private:
   // One run, or its outputs read back when its directory already holds this case's finished run.
-  RunOutput Run(const RunJob& job, const std::vector<double>& x, int run_threads) {
+  RunOutputs Run(const RunJob& job, const std::vector<double>& x, int run_threads) {
     CaseSpec c = CaseAtPoint(spec_, spec_.experiments[job.experiment], x, job.seed);
     c.threads = run_threads;
     c.output.hdf5 = false;  // a calibration reads summary.json and timeseries.csv; the maps stay for a look
     const std::string case_text = CaseToJsonObject(c).dump(2) + "\n";
-    RunOutput out;
+    RunOutputs out;
     std::error_code ec;
     if (ReadWholeFile((job.dir / "calibration_case.json").string()) == case_text && fs::exists(job.dir / "summary.json")) {
       out.summary = ReadWholeFile((job.dir / "summary.json").string());
@@ -100,14 +86,14 @@ class EngineEvaluator : public Evaluator {
       const nlohmann::json j = nlohmann::json::parse(out.summary, nullptr, false);
       if (j.is_object() && j.value(nlohmann::json::json_pointer("/status/code"), std::string()) == "ok") return out;
     }
-    if (cancel_ != nullptr && cancel_->load()) return {"cancelled before it started", "", ""};
+    if (cancel_ != nullptr && cancel_->load()) return Failed("cancelled before it started");
     fs::create_directories(job.dir, ec);
     fs::remove(job.dir / "summary.json", ec);
     std::unique_ptr<Simulation> sim;
-    if (Status s = Simulation::Create(c, &sim); !s.ok()) return {"the case was refused: " + s.ToString(), "", ""};
+    if (Status s = Simulation::Create(c, &sim); !s.ok()) return Failed("the case was refused: " + s.ToString());
     std::unique_ptr<RunWriter> writer;
     if (Status s = RunWriter::Create(job.dir.string(), &sim->profile(), &writer); !s.ok())
-      return {"cannot write its outputs: " + s.ToString(), "", ""};
+      return Failed("cannot write its outputs: " + s.ToString());
     {
       std::ofstream f(job.dir / "calibration_case.json");
       f << case_text;
@@ -126,8 +112,8 @@ class EngineEvaluator : public Evaluator {
     const Status ran = sim->Run();
     finished = true;
     watcher.join();
-    if (!ran.ok()) return {"the run failed: " + ran.ToString(), "", ""};
-    if (!writer->status().ok()) return {"its outputs could not be written: " + writer->status().ToString(), "", ""};
+    if (!ran.ok()) return Failed("the run failed: " + ran.ToString());
+    if (!writer->status().ok()) return Failed("its outputs could not be written: " + writer->status().ToString());
     out.summary = ReadWholeFile((job.dir / "summary.json").string());
     out.timeseries = ReadWholeFile((job.dir / "timeseries.csv").string());
     return out;
@@ -141,6 +127,29 @@ class EngineEvaluator : public Evaluator {
 };
 
 }  // namespace
+
+Measurement MeasurementFromRuns(const CalibrationSpec& spec, const std::vector<RunOutputs>& runs) {
+  Measurement m;
+  m.per_seed.resize(spec.targets.size());
+  for (const RunOutputs& r : runs)
+    if (!r.failure.empty())
+      m.failures.push_back(spec.experiments[r.experiment].name + " seed " + std::to_string(r.seed) + ": " + r.failure);
+  for (size_t t = 0; t < spec.targets.size(); ++t) {
+    const CalibrationTarget& target = spec.targets[t];
+    Observable o;
+    ParseObservable(target.observable, &o);  // validated with the spec
+    for (const RunOutputs& r : runs) {
+      if (spec.experiments[r.experiment].name != target.experiment) continue;
+      std::optional<double> v;
+      if (r.failure.empty()) {
+        const Status s = ReadObservable(o, r.summary, r.timeseries, &v);
+        if (!s.ok() && m.spec_error.empty()) m.spec_error = "targets[" + std::to_string(t) + "].observable: " + s.message();
+      }
+      m.per_seed[t].push_back(v);
+    }
+  }
+  return m;
+}
 
 std::unique_ptr<Evaluator> MakeEngineEvaluator(const CalibrationSpec& spec, std::string runs_dir, int threads,
                                                bool keep_runs, const std::atomic<bool>* cancel) {
