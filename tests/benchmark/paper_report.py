@@ -55,12 +55,16 @@ def run_all(args, binary):
     return {k: sr.load_run(run_dir(args, *k)) for k in todo}
 
 
-CRACK_MAP_W = {"sr1": (124.2, 117.6, 100.7, 41.5, 18.9), "sc1": (126.8, 115.3, 71.6, 15.1)}
+CRACK_MAP_W = {"sr1": (124.2, 117.6, 100.7, 41.5, 18.9), "sc1": (126.8, 115.3, 71.6, 47)}
 
 
 def values(measure, seed_runs):
+    """The measure on each seed's run; nan for a run that has not finished (its files are partial)."""
     out = []
     for run in seed_runs:
+        if not sr.ok(run):
+            out.append(math.nan)
+            continue
         try:
             v = float(measure(run))
         except (KeyError, TypeError, ValueError, IndexError):
@@ -168,7 +172,7 @@ def case_section(args, case, seed_runs, figdir):
                      for r in seed_runs)
     parts = [f"## {CASE_TITLES[case]}\n",
              f"Produced by `{cmd}` (each run: `mudcrack run {case} --out RUNS_DIR/{case}-{args.fidelity}-sS --threads "
-             f"{args.threads} --set seed=S --set fidelity={args.fidelity}`), build {', '.join(sorted(heads)) or '?'}. "
+             f"{args.threads} --set seed=S --set fidelity={args.fidelity}`), repository at {', '.join(sorted(heads)) or '?'} when the runs started. "
              f"Seeds {', '.join(map(str, args.seeds))} (finished: {', '.join(map(str, done)) or 'none'}); final mean w "
              f"{ends} %; wall time {walls} s ({wall / 3600:.2f} h in all, {args.jobs} runs at once, load average "
              f"{min(loads) if loads else math.nan:.1f}–{max(loads) if loads else math.nan:.1f} at their starts on a "

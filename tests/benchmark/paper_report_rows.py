@@ -88,7 +88,8 @@ def last_rise_w(column):
 
 
 def soil_soil_dominates_until_h(run):
-    """The first time the soil–boundary count reaches the soil–soil count after soil–soil breaks led."""
+    """The first time the soil–boundary count reaches the soil–soil count after soil–soil breaks led (the
+    run's end time when it never does)."""
     ts = run["ts"]
     if "microcracks_soil_soil" not in ts:
         return math.nan
@@ -99,7 +100,7 @@ def soil_soil_dominates_until_h(run):
             led = True
         elif led and sb[k] >= ss[k]:
             return float(t[k])
-    return 0.0 if not led else math.inf
+    return 0.0 if not led else float(t[-1])
 
 
 def snapshot(run, w):
@@ -200,11 +201,14 @@ def _mean(vals):
     return float(np.mean(v)) if v else math.nan
 
 
-def within(target, tol, unit):
+def within(target, tol, unit, missing=None):
+    """Agrees when the seeds' mean is within ±tol of target. `missing`: the gap text when no seed produced
+    the observable although the paper has it (then it disagrees; without it, a row no seed produced has
+    no verdict)."""
     def rule(vals):
         m = _mean(vals)
         if m != m:
-            return "–", "no seed produced it"
+            return ("disagrees", missing) if missing else ("–", "no seed produced it")
         gap = m - target
         return ("agrees" if abs(gap) <= tol else "disagrees"), f"{gap:+.1f} {unit} (rule: within ±{tol:g} {unit})"
     return rule
@@ -232,11 +236,11 @@ def every_seed(pred, text):
     return rule
 
 
-def at_least(limit, unit):
+def at_least(limit, unit, missing=None):
     def rule(vals):
         m = _mean(vals)
         if m != m:
-            return "–", "no seed produced it"
+            return ("disagrees", missing) if missing else ("–", "no seed produced it")
         return ("agrees" if m >= limit else "disagrees"), f"{m - limit:+.1f} {unit} from the bound {limit:g} (rule: ≥ {limit:g})"
     return rule
 
@@ -268,7 +272,8 @@ ROWS = [
     row("sr1", "first macro-crack: a line of micro-cracks ≥ H on the surface [w %]", "124.2 % (sim) / 127.1 % (exp)",
         macro_line_w, within(124.2, 5.0, "points"), "%", 1, fitted=True, source="§1.2"),
     row("sr1", "first macro-crack: a cut through the upper half making a block [w %]", "124.2 % (sim) / 127.1 % (exp)",
-        macro_block_w, within(124.2, 5.0, "points"), "%", 1, source="§1.2"),
+        macro_block_w, within(124.2, 5.0, "points", missing="no block in any seed by the end"), "%", 1,
+        source="§1.2"),
     row("sr1", "macro-cracks at 117.6 % (the first and two more)", "3 (sim)", column_at_w("macro_crack_lines", 117.6),
         within(3, 1.5, "lines"), "lines", 1, fitted=True, source="§1.2"),
     row("sr1", "cracks crossing the strip at 117.6 % (continuum view)", "3 (sim)",
@@ -320,18 +325,20 @@ ROWS = [
         within(3.4, 1.0, "h"), "h", source="§1.2"),
     row("sc1", "first soil–soil micro-crack [h]", "≈ 3.4 h (≈ 135 %)", first_break("soil_soil", "time_h"),
         within(3.4, 1.0, "h"), "h", source="§1.2"),
-    row("sc1", "soil–soil micro-cracks outnumber soil–boundary ones until [h]", "6.3 h", soil_soil_dominates_until_h,
+    row("sc1", "soil–soil micro-cracks outnumber soil–boundary ones until [h] (the run's end: to the end)", "6.3 h", soil_soil_dominates_until_h,
         within(6.3, 2.0, "h"), "h", source="§1.2"),
     row("sc1", "first macro-crack: a line of micro-cracks ≥ H on the surface [w %]", "126.8 % (sim) / 122.7 % (exp)",
         macro_line_w, within(126.8, 5.0, "points"), "%", 1, source="§1.2"),
     row("sc1", "first macro-crack: a cut through the upper half making a block [w %]", "126.8 % (sim) / 122.7 % (exp)",
-        macro_block_w, within(126.8, 5.0, "points"), "%", 1, source="§1.2"),
+        macro_block_w, within(126.8, 5.0, "points", missing="no block in any seed by the end"), "%", 1,
+        source="§1.2"),
     row("sc1", "w at 20 h [%] (E(t) fitted to the paper's w(t))", "47.0 %", column_at_t("w_mean_pct", 20.0),
         within(47.0, 2.0, "points"), "%", 1, source="§2"),
     row("sc1", "share of all micro-cracks formed after 20 h (\"few new micro-cracks after about 20 h\")", "few",
         share_after_t(20.0), at_most(0.10, ""), "", 3, source="§1.2"),
     row("sc1", "w below which no new soil cell appears [%] (\"crack count stable by ≈ 80 %\")", "≈ 80 % (exp)",
-        last_rise_w("soil_cells_continuum"), at_least(70.0, "points"), "%", 1, source="Fig. 6"),
+        last_rise_w("soil_cells_continuum"), at_least(70.0, "points", missing="no soil cell ever separates"), "%", 1,
+        source="Fig. 6"),
     row("sc1", "crack intersection angles at the end: share within 60°–120°", "\"from more than 60° to around 120°\"",
         angle_share_60_120, every_seed(lambda x: x >= 0.5, "≥ 0.5"), "", 2, source="Fig. 20"),
     row("sc1", "crack intersection angles at the end: median [deg]", "60°–120°", angle_median,
@@ -346,11 +353,14 @@ ROWS = [
         obs_diff(obs_at(115.3, "force_network.near_lips.compression.fraction"),
                  obs_at(115.3, "force_network.interiors.compression.fraction")),
         every_seed(lambda x: x > 0, "> 0"), "", 3, source="Fig. 23"),
-    row("sc1", "at 15.1 %: the network fairly isotropic (compressive in-plane anisotropy)", "small",
-        obs_at(15.1, "force_network.all.compression.anisotropy"), every_seed(lambda x: x < 0.1, "< 0.1"), "", 3,
+    row("sc1", "w at the end of the drying, 40 h [%] (E(t) ends at 38.8 h)", "15.1 %",
+        lambda run: float((_summary(run).get("final") or {}).get("w_mean_pct", math.nan)),
+        within(15.1, 2.0, "points"), "%", 1, source="§1.2"),
+    row("sc1", "at the end (the paper's 15.1 %): the network fairly isotropic (compressive in-plane anisotropy)",
+        "small", obs_at(None, "force_network.all.compression.anisotropy"), every_seed(lambda x: x < 0.1, "< 0.1"), "", 3,
         source="Fig. 23"),
-    row("sc1", "at 15.1 %: … (tensile in-plane anisotropy)", "small",
-        obs_at(15.1, "force_network.all.tension.anisotropy"), every_seed(lambda x: x < 0.1, "< 0.1"), "", 3,
+    row("sc1", "at the end: … (tensile in-plane anisotropy)", "small",
+        obs_at(None, "force_network.all.tension.anisotropy"), every_seed(lambda x: x < 0.1, "< 0.1"), "", 3,
         source="Fig. 23"),
     row("sc1", "at 71.6 %: water lower near the surface than deeper (top − bottom bin) [points]", "< 0",
         water_top_minus_bottom(71.6), every_seed(lambda x: x < 0, "< 0"), "points", 1, source="Fig. 24b"),
@@ -360,8 +370,6 @@ ROWS = [
 
 # What the report shows of ours that the paper gives no number for (no verdict).
 OURS_ONLY = [
-    ("sr1", "crack spacing at the end, mean [mm] (continuum view)",
-     lambda run: float(np.mean((final_observables(run) or {}).get("crack_pattern_continuum", {}).get("spacing_mm") or [math.nan]))),
     ("sr1", "mean crack width at the end [mm]", obs_at(None, "crack_pattern_continuum.mean_width_mm")),
     ("sr1", "open fraction of the mould at the end (continuum CIF)", obs_at(None, "crack_pattern_continuum.open_fraction")),
     ("sr1", "blocks at the end", lambda run: float((_summary(run).get("final") or {}).get("blocks", math.nan))),

@@ -47,6 +47,9 @@ def test_soil_soil_dominance_ends_when_the_soil_boundary_count_catches_up():
     never_led = make_run(ts={"time_h": [0, 2], "w_mean_pct": [150, 140], "microcracks_soil_soil": [0, 1],
                              "microcracks_soil_boundary": [0, 5]})
     assert rows.soil_soil_dominates_until_h(never_led) == 0.0
+    led_to_the_end = make_run(ts={"time_h": [0, 2, 40], "w_mean_pct": [150, 140, 20], "microcracks_soil_soil": [0, 5, 9],
+                                  "microcracks_soil_boundary": [0, 1, 2]})
+    assert rows.soil_soil_dominates_until_h(led_to_the_end) == 40
 
 
 def test_a_snapshot_observable_is_read_at_the_papers_water_content_only():
@@ -63,8 +66,9 @@ def test_within_agrees_inside_the_tolerance_and_states_the_gap():
     assert verdict == "disagrees"
 
 
-def test_a_row_no_seed_could_produce_has_no_verdict():
+def test_a_row_no_seed_could_produce_has_no_verdict_unless_the_paper_has_it():
     assert rows.within(3.7, 1.0, "h")([math.nan, math.nan])[0] == "–"
+    assert rows.within(126.8, 5.0, "points", missing="no block")([math.nan]) == ("disagrees", "no block")
     assert rows.every_seed(lambda x: x > 0, "> 0")([math.nan])[0] == "–"
 
 
