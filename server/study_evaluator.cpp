@@ -30,9 +30,12 @@ std::string ReadJobFile(const std::string& jobs_dir, int64_t id, const char* nam
 
 std::string CalibrationChildLabel(const CalibrationSpec& spec, int evaluation, size_t experiment, uint64_t seed,
                                   const std::vector<double>& x) {
-  std::string label = "e" + std::to_string(evaluation) + " " + spec.experiments[experiment].name + " seed=" + std::to_string(seed);
+  // appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `"literal" + std::string&&`
+  std::string label = "e";
+  label.append(std::to_string(evaluation)).append(" ").append(spec.experiments[experiment].name);
+  label.append(" seed=").append(std::to_string(seed));
   for (size_t k = 0; k < spec.parameters.size() && k < x.size(); ++k)
-    label += " " + spec.parameters[k].name + "=" + CsvNumber(x[k]);
+    label.append(" ").append(spec.parameters[k].name).append("=").append(CsvNumber(x[k]));
   return label;
 }
 

@@ -36,6 +36,9 @@ using testing::WaitFor;
 
 namespace fs = std::filesystem;
 const std::string kBin = MUDCRACK_BIN_DIR;
+// Waits for a job to progress or end return as soon as it does; the bound only catches a hang. A sanitized
+// daemon on a loaded 2-core box takes minutes over the demo, so the bound is not a speed requirement.
+constexpr auto kHangBound = 600s;
 
 class MudcrackdTest : public ::testing::Test {
  protected:
@@ -392,7 +395,7 @@ TEST_F(MudcrackdTest, OnAFullDiskSubmitIsRefusedAndARunningJobFailsWithAReasonOn
   // (result.h5 off: an HDF5 file whose writes failed on a full disk makes the library crash at the
   // daemon's exit, in HDF5's own clean-up; reported separately, see docs/store.md)
   const v1::Job job = Submit(alice, {"output.checkpoint_every_s=0.5", "output.hdf5=false"}, "demo");
-  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().time_h() > 0.01; }, 60s));
+  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().time_h() > 0.01; }, kHangBound));
   Subprocess watch;
   ASSERT_TRUE(watch.Start({kBin + "/mudcrack", "watch", job.id()}, dir_ / "watch.out", dir_ / "watch.err",
                           {"MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice,
@@ -585,7 +588,7 @@ TEST_F(MudcrackdTest, OnATerminalAWatchIsOneLineRedrawnWithinTheTerminalsWidth) 
   std::string alice = AddUser("alice");
   StartDaemon();
   v1::Job job = Submit(alice, {"stop.end_time_h=100000"});
-  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().fraction() > 0; }, 30s));
+  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().fraction() > 0; }, kHangBound));
   // `mudcrack watch` with a pseudo-terminal 60 columns wide as its stdout and stderr
   const std::vector<std::string> env = {"TERM=xterm", "HOME=" + dir_.path(), "XDG_CONFIG_HOME=" + (dir_ / "config"),
                                         "MUDCRACK_SERVER=127.0.0.1:" + std::to_string(port_), "MUDCRACK_TOKEN=" + alice};
@@ -682,7 +685,7 @@ TEST_F(MudcrackdTest, AJobOverTheParticleLimitFailsNamingTheCount) {
   StartDaemon({"--max-particles", "100"});
   // the column preset builds 136 particles: within the rough estimate at submit, over the exact check
   v1::Job job = Submit(alice, {"stop.end_time_h=1"});
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, 30s));
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, job.id())); }, kHangBound));
   v1::Job after = Get(alice, job.id());
   EXPECT_EQ(after.state(), v1::JOB_STATE_FAILED);
   EXPECT_EQ(after.error().code(), static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
@@ -704,7 +707,7 @@ TEST_F(MudcrackdTest, AJobCutShortByItsWallTimeLimitSaysSoInTheApiTheCliAndItsLo
   StartDaemon();
   v1::Job cut = Submit(alice, {"stop.end_time_h=100000", "stop.max_wall_s=1"});
   v1::Job whole = Submit(alice, {"stop.end_time_h=1"});
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, cut.id())) && Final(Get(alice, whole.id())); }, 60s));
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, cut.id())) && Final(Get(alice, whole.id())); }, kHangBound));
   EXPECT_EQ(Get(alice, cut.id()).state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(Get(alice, cut.id()).stopped_by(), "max_wall_s") << "the API says it was cut";
   EXPECT_EQ(Get(alice, whole.id()).stopped_by(), "end_time_h") << "a run to its end says which end";
@@ -727,7 +730,7 @@ TEST_F(MudcrackdTest, CancellingARunningJobStopsItWithinSeconds) {
   std::string bob = AddUser("bob");
   StartDaemon();
   v1::Job job = Submit(alice, {"stop.end_time_h=100000"});
-  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().fraction() > 0; }, 30s));
+  ASSERT_TRUE(WaitFor([&] { return Get(alice, job.id()).progress().fraction() > 0; }, kHangBound));
   // bob cannot cancel it
   EXPECT_EQ(Cli(bob, {"cancel", job.id()}).code, 5);
   auto t0 = std::chrono::steady_clock::now();
@@ -758,7 +761,8 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
                                  Submit(alice, {"stop.end_time_h=3"})};
   // both long jobs running with a checkpoint that the store has recorded (an event read from the store,
   // not a wait of so many ms), the short ones still queued
-  ASSERT_TRUE(WaitFor([&] { return StoredCheckpointTime(run1.id()) > 0 && StoredCheckpointTime(run2.id()) > 0; }, 60s));
+  ASSERT_TRUE(WaitFor([&] { return StoredCheckpointTime(run1.id()) > 0 && StoredCheckpointTime(run2.id()) > 0; },
+                      kHangBound));
   EXPECT_EQ(Get(alice, queued[0].id()).state(), v1::JOB_STATE_QUEUED);
   EXPECT_EQ(Get(alice, run1.id()).state(), v1::JOB_STATE_RUNNING);
   double before = Get(alice, run1.id()).progress().time_h();
@@ -768,7 +772,7 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   StartDaemon();
   std::vector<std::pair<std::string, std::string>> all = {{alice, run1.id()}, {bob, run2.id()}, {alice, queued[0].id()},
                                                           {bob, queued[1].id()}, {alice, queued[2].id()}};
-  ASSERT_TRUE(WaitAllFinal(all, 120s));
+  ASSERT_TRUE(WaitAllFinal(all, kHangBound));
   for (auto& [tok, id] : all) EXPECT_EQ(Get(tok, id).state(), v1::JOB_STATE_SUCCEEDED) << "job " << id;
   // nothing lost, nothing duplicated: exactly the five accepted jobs exist
   int total = 0;
@@ -788,7 +792,7 @@ TEST_F(MudcrackdTest, AfterKillNineEveryAcceptedJobCompletesOnceResumingFromItsC
   EXPECT_EQ(Get(alice, run1.id()).attempts(), 2);
   // and it ends where an uninterrupted run of the same case ends
   v1::Job ref = Submit(alice, long_case);
-  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, ref.id())); }, 120s));
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice, ref.id())); }, kHangBound));
   EXPECT_NEAR(Get(alice, ref.id()).progress().w_mean_pct(), Get(alice, run1.id()).progress().w_mean_pct(), 1e-9);
   EXPECT_EQ(StopDaemon(), 0);
 }
@@ -820,7 +824,7 @@ TEST_F(MudcrackdTest, ACrashLoopOfKillNineAtRandomMomentsLosesAndDuplicatesNoJob
     StartDaemon(crash_flags);
   }
   EXPECT_EQ(kills, 5);
-  ASSERT_TRUE(WaitAllFinal(jobs, 300s));
+  ASSERT_TRUE(WaitAllFinal(jobs, kHangBound));
   // nothing lost, nothing duplicated: exactly the accepted jobs, each once
   int total = 0;
   std::set<std::string> ids;
@@ -844,7 +848,7 @@ TEST_F(MudcrackdTest, ACrashLoopOfKillNineAtRandomMomentsLosesAndDuplicatesNoJob
     const v1::Job cut = Get(tok, id);
     ASSERT_EQ(cut.state(), v1::JOB_STATE_SUCCEEDED) << "job " << id << ": " << cut.error().message();
     const v1::Job ref0 = Submit(tok, cases[k]);
-    ASSERT_TRUE(WaitFor([&] { return Final(Get(tok, ref0.id())); }, 120s));
+    ASSERT_TRUE(WaitFor([&] { return Final(Get(tok, ref0.id())); }, kHangBound));
     const v1::Job ref = Get(tok, ref0.id());
     EXPECT_EQ(cut.progress().time_h(), ref.progress().time_h()) << "job " << id;
     EXPECT_EQ(cut.progress().w_mean_pct(), ref.progress().w_mean_pct()) << "job " << id;
@@ -865,7 +869,7 @@ TEST_F(MudcrackdTest, TwentyJobsFromFourUsersOnTwoWorkersAllCompleteInFairStartO
   // z's two long jobs hold both workers while a, b, c, d queue five jobs each, one user after another
   v1::Job z1 = Submit(token["z"], {"stop.end_time_h=100000"});
   v1::Job z2 = Submit(token["z"], {"stop.end_time_h=100000"});
-  ASSERT_TRUE(WaitFor([&] { return Get(token["z"], z2.id()).state() == v1::JOB_STATE_RUNNING; }, 30s));
+  ASSERT_TRUE(WaitFor([&] { return Get(token["z"], z2.id()).state() == v1::JOB_STATE_RUNNING; }, kHangBound));
   std::map<std::string, std::string> owner;
   for (const char* u : {"a", "b", "c", "d"})
     for (int k = 0; k < 5; ++k) owner[Submit(token[u], {"stop.end_time_h=1"}).id()] = u;
@@ -881,7 +885,7 @@ TEST_F(MudcrackdTest, TwentyJobsFromFourUsersOnTwoWorkersAllCompleteInFairStartO
         auto ctx = Ctx(root);
         return stub_->ListJobs(ctx.get(), lr, &list).ok() && list.total_size() == 20;
       },
-      120s));
+      kHangBound));
   std::vector<v1::Job> jobs(list.jobs().begin(), list.jobs().end());
   std::sort(jobs.begin(), jobs.end(), [](const v1::Job& x, const v1::Job& y) {
     return std::make_pair(x.start_time_ms(), std::stoll(x.id())) < std::make_pair(y.start_time_ms(), std::stoll(y.id()));
