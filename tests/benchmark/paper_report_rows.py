@@ -115,14 +115,20 @@ def final_observables(run):
     return _summary(run).get("observables")
 
 
+def _observable(run, w, path):
+    """The value of the observables at snapshot w (w None: the final state) by a dotted path; None if absent."""
+    o = final_observables(run) if w is None else snapshot(run, w)
+    for part in path.split("."):
+        if not isinstance(o, dict) or part not in o:
+            return None
+        o = o[part]
+    return o
+
+
 def obs_at(w, path):
     """A number of the observables at snapshot w (w None: the final state), by a dotted path."""
     def f(run):
-        o = final_observables(run) if w is None else snapshot(run, w)
-        for part in path.split("."):
-            if not isinstance(o, dict) or part not in o:
-                return math.nan
-            o = o[part]
+        o = _observable(run, w, path)
         return float(o) if o is not None else math.nan
     return f
 
@@ -130,11 +136,7 @@ def obs_at(w, path):
 def obs_count(w, path):
     """The length of a list of the observables at snapshot w (w None: the final state)."""
     def f(run):
-        o = final_observables(run) if w is None else snapshot(run, w)
-        for part in path.split("."):
-            if not isinstance(o, dict) or part not in o:
-                return math.nan
-            o = o[part]
+        o = _observable(run, w, path)
         return float(len(o)) if isinstance(o, list) else math.nan
     return f
 
