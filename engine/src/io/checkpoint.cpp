@@ -1,6 +1,6 @@
 // Checkpoints: every field of State as an HDF5 dataset under /state, plus a fingerprint of the model
-// it belongs to (counts and a hash of the initial geometry and bond list), written to a temporary
-// file and renamed over the target. Doubles are stored as doubles, so a restored State is bit-for-bit
+// it belongs to (counts and a hash of the initial geometry and bond list), built in memory and put on
+// disk whole (a temporary file, fsync, rename over the target). Doubles are stored as doubles, so a restored State is bit-for-bit
 // the saved one (the mechanics work arrays included, though derived). A field added to State must be
 // added to VisitState (io/state_fields.h; the checkpoint test compares sizeof(State) to catch a forgotten
 // one), and any change of the layout bumps kVersion: the root's `version` attribute, which ReadCheckpoint checks
@@ -16,7 +16,6 @@
 #include <memory>
 #include <type_traits>
 
-#include "io/file_util.h"
 #include "io/hdf5_file.h"
 #include "io/state_fields.h"
 
@@ -352,14 +351,14 @@ Status WriteCheckpoint(const std::string& path, const Model& m, const State& s) 
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec))
     return Status::IoError(path + ": cannot write checkpoint, directory " + parent.string() + " does not exist");
-  const std::string tmp = TemporaryPathFor(path);
   RootAttributes root{kFormat, m.scene, kVersion, m.n_particles, m.n_soil, m.n_bonds0(), ModelFingerprint(m)};
   Digest digest;
   root.AddTo(&digest);
   Status st;
   {
     std::unique_ptr<H5File> f;
-    st = H5File::Open(tmp, H5File::Mode::kCreate, &f);
+    // built in memory and put on disk whole by Close(): a full disk leaves no partial file behind
+    st = H5File::Open(path, H5File::Mode::kCreateInMemory, &f);
     if (st.ok()) {
       f->set_compression(0);  // checkpoints are written often and read once: speed over size
       st = f->CreateGroup("/state");
@@ -390,8 +389,6 @@ Status WriteCheckpoint(const std::string& path, const Model& m, const State& s) 
       if (st.ok()) st = f->Close();
     }
   }
-  if (st.ok()) st = ReplaceFile(tmp, path);
-  if (!st.ok()) fs::remove(tmp, ec);  // whatever failed (the open included), no temporary file stays
   return st;
 }
 

@@ -53,14 +53,15 @@ Status ReplaceFile(const std::string& from, const std::string& to) {
   return Status::Ok();
 }
 
-Status WriteFileAtomically(const std::string& path, const std::string& content) {
+Status WriteFileAtomically(const std::string& path, std::string_view content, Durability durability) {
   const std::string tmp = TemporaryPathFor(path);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) return Status::IoError(path + ": cannot write (" + std::strerror(errno) + ")");
   const size_t n = std::fwrite(content.data(), 1, content.size(), f);
   const bool flushed = std::fflush(f) == 0;
+  const bool synced = durability == Durability::kBuffered || ::fsync(::fileno(f)) == 0;
   const bool closed = std::fclose(f) == 0;
-  if (n != content.size() || !flushed || !closed) {
+  if (n != content.size() || !flushed || !synced || !closed) {
     std::remove(tmp.c_str());
     return Status::IoError(path + ": short write (disk full?)");
   }

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <functional>
 
+#include "io/file_util.h"
+
 namespace mudcrack {
 namespace {
 
@@ -70,6 +72,8 @@ class Handle {
 };
 
 constexpr size_t kTargetChunkBytes = 256 * 1024;
+// An in-memory file grows by this much at a time (untouched pages of the last step cost no memory).
+constexpr size_t kCoreIncrementBytes = 16u << 20;
 
 }  // namespace
 
@@ -83,6 +87,10 @@ Status H5File::Open(const std::string& path, Mode mode, std::unique_ptr<H5File>*
   hid_t id = -1;
   if (mode == Mode::kCreate) {
     id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  } else if (mode == Mode::kCreateInMemory) {
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    if (fapl.ok() && H5Pset_fapl_core(fapl.get(), kCoreIncrementBytes, /*backing_store=*/0) >= 0)
+      id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   } else {
     if (H5Fis_hdf5(path.c_str()) <= 0) {
       H5Eclear2(H5E_DEFAULT);
@@ -92,10 +100,11 @@ Status H5File::Open(const std::string& path, Mode mode, std::unique_ptr<H5File>*
   }
   if (id < 0) {
     std::string msg = HdfMessage();
-    return Status::IoError(path + ": cannot " + (mode == Mode::kCreate ? "create" : "open") + " HDF5 file" +
+    const bool create = mode == Mode::kCreate || mode == Mode::kCreateInMemory;
+    return Status::IoError(path + ": cannot " + (create ? "create" : "open") + " HDF5 file" +
                            (msg.empty() ? "" : " (HDF5: " + msg + ")"));
   }
-  out->reset(new H5File(path, id));
+  out->reset(new H5File(path, id, mode == Mode::kCreateInMemory));
   return Status::Ok();
 }
 
@@ -109,11 +118,32 @@ H5File::~H5File() {
 Status H5File::Close() {
   Quiet();
   if (id_ < 0) return Status::IoError(path_ + ": already closed");
+  if (in_memory_) return CloseInMemory();
   const herr_t flushed = H5Fflush(id_, H5F_SCOPE_LOCAL);
   const herr_t closed = H5Fclose(id_);
   id_ = -1;
   if (flushed < 0 || closed < 0) return Fail("cannot flush and close");
   return Status::Ok();
+}
+
+Status H5File::CloseInMemory() {
+  // the image is taken and the in-memory file released before anything touches the disk
+  std::string image;
+  const ssize_t size = H5Fflush(id_, H5F_SCOPE_LOCAL) < 0 ? -1 : H5Fget_file_image(id_, nullptr, 0);
+  if (size > 0) {
+    image.resize(static_cast<size_t>(size));
+    if (H5Fget_file_image(id_, image.data(), image.size()) != size) image.clear();
+  }
+  Status st = image.empty() ? Fail("cannot take the in-memory file's image") : Status::Ok();
+  if (H5Fclose(id_) < 0 && st.ok()) st = Fail("cannot close the in-memory file");
+  id_ = -1;
+  if (!st.ok()) return st;
+  return WriteFileAtomically(path_, image, Durability::kSynced);
+}
+
+int64_t H5File::OpenFileCount() {
+  Quiet();
+  return static_cast<int64_t>(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE));
 }
 
 Status H5File::CreateGroup(const std::string& path) {

@@ -20,14 +20,19 @@ namespace mudcrack {
 
 class H5File {
  public:
-  enum class Mode { kCreate, kReadWrite, kRead };  // kCreate truncates an existing file
+  // kCreate truncates an existing file. kCreateInMemory builds the file in memory (HDF5's core driver)
+  // and Close() puts the whole image at path atomically and durably (a temporary, fsync, rename): a
+  // failed write (a full disk) leaves neither a partial file nor HDF5 state behind, where a file on disk
+  // whose close fails stays held inside the library.
+  enum class Mode { kCreate, kCreateInMemory, kReadWrite, kRead };
 
   static Status Open(const std::string& path, Mode mode, std::unique_ptr<H5File>* out);
   ~H5File();
   H5File(const H5File&) = delete;
   H5File& operator=(const H5File&) = delete;
 
-  // Flushes and closes; later calls fail. The destructor closes silently when this was not called.
+  // Flushes and closes (an in-memory file: writes its image to path); later calls fail. The destructor
+  // closes silently when this was not called (an in-memory file is then discarded).
   Status Close();
 
   // Creates the group and any missing parents ("/a/b/c"); OK when it exists.
@@ -64,11 +69,17 @@ class H5File {
 
   const std::string& path() const { return path_; }
 
+  // How many files the HDF5 library holds open in this process (this class's and any it failed to
+  // release): the leak check of the tests.
+  static int64_t OpenFileCount();
+
  private:
-  H5File(std::string path, int64_t id) : path_(std::move(path)), id_(id) {}
+  H5File(std::string path, int64_t id, bool in_memory) : path_(std::move(path)), id_(id), in_memory_(in_memory) {}
   Status Fail(const std::string& what) const;
+  Status CloseInMemory();
   std::string path_;
   int64_t id_ = -1;  // hid_t
+  bool in_memory_ = false;
   int compression_ = 4;
 };
 
