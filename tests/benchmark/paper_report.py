@@ -112,8 +112,8 @@ def plot_case(case, seed_runs, seeds, figdir):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for k, (seed, run) in enumerate(zip(seeds, seed_runs)):
         ts = run["ts"]
-        if "w_mean_pct" not in ts:
-            continue
+        if not sr.ok(run) or "w_mean_pct" not in ts:
+            continue  # an unfinished run's partial curve would read as a result
         c = f"C{k}"
         axes[0].plot(ts["w_mean_pct"], ts["microcracks_soil_boundary"], c, lw=1, label=f"soil–boundary, seed {seed}")
         axes[0].plot(ts["w_mean_pct"], ts["microcracks_soil_soil"], c, lw=1, ls="--", label=f"soil–soil, seed {seed}")
