@@ -1,6 +1,6 @@
 // mudcrack study submit | list | show | results | cancel: studies on mudcrackd (an ensemble of packing
-// seeds or a sweep of field values run as child jobs, or a calibration whose optimiser the daemon runs,
-// each evaluation's runs its children), with the same --server/--token conventions and exit codes as the
+// seeds, a sweep of field values or a speed-vs-error study of settings against a reference run as child
+// jobs, or a calibration whose optimiser the daemon runs, each evaluation's runs its children), with the same --server/--token conventions and exit codes as the
 // other remote commands (declarations in remote_parts.h). `show --watch` follows the parent by polling
 // (children done, running, failed; a calibration's best objective so far); each child is a job that
 // `mudcrack watch` streams.
@@ -31,7 +31,12 @@ struct StudySubmitFlags {
   int64_t first_seed = -1;
   std::vector<std::string> sweeps;  // "field=v1,v2,…"
   std::string calibration;          // a `mudcrack calibrate` spec file
-  std::string kind;                 // speed-vs-error (refused by the server: not built)
+  std::string kind;                 // speed-vs-error (implied by --variant)
+  std::vector<std::string> reference;  // speed-vs-error: the reference's overrides
+  std::vector<std::string> variants;   // speed-vs-error: "[NAME:]F=V;F=V"
+  std::vector<uint64_t> seeds;         // speed-vs-error: packing seeds
+  double at_w = -1.0;                  // speed-vs-error: w* [%] (< 0: at each run's end)
+  std::vector<std::string> score_metrics;
   std::string name;
   int priority = 0;
   std::string request_id;
@@ -114,9 +119,11 @@ v1::Study WatchStudy(RemoteClient& client, const std::string& id, bool json) {
 
 void RunStudySubmit(const StudySubmitFlags& f) {
   v1::SubmitStudyRequest req;
-  const int plans = (f.ensemble > 0) + (!f.sweeps.empty()) + (!f.calibration.empty()) + (!f.kind.empty());
+  const bool speed = !f.kind.empty() || !f.variants.empty();
+  const int plans = (f.ensemble > 0) + (!f.sweeps.empty()) + (!f.calibration.empty()) + speed;
   if (plans != 1)
-    Fail(kRemoteInvalid, "give exactly one of --ensemble N, --sweep FIELD=V1,V2,…, --calibration SPEC or --kind");
+    Fail(kRemoteInvalid, "give exactly one of --ensemble N, --sweep FIELD=V1,V2,…, --calibration SPEC or "
+                         "--variant [NAME:]FIELD=V;… (a speed-vs-error study)");
   if (!f.calibration.empty()) {
     if (!f.source.empty() || !f.sets.empty())
       Fail(kRemoteInvalid, "--calibration: the spec's experiments name their cases; give no base case or --set");
@@ -147,8 +154,22 @@ void RunStudySubmit(const StudySubmitFlags& f) {
         at = comma + 1;
       }
     }
-  } else if (f.kind == "speed-vs-error") {
-    req.mutable_speed_vs_error();
+  } else if (f.kind.empty() || f.kind == "speed-vs-error") {
+    v1::SpeedVsErrorPlan* p = req.mutable_speed_vs_error();
+    for (const std::string& r : f.reference) p->add_reference(r);
+    for (const std::string& v : f.variants) {
+      v1::SpeedVsErrorVariant* var = p->add_variants();
+      // "NAME:F=V;F=V": a name is the text before a ':' that comes before any '='
+      const size_t colon = v.find(':'), eq = v.find('=');
+      const bool named = colon != std::string::npos && (eq == std::string::npos || colon < eq);
+      if (named) var->set_name(v.substr(0, colon));
+      std::stringstream sets(named ? v.substr(colon + 1) : v);
+      for (std::string item; std::getline(sets, item, ';');)
+        if (!item.empty()) var->add_overrides(item);
+    }
+    for (uint64_t seed : f.seeds) p->add_seeds(seed);
+    if (f.at_w >= 0) p->set_at_w_pct(f.at_w);
+    for (const std::string& m : f.score_metrics) p->add_score_metrics(m);
   } else {
     Fail(kRemoteInvalid, "--kind: speed-vs-error (ensembles, sweeps and calibrations have their own flags; got \"" +
                              f.kind + "\")");
@@ -192,9 +213,9 @@ void RunStudyList(const ConnectionFlags& conn, bool all, bool json) {
     std::printf("%s\n", ToJson(r).c_str());
     return;
   }
-  std::printf("%-6s %-10s %-9s %-10s %-5s %s\n", "ID", "STATE", "KIND", "OWNER", "AGE", "CHILDREN");
+  std::printf("%-6s %-10s %-14s %-10s %-5s %s\n", "ID", "STATE", "KIND", "OWNER", "AGE", "CHILDREN");
   for (const v1::Study& s : r.studies())
-    std::printf("%-6s %-10s %-9s %-10s %-5s %s  %s\n", s.id().c_str(), StateName(s.state()), s.kind().c_str(),
+    std::printf("%-6s %-10s %-14s %-10s %-5s %s  %s\n", s.id().c_str(), StateName(s.state()), s.kind().c_str(),
                 DisplayText(s.owner(), 10).c_str(), Age(s.submit_time_ms()).c_str(), Counts(s).c_str(),
                 DisplayText(s.name(), 40).c_str());
 }
@@ -251,6 +272,30 @@ void PrintFit(const v1::CalibrationFit& fit) {
   std::printf("\n");
 }
 
+// A speed-vs-error study's rows: each child's wall time, score and errors against its reference, the
+// Pareto front marked.
+void PrintSpeedErrors(const v1::GetStudyResultsResponse& r) {
+  auto cell = [](double v) { return std::isnan(v) ? std::string("na") : std::isinf(v) ? std::string("inf") : Fmt("%.4g", v); };
+  std::printf("%-4s %-36s %-10s %9s %9s %6s", "#", "setting", "state", "wall_s", "score", "front");
+  for (const v1::StudyErrorMetric& m : r.error_metrics()) std::printf(" %12s", m.name().c_str());
+  std::printf("\n");
+  for (const v1::StudyResultRow& row : r.rows()) {
+    std::printf("%-4d %-36s %-10s %9s %9s %6s", row.index(), DisplayText(row.label(), 36).c_str(), StateName(row.state()),
+                cell(row.cost_s()).c_str(), cell(row.score()).c_str(), row.pareto() ? "*" : "");
+    for (int k = 0; k < r.error_metrics_size(); ++k)
+      std::printf(" %12s", k < row.errors_size() ? cell(row.errors(k)).c_str() : "");
+    std::printf("\n");
+  }
+  std::string scored, tolerances;
+  for (const v1::StudyErrorMetric& m : r.error_metrics()) {
+    tolerances += (tolerances.empty() ? "" : ", ") + m.name() + " " + Fmt("%g", m.tolerance());
+    if (m.scored()) scored += (scored.empty() ? "" : ", ") + m.name();
+  }
+  std::printf("score = max over %s of error ÷ tolerance (%s); inf: failed or w* not reached; "
+              "* on the Pareto front of (wall_s, score)\n\n",
+              scored.c_str(), tolerances.c_str());
+}
+
 void RunStudyResults(const ConnectionFlags& conn, const std::string& id, bool csv, bool json, const std::string& out) {
   RemoteClient client = Connect(conn);
   v1::GetStudyResultsRequest req;
@@ -275,6 +320,7 @@ void RunStudyResults(const ConnectionFlags& conn, const std::string& id, bool cs
   std::printf("study %s (%s) %s: %s\n", r.study().id().c_str(), r.study().kind().c_str(), StateName(r.study().state()),
               Counts(r.study()).c_str());
   if (r.has_fit()) PrintFit(r.fit());
+  if (r.error_metrics_size() > 0) PrintSpeedErrors(r);
   std::printf("%-28s %5s %14s %14s %14s %14s\n", "metric", "n", "mean", "stddev", "min", "max");
   for (const v1::StudyMetricStats& m : r.stats()) {
     if (m.n() == 0) {
@@ -299,7 +345,8 @@ void RunStudyCancel(const ConnectionFlags& conn, const std::string& id) {
 }  // namespace
 
 void AddStudyCommands(CLI::App& app) {
-  CLI::App* study = app.add_subcommand("study", "Studies on mudcrackd: an ensemble, a sweep or a calibration run as child jobs")
+  CLI::App* study = app.add_subcommand("study", "Studies on mudcrackd: an ensemble, a sweep, a speed-vs-error study or a "
+                                                "calibration run as child jobs")
                         ->require_subcommand(1);
 
   auto f = std::make_shared<StudySubmitFlags>();
@@ -311,7 +358,17 @@ void AddStudyCommands(CLI::App& app) {
   s->add_option("--sweep", f->sweeps, "sweep FIELD over values: FIELD=V1,V2,… (repeatable: a grid)")->allow_extra_args(false);
   s->add_option("--calibration", f->calibration,
                 "a calibration: a `mudcrack calibrate` spec file (docs/calibration.md), run by the daemon");
-  s->add_option("--kind", f->kind, "speed-vs-error (not built yet: the server says so)");
+  s->add_option("--kind", f->kind, "speed-vs-error (implied by --variant)");
+  s->add_option("--variant", f->variants,
+                "speed-vs-error: a setting compared with the reference, [NAME:]FIELD=V;FIELD=V (repeatable)")
+      ->allow_extra_args(false);
+  s->add_option("--reference", f->reference, "speed-vs-error: FIELD=V making the reference (repeatable; default the base case)")
+      ->allow_extra_args(false);
+  s->add_option("--seeds", f->seeds, "speed-vs-error: packing seeds, every setting at each (S1,S2,…)")->delimiter(',');
+  s->add_option("--at-w", f->at_w, "speed-vs-error: compare CIF, micro-cracks and top/bottom w at mean w = PCT [%] "
+                                   "(default: at each run's end)");
+  s->add_option("--score-metrics", f->score_metrics, "speed-vs-error: the errors the score takes (M1,M2,…; default all)")
+      ->delimiter(',');
   s->add_option("--name", f->name, "label for the study (default: the case or preset)");
   s->add_option("--priority", f->priority, "-10 … 10, every child's")->capture_default_str();
   s->add_option("--request-id", f->request_id, "idempotency key: resubmitting it returns the same study");

@@ -12,7 +12,8 @@ target_link_libraries(mudcrack_server_lib PUBLIC
   mudcrack_proto_convert mudcrack_proto mudcrack_engine gRPC::grpc++ gRPC::grpc++_reflection
   SQLite::SQLite3 spdlog::spdlog OpenSSL::Crypto OpenSSL::SSL ${HTTPLIB_LIBRARY} nlohmann_json::nlohmann_json
   CLI11::CLI11 Threads::Threads
-  # the engine internals it shares: io/csv.h (CSV cells), calibration/optimizer.h (InitialPoint)
+  # the engine internals it shares: io/csv.h (CSV cells), calibration/optimizer.h (InitialPoint),
+  # calibration/observables.h (a speed-vs-error run's figures at w*)
   PRIVATE mudcrack_engine_internal mudcrack_options)
 add_executable(mudcrackd main.cpp)
 target_compile_definitions(mudcrackd PRIVATE MUDCRACK_VERSION="${PROJECT_VERSION}")

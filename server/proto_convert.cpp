@@ -1,6 +1,8 @@
 // Domain → proto conversion with the unit changes named in the proto fields.
 #include "proto_convert.h"
 
+#include "study_speed_error.h"
+
 namespace mudcrack::server {
 namespace {
 
@@ -271,7 +273,21 @@ void StudyResultsToProto(const StudyView& v, const StudyTable& t, v1::GetStudyRe
       row->mutable_error()->set_code(RpcCode(r.job.error_code));
       row->mutable_error()->set_message(r.job.error_message);
     }
+    if (!t.speed_vs_error) continue;
+    for (double e : r.errors) row->add_errors(e);
+    row->set_score(r.score);
+    row->set_pareto(r.pareto);
+    row->set_is_reference(r.is_reference);
+    row->set_reference_index(r.reference_index);
+    row->set_cost_s(r.cost_s);
   }
+  if (t.speed_vs_error)
+    for (size_t k = 0; k < SpeedErrorMetrics().size(); ++k) {
+      v1::StudyErrorMetric* e = out->add_error_metrics();
+      e->set_name(SpeedErrorMetrics()[k].name);
+      e->set_tolerance(SpeedErrorMetrics()[k].tolerance);
+      e->set_scored(k < t.scored.size() && t.scored[k]);
+    }
   for (size_t m = 0; m < metrics.size() && m < t.stats.size(); ++m) {
     v1::StudyMetricStats* s = out->add_stats();
     s->set_metric(metrics[m].column);

@@ -531,7 +531,18 @@ ServiceStatus PlanFromProto(const v1::SubmitStudyRequest& req, StudyPlan* plan) 
       for (const v1::SweepAxis& a : req.sweep().axes())
         plan->axes.push_back(SweepAxis{a.field(), std::vector<std::string>(a.values().begin(), a.values().end())});
       return ServiceStatus::Ok();
-    case v1::SubmitStudyRequest::kSpeedVsError: plan->kind = StudyPlan::Kind::kSpeedVsError; return ServiceStatus::Ok();
+    case v1::SubmitStudyRequest::kSpeedVsError: {
+      const v1::SpeedVsErrorPlan& p = req.speed_vs_error();
+      plan->kind = StudyPlan::Kind::kSpeedVsError;
+      plan->reference.assign(p.reference().begin(), p.reference().end());
+      for (const v1::SpeedVsErrorVariant& v : p.variants())
+        plan->variants.push_back({v.name(), std::vector<std::string>(v.overrides().begin(), v.overrides().end())});
+      plan->seeds.assign(p.seeds().begin(), p.seeds().end());
+      plan->has_at_w = p.has_at_w_pct();
+      plan->at_w_pct = p.at_w_pct();
+      plan->score_metrics.assign(p.score_metrics().begin(), p.score_metrics().end());
+      return ServiceStatus::Ok();
+    }
     case v1::SubmitStudyRequest::kCalibration: {
       plan->kind = StudyPlan::Kind::kCalibration;
       const v1::CalibrationPlan& c = req.calibration();
@@ -553,7 +564,7 @@ ServiceStatus PlanFromProto(const v1::SubmitStudyRequest& req, StudyPlan* plan) 
     }
     case v1::SubmitStudyRequest::PLAN_NOT_SET: break;
   }
-  return ServiceStatus::BadField("plan", "one of ensemble, sweep or calibration is required");
+  return ServiceStatus::BadField("plan", "one of ensemble, sweep, speed_vs_error or calibration is required");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "io/csv.h"
+#include "study_speed_error.h"
 
 namespace mudcrack::server {
 
@@ -89,9 +90,22 @@ void AggregateStudy(StudyTable* table) {
   }
 }
 
+namespace {
+
+// A speed-vs-error cell: an error or score may be infinite (a milestone in one run only, a failed run).
+std::string ErrorCell(double v) { return std::isinf(v) ? (v > 0 ? "inf" : "-inf") : CsvNumber(v); }
+
+}  // namespace
+
 std::string StudyCsv(const StudyTable& table) {
+  const size_t n_errors = table.speed_vs_error ? SpeedErrorMetrics().size() : 0;
   std::string out = "index,job_id,label,state";
   for (const StudyMetric& m : StudyMetrics()) out += std::string(",") + m.column;
+  if (table.speed_vs_error) {
+    out += ",reference_index,is_reference,cost_s";
+    for (const SpeedErrorMetric& e : SpeedErrorMetrics()) out += std::string(",") + e.name;
+    out += ",score,pareto";
+  }
   out += "\n";
   for (const StudyRow& r : table.rows) {
     out.append(std::to_string(r.job.study_index)).append(",").append(std::to_string(r.job.id)).append(",");
@@ -99,6 +113,12 @@ std::string StudyCsv(const StudyTable& table) {
     for (size_t m = 0; m < StudyMetrics().size(); ++m) {
       out.push_back(',');
       if (r.has_summary) out.append(CsvNumber(r.values[m]));
+    }
+    if (table.speed_vs_error) {
+      out.append(",").append(std::to_string(r.reference_index)).append(r.is_reference ? ",1," : ",0,");
+      out.append(CsvNumber(r.cost_s));
+      for (size_t e = 0; e < n_errors; ++e) out.append(",").append(e < r.errors.size() ? ErrorCell(r.errors[e]) : "");
+      out.append(",").append(ErrorCell(r.score)).append(r.pareto ? ",1" : ",0");
     }
     out.push_back('\n');
   }
@@ -110,6 +130,7 @@ std::string StudyCsv(const StudyTable& table) {
       out.push_back(',');
       if (s.n > 0 || k == 4) out.append(CsvNumber(v));
     }
+    out.append(table.speed_vs_error ? std::string(n_errors + 5, ',') : "");
     out.push_back('\n');
   }
   return out;

@@ -1,10 +1,12 @@
 // A study's aggregate: its state from its children's (StudyCounts), and its results table — one row per
 // child with the key figures of the child's summary.json (the engine's own end-of-run file, the same
 // whichever executor ran the child) — with count, mean, sample standard deviation, min and max of each
-// figure over the children that succeeded, and the table as CSV. Pure functions, no I/O.
+// figure over the children that succeeded, and the table as CSV (with a speed-vs-error study's errors,
+// score and Pareto front, study_speed_error.h). Pure functions, no I/O.
 #ifndef MUDCRACK_SERVER_STUDY_RESULTS_H_
 #define MUDCRACK_SERVER_STUDY_RESULTS_H_
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,13 @@ struct StudyRow {
   JobRecord job;                // the child (id, index, label, state, error)
   bool has_summary = false;     // its summary.json was read
   std::vector<double> values;   // per StudyMetrics(); NaN where the summary has no such figure
+  // speed_vs_error only (study_speed_error.h):
+  std::vector<double> errors;   // per SpeedErrorMetrics(), against its reference
+  double score = std::numeric_limits<double>::quiet_NaN();
+  bool pareto = false;          // on the front of (cost_s, score)
+  bool is_reference = false;
+  int reference_index = -1;     // the study index of the child it is compared with
+  double cost_s = std::numeric_limits<double>::quiet_NaN();  // summary wall_seconds [s]
 };
 
 struct MetricStats {
@@ -50,6 +59,8 @@ struct MetricStats {
 struct StudyTable {
   std::vector<StudyRow> rows;
   std::vector<MetricStats> stats;  // per StudyMetrics()
+  bool speed_vs_error = false;     // the rows' speed-vs-error columns are filled
+  std::vector<bool> scored;        // speed_vs_error: per SpeedErrorMetrics(), in the score
 };
 
 // The figures of a summary.json's text; false (values untouched) when it is not a summary.
@@ -57,7 +68,9 @@ bool ReadSummaryFigures(const std::string& summary_json, std::vector<double>* va
 // Fills table->stats from its rows.
 void AggregateStudy(StudyTable* table);
 // index,job_id,label,state,<metrics…> with one row per child, then mean/stddev/min/max/n rows
-// (label column empty, state column the statistic's name). Numbers with 17 significant digits.
+// (label column empty, state column the statistic's name). Numbers with 17 significant digits. A
+// speed-vs-error table has after the metrics reference_index,is_reference,cost_s,<errors…>,score,pareto
+// (an infinite error or score as "inf"; empty in the statistics rows).
 std::string StudyCsv(const StudyTable& table);
 
 }  // namespace mudcrack::server

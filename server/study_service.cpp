@@ -1,5 +1,6 @@
 // StudyService: a study's expansion into child jobs, its atomic acceptance, a calibration's checks
-// and its driver, cancel, results table and a calibration's files (see study_service.h).
+// and its driver, cancel, results table (with a speed-vs-error study's errors against its references)
+// and a calibration's files (see study_service.h).
 #include "study_service.h"
 
 #include <spdlog/spdlog.h>
@@ -15,6 +16,7 @@
 #include "calibration_convert.h"
 #include "case_convert.h"
 #include "job_runner.h"
+#include "study_speed_error.h"
 
 namespace mudcrack::server {
 namespace fs = std::filesystem;
@@ -23,9 +25,10 @@ namespace {
 
 constexpr int kMaxListed = 500;
 
-// "children[3] (seed=4): " before each violation of a child's case.
+// "children[3] (seed=4): " (or the plan's field it comes from: "speed_vs_error.variants[1] (…)") before
+// each violation of a child's case.
 ServiceStatus ChildProblem(const PlannedChild& c, int index, ServiceStatus st) {
-  const std::string where = "children[" + std::to_string(index) + "] (" + c.label + ")";
+  const std::string where = (c.origin.empty() ? "children[" + std::to_string(index) + "]" : c.origin) + " (" + c.label + ")";
   for (FieldViolation& v : st.violations) v.description = where + ": " + v.description;
   st.message = where + ": " + st.message;
   return st;
@@ -38,6 +41,19 @@ ServiceStatus SpecProblems(std::vector<FieldViolation> problems, const std::stri
   for (size_t k = 0; k < problems.size(); ++k)
     message += (k ? "; " : "") + problems[k].field + ": " + problems[k].description;
   return ServiceStatus{ErrorCode::kInvalidArgument, message, std::move(problems)};
+}
+
+// A speed-vs-error child's resolved case must differ from the reference's and every other variant's of
+// its seed (a setting that changes nothing, or the reference twice, measures nothing).
+ServiceStatus DistinctSetting(const std::vector<PlannedChild>& planned, size_t k, std::string case_json,
+                              std::vector<std::string>* resolved) {
+  resolved->push_back(std::move(case_json));
+  const PlannedChild& c = planned[k];
+  for (size_t j = static_cast<size_t>(c.reference_index); j < k; ++j)
+    if ((*resolved)[j] == (*resolved)[k])
+      return ServiceStatus::BadField(c.origin, "resolves to the same case as " + planned[j].origin + " (\"" + planned[j].label +
+                                                   "\"): a variant must change a setting of the reference");
+  return ServiceStatus::Ok();
 }
 
 }  // namespace
@@ -129,6 +145,7 @@ ServiceStatus StudyService::Submit(const User& user, StudySubmitArgs args, Study
   const std::string base_json = CaseToJson(args.base);
   std::vector<JobRecord> children;
   std::vector<bool> capped;
+  std::vector<std::string> resolved_json;  // speed_vs_error: each child's resolved case
   for (size_t k = 0; k < planned.size(); ++k) {
     SubmitArgs child;
     std::vector<FieldViolation> problems;
@@ -140,6 +157,9 @@ ServiceStatus StudyService::Submit(const User& user, StudySubmitArgs args, Study
       ServiceStatus bad{ErrorCode::kInvalidArgument, problems.front().field + ": " + problems.front().description, problems};
       return ChildProblem(planned[k], static_cast<int>(k), bad);
     }
+    if (args.plan.kind == StudyPlan::Kind::kSpeedVsError &&
+        !(st = DistinctSetting(planned, k, CaseToJson(child.spec), &resolved_json)).ok())
+      return st;
     child.name = (args.name.empty() ? std::string("study") : args.name) + " #" + std::to_string(k);
     child.priority = args.priority;
     JobRecord job;
@@ -271,23 +291,58 @@ ServiceStatus StudyService::CalibrationFile(const User& user, int64_t id, const 
   return ServiceStatus::Ok();
 }
 
+namespace {
+
+// A file of a child's directory ("" when it has none).
+std::string ChildFile(const std::string& jobs_dir, int64_t job, const char* name) {
+  std::ifstream in(fs::path(JobDirectory(jobs_dir, job)) / name, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return in ? text.str() : std::string();
+}
+
+}  // namespace
+
 ServiceStatus StudyService::Results(const User& user, int64_t id, StudyView* view, StudyTable* table) {
   ServiceStatus st = Visible(user, id, view);
   if (!st.ok()) return st;
   table->rows.clear();
+  StudyPlan speed;
+  const bool speed_vs_error = view->study.kind == StudyKindName(StudyPlan::Kind::kSpeedVsError) &&
+                              SpeedVsErrorPlanFromJson(view->study.plan_json, &speed);
+  std::vector<SpeedRunFigures> figures;
+  std::vector<bool> has_figures;
   for (const JobRecord& c : view->children) {
     StudyRow row;
     row.job = c;
+    RunOutputText outputs;
     if (c.state == JobState::kSucceeded) {
-      std::ifstream in(fs::path(JobDirectory(jobs_dir_, c.id)) / "summary.json", std::ios::binary);
-      std::stringstream text;
-      text << in.rdbuf();
-      row.has_summary = in && ReadSummaryFigures(text.str(), &row.values);
+      outputs.summary = ChildFile(jobs_dir_, c.id, "summary.json");
+      row.has_summary = ReadSummaryFigures(outputs.summary, &row.values);
     }
     if (!row.has_summary) row.values.assign(StudyMetrics().size(), 0.0);
+    if (speed_vs_error) {
+      if (row.has_summary) {
+        outputs.timeseries = ChildFile(jobs_dir_, c.id, "timeseries.csv");
+        outputs.events = ChildFile(jobs_dir_, c.id, "events.csv");
+      }
+      figures.push_back(row.has_summary ? ReadSpeedRunFigures(outputs, speed.has_at_w, speed.at_w_pct) : SpeedRunFigures{});
+      has_figures.push_back(row.has_summary);
+    }
     table->rows.push_back(std::move(row));
   }
   AggregateStudy(table);
+  if (speed_vs_error) {
+    // the children's places are the plan's: per seed, its reference first (ExpandPlan)
+    std::vector<PlannedChild> planned;
+    std::vector<int> reference_index;
+    if (ExpandPlan(speed, 0, &planned).ok())
+      for (const PlannedChild& p : planned) reference_index.push_back(p.reference_index);
+    std::vector<bool> scored(SpeedErrorMetrics().size(), speed.score_metrics.empty());
+    for (const std::string& m : speed.score_metrics)
+      if (const int k = SpeedErrorMetricIndex(m); k >= 0) scored[k] = true;
+    FillSpeedErrors(reference_index, figures, has_figures, scored, table);
+  }
   return ServiceStatus::Ok();
 }
 

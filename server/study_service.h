@@ -1,7 +1,8 @@
 // StudyService: studies in domain terms — submit (expand the plan, validate every child as a job,
 // check the queue quotas for all of them, store the study with all its children in one transaction,
 // then queue them), get, list, cancel (the parent's cancel cancels every child that has not ended) and
-// results (the children's table and statistics, study_results.h). Children are ordinary jobs of the
+// results (the children's table and statistics, study_results.h; a speed-vs-error study's errors
+// against its references and Pareto front, study_speed_error.h). Children are ordinary jobs of the
 // study's owner: they count against that user's quotas and share the scheduler's fair order with the
 // user's other jobs, and each can be watched, fetched and downloaded as a job. Same visibility as
 // JobService (another user's study is kNotFound). A calibration study is checked whole at submission

@@ -128,6 +128,57 @@ TEST_F(HttpStudyRoutesTest, ACalibrationGivesItsFitAndItsPlotsAndLog) {
   EXPECT_EQ(r->status, 404);
 }
 
+TEST_F(HttpStudyRoutesTest, ASpeedVsErrorStudysResultsGiveEachChildsErrorsAndTheParetoFront) {
+  auto stub = testing::Stub(server_->port());
+  v1::SubmitStudyRequest req;
+  req.set_preset("column");
+  req.mutable_speed_vs_error()->add_reference("hydraulics.max_step_s=30");
+  req.mutable_speed_vs_error()->add_variants()->add_overrides("hydraulics.max_step_s=120");
+  v1::Study s;
+  {
+    auto ctx = testing::Ctx(alice_);
+    grpc::Status st = stub->SubmitStudy(ctx.get(), req, &s);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+  }
+  ASSERT_TRUE(testing::WaitFor(
+      [&] {
+        auto r = Get("/api/v1/studies/" + s.id(), alice_);
+        return r && r->status == 200 && json::parse(r->body)["study"]["state"] == "JOB_STATE_SUCCEEDED";
+      },
+      30s));
+  // the reference: 10 s, 3 blocks; the variant: 4 s, 5 blocks (2 off, the score's largest part)
+  const int wall[] = {10, 4}, blocks[] = {3, 5};
+  for (int k = 0; k < 2; ++k) {
+    const std::string dir = dir_ / ("jobs/" + s.children(k).job().id());
+    std::ofstream(dir + "/summary.json") << R"({"format": "mudcrack-summary-1", "status": {"code": "ok"}, "wall_seconds": )"
+                                         << wall[k] << R"(, "blocks": {"final": )" << blocks[k]
+                                         << R"(}, "first_macro_crack": {"w_mean_pct": 150}})";
+    std::ofstream(dir + "/timeseries.csv") << "time_h,w_mean_pct,w_top_pct,w_bottom_pct,cif\n0,160,160,160,0\n1,150,145,155,0.02\n";
+  }
+  auto r = Get("/api/v1/studies/" + s.id() + "/results", alice_);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  json body = json::parse(r->body);
+  ASSERT_EQ(body["error_metrics"].size(), 7u);
+  EXPECT_EQ(body["error_metrics"][1]["name"], "e_blocks");
+  const json& ref = body["rows"][0];
+  const json& var = body["rows"][1];
+  EXPECT_EQ(ref["is_reference"], true);
+  EXPECT_EQ(ref["score"], 0.0);
+  EXPECT_EQ(ref["errors"][1], 0.0);
+  EXPECT_EQ(var["reference_index"], 0);
+  EXPECT_EQ(var["errors"][1], 2.0);
+  EXPECT_EQ(var["score"], 2.0);
+  EXPECT_EQ(var["cost_s"], 4.0);
+  EXPECT_EQ(ref["pareto"], true);  // the most accurate
+  EXPECT_EQ(var["pareto"], true);  // the fastest
+  r = Get("/api/v1/studies/" + s.id() + "/results.csv", alice_);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const std::string header = r->body.substr(0, r->body.find('\n'));
+  EXPECT_EQ(header.substr(header.size() - 13), ",score,pareto") << header;
+}
+
 TEST_F(HttpStudyRoutesTest, ResultsComeAsJsonAndAsACsvDownload) {
   const std::string id = RunStudy();
   auto r = Get("/api/v1/studies/" + id + "/results", alice_);

@@ -70,14 +70,109 @@ TEST(StudyPlan, ASweepWithARepeatedFieldNoValuesOrAnOversizedGridIsRefused) {
   EXPECT_NE(st.message.find("more than 1000 runs"), std::string::npos) << st.message;
 }
 
-TEST(StudyPlan, SpeedVsErrorStudiesAreRefusedAsNotBuiltYet) {
+StudyPlan SpeedPlan() {
   StudyPlan p;
   p.kind = StudyPlan::Kind::kSpeedVsError;
+  p.reference = {"coupling.radius_threshold=2e-3"};
+  p.variants = {{"", {"coupling.radius_threshold=8e-3"}}, {"fire", {"motion.relaxation=fire", "motion.relax_tolerance=3e-2"}}};
+  return p;
+}
+
+TEST(StudyPlan, ASpeedVsErrorStudyRunsTheReferenceFirstThenEachVariantComparedWithIt) {
+  std::vector<PlannedChild> c;
+  ASSERT_TRUE(ExpandPlan(SpeedPlan(), 7, &c).ok());
+  EXPECT_EQ(Labels(c), (std::vector<std::string>{"reference", "coupling.radius_threshold=8e-3", "fire"}));
+  EXPECT_EQ(c[0].overrides, std::vector<std::string>{"coupling.radius_threshold=2e-3"});
+  EXPECT_EQ(c[2].overrides, (std::vector<std::string>{"motion.relaxation=fire", "motion.relax_tolerance=3e-2"}));
+  for (const PlannedChild& k : c) EXPECT_EQ(k.reference_index, 0);
+  EXPECT_EQ(c[2].origin, "speed_vs_error.variants[1]");
+}
+
+TEST(StudyPlan, WithSeedsEverySettingRunsAtEachSeedAgainstThatSeedsReference) {
+  StudyPlan p = SpeedPlan();
+  p.seeds = {3, 5};
+  std::vector<PlannedChild> c;
+  ASSERT_TRUE(ExpandPlan(p, 7, &c).ok());
+  ASSERT_EQ(c.size(), 6u);
+  EXPECT_EQ(c[3].label, "reference @ seed=5");
+  EXPECT_EQ(c[3].overrides, (std::vector<std::string>{"coupling.radius_threshold=2e-3", "seed=5"}));
+  EXPECT_EQ(c[5].label, "fire @ seed=5");
+  const int refs[] = {0, 0, 0, 3, 3, 3};
+  for (size_t k = 0; k < c.size(); ++k) EXPECT_EQ(c[k].reference_index, refs[k]) << k;
+}
+
+// The field path of the refusal of `p`.
+std::string Refused(const StudyPlan& p) {
   std::vector<PlannedChild> c;
   ServiceStatus st = ExpandPlan(p, 1, &c);
-  EXPECT_EQ(st.code, ErrorCode::kUnimplemented);
-  EXPECT_NE(st.message.find("not built yet"), std::string::npos) << st.message;
-  EXPECT_TRUE(c.empty());
+  EXPECT_EQ(st.code, ErrorCode::kInvalidArgument) << st.message;
+  return st.violations.empty() ? "" : st.violations[0].field;
+}
+
+TEST(StudyPlan, ASpeedVsErrorPlanOutOfRangeIsRefusedNamingTheFieldPath) {
+  StudyPlan p = SpeedPlan();
+  p.variants.clear();
+  EXPECT_EQ(Refused(p), "speed_vs_error.variants");
+  p = SpeedPlan();
+  p.variants[1].overrides.clear();
+  EXPECT_EQ(Refused(p), "speed_vs_error.variants[1].overrides");
+  p = SpeedPlan();
+  p.variants[1].overrides[1] = "motion.relax_tolerance";
+  EXPECT_EQ(Refused(p), "speed_vs_error.variants[1].overrides[1]");
+  p = SpeedPlan();
+  p.reference = {"=3"};
+  EXPECT_EQ(Refused(p), "speed_vs_error.reference[0]");
+  p = SpeedPlan();
+  p.variants[1].name = "reference";
+  EXPECT_EQ(Refused(p), "speed_vs_error.variants[1].name");
+  p = SpeedPlan();
+  p.variants[1].name = "coupling.radius_threshold=8e-3";  // the first one's default name
+  EXPECT_EQ(Refused(p), "speed_vs_error.variants[1].name");
+  p = SpeedPlan();
+  p.seeds = {2, 4, 2};
+  EXPECT_EQ(Refused(p), "speed_vs_error.seeds[2]");
+  p = SpeedPlan();
+  p.seeds = {2};
+  p.variants[0].overrides.push_back("seed=9");  // the seeds set it
+  EXPECT_EQ(Refused(p), "speed_vs_error.variants[0].overrides[1]");
+  p = SpeedPlan();
+  p.has_at_w = true;
+  p.at_w_pct = -5;
+  EXPECT_EQ(Refused(p), "speed_vs_error.at_w_pct");
+  p = SpeedPlan();
+  p.score_metrics = {"e_cif", "e_speed"};
+  EXPECT_EQ(Refused(p), "speed_vs_error.score_metrics[1]");
+}
+
+TEST(StudyPlan, ASpeedVsErrorStudyOfMoreThanTheChildLimitIsRefused) {
+  StudyPlan p = SpeedPlan();
+  for (int k = 0; k < 334; ++k) p.seeds.push_back(static_cast<uint64_t>(k));  // 3 settings × 334 = 1002
+  std::vector<PlannedChild> c;
+  ServiceStatus st = ExpandPlan(p, 1, &c);
+  ASSERT_EQ(st.violations.size(), 1u);
+  EXPECT_EQ(st.violations[0].field, "speed_vs_error.seeds");
+  EXPECT_NE(st.message.find("1002 runs"), std::string::npos) << st.message;
+  p.seeds.resize(333);  // 999
+  EXPECT_TRUE(ExpandPlan(p, 1, &c).ok());
+}
+
+TEST(StudyPlan, ASpeedVsErrorPlanReadsBackFromItsRecord) {
+  StudyPlan p = SpeedPlan();
+  p.seeds = {4};
+  p.has_at_w = true;
+  p.at_w_pct = 110.5;
+  p.score_metrics = {"e_cif"};
+  StudyPlan q;
+  ASSERT_TRUE(SpeedVsErrorPlanFromJson(PlanToJson(p), &q));
+  EXPECT_EQ(q.reference, p.reference);
+  ASSERT_EQ(q.variants.size(), 2u);
+  EXPECT_EQ(q.variants[1].name, "fire");
+  EXPECT_EQ(q.variants[1].overrides, p.variants[1].overrides);
+  EXPECT_EQ(q.seeds, p.seeds);
+  EXPECT_TRUE(q.has_at_w);
+  EXPECT_EQ(q.at_w_pct, 110.5);
+  EXPECT_EQ(q.score_metrics, p.score_metrics);
+  EXPECT_FALSE(SpeedVsErrorPlanFromJson(R"({"kind":"sweep","axes":[]})", &q));
 }
 
 TEST(StudyPlan, ACalibrationHasNoChildrenUpFrontAndItsPlanCarriesTheSpecAndPriority) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mudcrack::server {
 namespace {
@@ -102,6 +104,38 @@ TEST(StudyResults, TheCsvHasOneRowPerChildThenTheStatistics) {
   int lines = 0;
   for (char ch : csv) lines += ch == '\n';
   EXPECT_EQ(lines, 1 + 1 + 5);
+}
+
+TEST(StudyResults, ASpeedVsErrorTablesCsvCarriesTheErrorsScoreAndFrontAfterTheFigures) {
+  StudyTable t;
+  t.speed_vs_error = true;
+  for (int k = 0; k < 2; ++k) {
+    StudyRow r;
+    r.job = Child(k, JobState::kSucceeded);
+    r.values.assign(StudyMetrics().size(), 1.0);
+    r.has_summary = true;
+    r.reference_index = 0;
+    r.is_reference = k == 0;
+    r.cost_s = k == 0 ? 5.0 : 2.0;
+    r.errors.assign(7, 0.0);
+    r.score = 0.0;
+    r.pareto = k == 0;
+    t.rows.push_back(r);
+  }
+  t.rows[1].errors[0] = std::numeric_limits<double>::infinity();  // a macro-crack in one run only
+  t.rows[1].errors[2] = 0.5;
+  t.rows[1].score = std::numeric_limits<double>::infinity();
+  AggregateStudy(&t);
+  const std::string csv = StudyCsv(t);
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_NE(header.find(",wall_s,reference_index,is_reference,cost_s,e_w_fmc_pp,e_blocks,e_cif,"), std::string::npos)
+      << header;
+  EXPECT_EQ(header.substr(header.size() - 13), ",score,pareto");
+  EXPECT_NE(csv.find(",1,0,1,5,0,0,0,0,0,0,0,0,1\n"), std::string::npos) << csv;      // the reference
+  EXPECT_NE(csv.find(",1,0,0,2,inf,0,0.5,0,0,0,0,inf,0\n"), std::string::npos) << csv;  // the variant
+  // the statistics rows keep every column, the speed-vs-error ones empty
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  EXPECT_EQ(std::count(last.begin(), last.end(), ','), std::count(header.begin(), header.end(), ',')) << last;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include "test_support.h"
@@ -232,16 +233,78 @@ TEST_F(StudyServiceTest, CancellingACalibrationStopsItsOptimiserAndCancelsItsChi
   EXPECT_EQ(after.children_cancelled(), 2);
 }
 
-TEST_F(StudyServiceTest, SpeedVsErrorStudiesAreRefusedAsNotBuilt) {
+TEST_F(StudyServiceTest, ASpeedVsErrorStudyRunsEachSettingAsAChildComparedWithTheReference) {
   ASSERT_NO_FATAL_FAILURE(Start({}));
   v1::SubmitStudyRequest req;
   req.set_preset("column");
-  req.mutable_speed_vs_error();
+  v1::SpeedVsErrorPlan* p = req.mutable_speed_vs_error();
+  p->add_reference("hydraulics.max_step_s=30");
+  p->add_variants()->add_overrides("hydraulics.max_step_s=120");
+  p->add_seeds(4);
+  p->add_seeds(5);
   v1::Study s;
+  {
+    auto ctx = Ctx(alice_);
+    grpc::Status st = stub_->SubmitStudy(ctx.get(), req, &s);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+  }
+  EXPECT_EQ(s.kind(), "speed_vs_error");
+  ASSERT_EQ(s.children_size(), 4);
+  EXPECT_EQ(s.children(2).label(), "reference @ seed=5");
+  EXPECT_EQ(s.children(3).label(), "hydraulics.max_step_s=120 @ seed=5");
+  ASSERT_TRUE(WaitFor([&] { return Final(Get(alice_, s.id())); }, 30s));
+  EXPECT_EQ(Get(alice_, s.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  v1::GetStudyResultsRequest rr;
+  rr.set_study_id(s.id());
+  v1::GetStudyResultsResponse r;
   auto ctx = Ctx(alice_);
-  grpc::Status st = stub_->SubmitStudy(ctx.get(), req, &s);
-  EXPECT_EQ(st.error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  EXPECT_NE(st.error_message().find("not built yet"), std::string::npos) << st.error_message();
+  ASSERT_TRUE(stub_->GetStudyResults(ctx.get(), rr, &r).ok());
+  ASSERT_EQ(r.error_metrics_size(), 7);
+  EXPECT_EQ(r.error_metrics(0).name(), "e_w_fmc_pp");
+  EXPECT_EQ(r.error_metrics(0).tolerance(), 3.0);
+  ASSERT_EQ(r.rows_size(), 4);
+  const int refs[] = {0, 0, 2, 2};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(r.rows(k).reference_index(), refs[k]);
+    EXPECT_EQ(r.rows(k).is_reference(), k % 2 == 0);
+    EXPECT_EQ(r.rows(k).score(), std::numeric_limits<double>::infinity());  // the FakeRunner writes no summary
+    EXPECT_FALSE(r.rows(k).pareto());
+  }
+}
+
+TEST_F(StudyServiceTest, ASpeedVsErrorVariantThatChangesNothingOrABadPlanIsRefusedNamingTheField) {
+  ASSERT_NO_FATAL_FAILURE(Start({}));
+  auto submit = [&](const v1::SpeedVsErrorPlan& plan) {
+    v1::SubmitStudyRequest req;
+    req.set_preset("column");
+    *req.mutable_speed_vs_error() = plan;
+    v1::Study s;
+    auto ctx = Ctx(alice_);
+    return stub_->SubmitStudy(ctx.get(), req, &s);
+  };
+  v1::SpeedVsErrorPlan p;
+  grpc::Status st = submit(p);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("speed_vs_error.variants"), std::string::npos) << st.error_message();
+  // the same case as the reference, written another way
+  p.add_reference("hydraulics.max_step_s=30");
+  p.add_variants()->add_overrides("hydraulics.max_step_s=60");
+  p.add_variants()->add_overrides("hydraulics.max_step_s=30.0");
+  st = submit(p);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("speed_vs_error.variants[1]"), std::string::npos) << st.error_message();
+  EXPECT_NE(st.error_message().find("same case as speed_vs_error.reference"), std::string::npos) << st.error_message();
+  // a variant whose value the case refuses names the variant and the case's field
+  p.mutable_variants(1)->set_overrides(0, "hydraulics.max_step_s=-1");
+  st = submit(p);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("speed_vs_error.variants[1] (hydraulics.max_step_s=-1)"), std::string::npos)
+      << st.error_message();
+  v1::ListStudiesRequest lr;
+  v1::ListStudiesResponse list;
+  auto ctx = Ctx(alice_);
+  ASSERT_TRUE(stub_->ListStudies(ctx.get(), lr, &list).ok());
+  EXPECT_EQ(list.studies_size(), 0);
 }
 
 TEST_F(StudyServiceTest, CancellingTheStudyCancelsEveryChildThatHadNotEnded) {
