@@ -327,6 +327,7 @@ ServiceStatus StudyService::Results(const User& user, int64_t id, StudyView* vie
         outputs.events = ChildFile(jobs_dir_, c.id, "events.csv");
       }
       figures.push_back(row.has_summary ? ReadSpeedRunFigures(outputs, speed.has_at_w, speed.at_w_pct) : SpeedRunFigures{});
+      figures.back().cost_s = ChildCost(figures.back().cost_s, c.attempts, c.progress.wall_seconds);
       has_figures.push_back(row.has_summary);
     }
     table->rows.push_back(std::move(row));

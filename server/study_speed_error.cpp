@@ -179,6 +179,11 @@ SpeedRunFigures ReadSpeedRunFigures(const RunOutputText& run, bool has_at_w, dou
   return f;
 }
 
+double ChildCost(double summary_wall_s, int attempts, double job_wall_s) {
+  if (attempts > 1 && std::isfinite(job_wall_s) && job_wall_s > 0.0 && !(job_wall_s <= summary_wall_s)) return job_wall_s;
+  return summary_wall_s;
+}
+
 std::vector<double> SpeedErrors(const SpeedRunFigures& run, const SpeedRunFigures& ref) {
   return {AbsDiff(run.w_fmc_pct, ref.w_fmc_pct, true),
           AbsDiff(run.blocks, ref.blocks),

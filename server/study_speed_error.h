@@ -37,7 +37,7 @@ struct RunOutputText {
 struct SpeedRunFigures {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   bool ok = false;              // summary status ok, and w* reached when there is one
-  double cost_s = kNaN;         // summary wall_seconds [s]
+  double cost_s = kNaN;         // summary wall_seconds [s] (ChildCost)
   double w_fmc_pct = kNaN;      // mean w at the first macro-crack (NaN: none) [%]
   double blocks = kNaN;         // final blocks [count]
   double cif = kNaN;            // crack intensity factor at w* [-]
@@ -52,6 +52,11 @@ struct SpeedRunFigures {
 // between rows) and the breaks from events.csv while the mean w was ≥ at_w_pct; otherwise CIF and
 // top/bottom w from timeseries.csv's last row and the breaks from summary.json's micro-crack counts.
 SpeedRunFigures ReadSpeedRunFigures(const RunOutputText& run, bool has_at_w, double at_w_pct);
+
+// A child's cost [s]: its summary's wall_seconds, which covers its last attempt only; for a child that
+// ran more than once (resumed or rerun after an interruption), the job's engine wall time over all its
+// attempts when that is larger, so that an interrupted run does not look cheaper than it was.
+double ChildCost(double summary_wall_s, int attempts, double job_wall_s);
 
 // Per SpeedErrorMetrics(): |Δ| of the first macro-crack's w (+inf when only one run has one, 0 when
 // neither), |Δ| of blocks and CIF, the relative |Δ| of each broken fraction (+inf against a reference

@@ -1,10 +1,11 @@
 // Tests for server/study_service.cpp: studies through the in-process daemon with the FakeRunner (no
-// engine), then the real daemon killed with -9 in the middle of a demo ensemble and of a demo
-// calibration.
+// engine), then the real daemon killed with -9 in the middle of a demo ensemble, of a demo
+// speed-vs-error study and of a demo calibration.
 #include "study_service.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -393,6 +394,61 @@ TEST(StudyServiceDaemon, KilledWithMinusNineMidStudyItResumesLosingAndDuplicatin
   int resumed_or_reran = 0;
   for (const v1::StudyChild& c : after.children()) resumed_or_reran += c.job().attempts() == 2;
   EXPECT_GE(resumed_or_reran, 1) << "a child was running at the kill and ran again after it";
+  EXPECT_EQ(d.Stop(), 0);
+}
+
+TEST(StudyServiceDaemon, KilledWithMinusNineMidSpeedVsErrorStudyItsTableComesWholeAfterTheRestart) {
+  TempDir dir;
+  testing::Daemon d(MUDCRACK_BIN_DIR, dir.path(), dir / "data");
+  const std::string token = d.AddUser("alice");
+  std::string why;
+  const std::vector<std::string> flags = {"--workers", "2", "--cores", "2", "--checkpoint-min-interval-s", "0.2"};
+  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
+  v1::SubmitStudyRequest req;
+  req.set_preset("demo");
+  for (const char* o : {"threads=1", "output.checkpoint_every_s=0.5", "stop.end_w_pct=140"}) req.add_overrides(o);
+  v1::SpeedVsErrorPlan* p = req.mutable_speed_vs_error();
+  p->add_reference("coupling.radius_threshold=2e-3");
+  p->add_variants()->add_overrides("coupling.radius_threshold=8e-3");
+  p->add_variants()->add_overrides("motion.relax_tolerance=3e-2");
+  v1::Study s;
+  {
+    auto ctx = Ctx(token);
+    grpc::Status st = d.stub().SubmitStudy(ctx.get(), req, &s);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+  }
+  auto get = [&] {
+    v1::GetStudyRequest g;
+    g.set_study_id(s.id());
+    v1::Study out;
+    auto ctx = Ctx(token);
+    d.stub().GetStudy(ctx.get(), g, &out);
+    return out;
+  };
+  ASSERT_TRUE(WaitFor([&] { return get().children_running() == 2; }, 60s));
+  std::this_thread::sleep_for(1000ms);  // into the runs, past a checkpoint
+  d.Kill9();
+  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
+  ASSERT_TRUE(WaitFor([&] { return get().state() == v1::JOB_STATE_SUCCEEDED || get().state() == v1::JOB_STATE_FAILED; }, 600s));
+  EXPECT_EQ(get().state(), v1::JOB_STATE_SUCCEEDED);
+  v1::GetStudyResultsRequest rr;
+  rr.set_study_id(s.id());
+  v1::GetStudyResultsResponse r;
+  auto ctx = Ctx(token);
+  ASSERT_TRUE(d.stub().GetStudyResults(ctx.get(), rr, &r).ok());
+  ASSERT_EQ(r.rows_size(), 3);  // none lost, none added
+  int resumed = 0;
+  for (const v1::StudyResultRow& row : r.rows()) {
+    EXPECT_EQ(row.state(), v1::JOB_STATE_SUCCEEDED) << row.label();
+    EXPECT_GT(row.cost_s(), 0.0) << row.label();
+    EXPECT_FALSE(std::isinf(row.score())) << row.label();
+    ASSERT_EQ(row.errors_size(), 7);
+  }
+  const v1::Study after = get();
+  for (const v1::StudyChild& c : after.children()) resumed += c.job().attempts() == 2;
+  EXPECT_GE(resumed, 1) << "a child was running at the kill and ran again after it";
+  EXPECT_TRUE(r.rows(0).is_reference());
+  for (double e : r.rows(0).errors()) EXPECT_EQ(e, 0.0);
   EXPECT_EQ(d.Stop(), 0);
 }
 

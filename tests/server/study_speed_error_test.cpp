@@ -85,6 +85,14 @@ SpeedRunFigures Figures(double w_fmc, double blocks, double ss, std::vector<doub
   return f;
 }
 
+TEST(ChildCost, ARunThatRanMoreThanOnceCostsItsWallTimeOverEveryAttempt) {
+  EXPECT_EQ(ChildCost(12.5, 1, 30.0), 12.5);  // one attempt: the summary's
+  EXPECT_EQ(ChildCost(12.5, 2, 30.0), 30.0);  // resumed: the attempts' total
+  EXPECT_EQ(ChildCost(12.5, 2, 0.0), 12.5);   // none recorded
+  EXPECT_TRUE(std::isnan(ChildCost(kNaN, 2, 0.0)));
+  EXPECT_EQ(ChildCost(kNaN, 2, 8.0), 8.0);
+}
+
 TEST(SpeedErrors, EachErrorIsStudyPysDefinitionAgainstTheReference) {
   const SpeedRunFigures ref = Figures(150, 3, 0.10, {0, 0.5, 1, 3}, {100, 97, 91, 70});
   SpeedRunFigures run = Figures(147.5, 4, 0.12, {0, 1, 2}, {100, 90, 80});
