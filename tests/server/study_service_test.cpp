@@ -1,5 +1,5 @@
 // Tests for server/study_service.cpp: studies through the in-process daemon with the FakeRunner (no
-// engine), then the real daemon killed with -9 in the middle of a demo ensemble, of a demo
+// engine), then the real daemon (a fixture) killed with -9 in the middle of a demo ensemble, of a demo
 // speed-vs-error study and of a demo calibration.
 #include "study_service.h"
 
@@ -350,37 +350,66 @@ TEST_F(StudyServiceTest, TheSameRequestIdReturnsTheFirstStudy) {
   EXPECT_EQ(b.children_size(), 2);
 }
 
-TEST(StudyServiceDaemon, KilledWithMinusNineMidStudyItResumesLosingAndDuplicatingNoChild) {
-  TempDir dir;
-  testing::Daemon d(MUDCRACK_BIN_DIR, dir.path(), dir / "data");
-  const std::string token = d.AddUser("alice");
-  std::string why;
-  const std::vector<std::string> flags = {"--workers", "2", "--cores", "2", "--checkpoint-min-interval-s", "0.2"};
-  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
-  v1::SubmitStudyRequest req;
-  req.set_preset("demo");
-  req.add_overrides("threads=1");
-  req.add_overrides("output.checkpoint_every_s=0.5");
-  req.add_overrides("stop.end_w_pct=140");  // a third of the demo: a few seconds per child
+// The real daemon's flags in the kill -9 tests: two workers, frequent checkpoints.
+const std::vector<std::string> kDaemonFlags = {"--workers", "2", "--cores", "2", "--checkpoint-min-interval-s", "0.2"};
+
+void DaemonSubmit(testing::Daemon& d, const std::string& token, const v1::SubmitStudyRequest& req, v1::Study* s) {
+  auto ctx = Ctx(token);
+  grpc::Status st = d.stub().SubmitStudy(ctx.get(), req, s);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+}
+
+v1::Study DaemonStudy(testing::Daemon& d, const std::string& token, const std::string& id) {
+  v1::GetStudyRequest g;
+  g.set_study_id(id);
+  v1::Study out;
+  auto ctx = Ctx(token);
+  d.stub().GetStudy(ctx.get(), g, &out);
+  return out;
+}
+
+// The real daemon (the engine runs the children) with alice as its user, started with kDaemonFlags.
+class StudyServiceDaemon : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    token_ = daemon_.AddUser("alice");
+    std::string why;
+    ASSERT_TRUE(daemon_.Start(kDaemonFlags, {}, &why)) << why;
+  }
+
+  // The demo to a third of its drying (a few seconds per child), checkpointing every 0.5 s.
+  static v1::SubmitStudyRequest DemoThird() {
+    v1::SubmitStudyRequest req;
+    req.set_preset("demo");
+    for (const char* o : {"threads=1", "output.checkpoint_every_s=0.5", "stop.end_w_pct=140"}) req.add_overrides(o);
+    return req;
+  }
+  // Submits `req`, kills the daemon with -9 a second after two children started, starts it again and
+  // waits until the study succeeded or failed.
+  void KillMidStudyThenFinish(const v1::SubmitStudyRequest& req, v1::Study* s) {
+    ASSERT_NO_FATAL_FAILURE(DaemonSubmit(daemon_, token_, req, s));
+    auto get = [&] { return DaemonStudy(daemon_, token_, s->id()); };
+    ASSERT_TRUE(WaitFor([&] { return get().children_running() == 2; }, 60s));
+    std::this_thread::sleep_for(1000ms);  // into the runs, past a checkpoint
+    daemon_.Kill9();
+    std::string why;
+    ASSERT_TRUE(daemon_.Start(kDaemonFlags, {}, &why)) << why;
+    ASSERT_TRUE(WaitFor([&] { return get().state() == v1::JOB_STATE_SUCCEEDED || get().state() == v1::JOB_STATE_FAILED; }, 600s));
+  }
+
+  TempDir dir_;
+  testing::Daemon daemon_{MUDCRACK_BIN_DIR, dir_.path(), dir_ / "data"};
+  std::string token_;
+};
+
+TEST_F(StudyServiceDaemon, KilledWithMinusNineMidStudyItResumesLosingAndDuplicatingNoChild) {
+  testing::Daemon& d = daemon_;
+  const std::string& token = token_;
+  v1::SubmitStudyRequest req = DemoThird();
   req.mutable_ensemble()->set_members(4);
   v1::Study s;
-  {
-    auto ctx = Ctx(token);
-    ASSERT_TRUE(d.stub().SubmitStudy(ctx.get(), req, &s).ok());
-  }
-  auto get = [&] {
-    v1::GetStudyRequest g;
-    g.set_study_id(s.id());
-    v1::Study out;
-    auto ctx = Ctx(token);
-    d.stub().GetStudy(ctx.get(), g, &out);
-    return out;
-  };
-  ASSERT_TRUE(WaitFor([&] { return get().children_running() == 2; }, 60s));
-  std::this_thread::sleep_for(1000ms);  // into the runs, past a checkpoint
-  d.Kill9();
-  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
-  ASSERT_TRUE(WaitFor([&] { return get().state() == v1::JOB_STATE_SUCCEEDED || get().state() == v1::JOB_STATE_FAILED; }, 600s));
+  ASSERT_NO_FATAL_FAILURE(KillMidStudyThenFinish(req, &s));
+  auto get = [&] { return DaemonStudy(d, token, s.id()); };
   v1::Study after = get();
   EXPECT_EQ(after.state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(after.children_total(), 4);
@@ -397,39 +426,17 @@ TEST(StudyServiceDaemon, KilledWithMinusNineMidStudyItResumesLosingAndDuplicatin
   EXPECT_EQ(d.Stop(), 0);
 }
 
-TEST(StudyServiceDaemon, KilledWithMinusNineMidSpeedVsErrorStudyItsTableComesWholeAfterTheRestart) {
-  TempDir dir;
-  testing::Daemon d(MUDCRACK_BIN_DIR, dir.path(), dir / "data");
-  const std::string token = d.AddUser("alice");
-  std::string why;
-  const std::vector<std::string> flags = {"--workers", "2", "--cores", "2", "--checkpoint-min-interval-s", "0.2"};
-  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
-  v1::SubmitStudyRequest req;
-  req.set_preset("demo");
-  for (const char* o : {"threads=1", "output.checkpoint_every_s=0.5", "stop.end_w_pct=140"}) req.add_overrides(o);
+TEST_F(StudyServiceDaemon, KilledWithMinusNineMidSpeedVsErrorStudyItsTableComesWholeAfterTheRestart) {
+  testing::Daemon& d = daemon_;
+  const std::string& token = token_;
+  v1::SubmitStudyRequest req = DemoThird();
   v1::SpeedVsErrorPlan* p = req.mutable_speed_vs_error();
   p->add_reference("coupling.radius_threshold=2e-3");
   p->add_variants()->add_overrides("coupling.radius_threshold=8e-3");
   p->add_variants()->add_overrides("motion.relax_tolerance=3e-2");
   v1::Study s;
-  {
-    auto ctx = Ctx(token);
-    grpc::Status st = d.stub().SubmitStudy(ctx.get(), req, &s);
-    ASSERT_TRUE(st.ok()) << st.error_message();
-  }
-  auto get = [&] {
-    v1::GetStudyRequest g;
-    g.set_study_id(s.id());
-    v1::Study out;
-    auto ctx = Ctx(token);
-    d.stub().GetStudy(ctx.get(), g, &out);
-    return out;
-  };
-  ASSERT_TRUE(WaitFor([&] { return get().children_running() == 2; }, 60s));
-  std::this_thread::sleep_for(1000ms);  // into the runs, past a checkpoint
-  d.Kill9();
-  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
-  ASSERT_TRUE(WaitFor([&] { return get().state() == v1::JOB_STATE_SUCCEEDED || get().state() == v1::JOB_STATE_FAILED; }, 600s));
+  ASSERT_NO_FATAL_FAILURE(KillMidStudyThenFinish(req, &s));
+  auto get = [&] { return DaemonStudy(d, token, s.id()); };
   EXPECT_EQ(get().state(), v1::JOB_STATE_SUCCEEDED);
   v1::GetStudyResultsRequest rr;
   rr.set_study_id(s.id());
@@ -461,29 +468,16 @@ constexpr const char* kDemoSpec = R"({"name": "demo-fit",
   "targets": [{"name": "w_end", "experiment": "demo", "observable": "summary.final.w_mean_pct", "value": 139, "tolerance": 1}],
   "budget": {"max_evaluations": 4}})";
 
-TEST(StudyServiceDaemon, KilledWithMinusNineMidCalibrationItResumesRunningNoChildTwice) {
-  TempDir dir;
-  testing::Daemon d(MUDCRACK_BIN_DIR, dir.path(), dir / "data");
-  const std::string token = d.AddUser("alice");
+TEST_F(StudyServiceDaemon, KilledWithMinusNineMidCalibrationItResumesRunningNoChildTwice) {
+  testing::Daemon& d = daemon_;
+  const std::string& token = token_;
+  const std::vector<std::string>& flags = kDaemonFlags;
   std::string why;
-  const std::vector<std::string> flags = {"--workers", "2", "--cores", "2", "--checkpoint-min-interval-s", "0.2"};
-  ASSERT_TRUE(d.Start(flags, {}, &why)) << why;
   v1::SubmitStudyRequest req;
   req.mutable_calibration()->set_spec_json(kDemoSpec);
   v1::Study s;
-  {
-    auto ctx = Ctx(token);
-    grpc::Status st = d.stub().SubmitStudy(ctx.get(), req, &s);
-    ASSERT_TRUE(st.ok()) << st.error_message();
-  }
-  auto get = [&] {
-    v1::GetStudyRequest g;
-    g.set_study_id(s.id());
-    v1::Study out;
-    auto ctx = Ctx(token);
-    d.stub().GetStudy(ctx.get(), g, &out);
-    return out;
-  };
+  ASSERT_NO_FATAL_FAILURE(DaemonSubmit(d, token, req, &s));
+  auto get = [&] { return DaemonStudy(d, token, s.id()); };
   // killed with the first evaluation logged and the second one's children running
   ASSERT_TRUE(WaitFor([&] { const v1::Study g = get(); return g.calibration().evaluations() >= 1 && g.children_running() == 2; }, 120s));
   std::this_thread::sleep_for(1000ms);  // into the runs, past a checkpoint
