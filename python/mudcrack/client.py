@@ -1,7 +1,8 @@
 """Client: mudcrackd's SimulationService for Python, over the same RPCs as the `mudcrack` CLI
 (client_cli/remote_*.cpp) — bearer-token metadata, TLS when a CA file or ``tls = true`` is configured,
 an idempotency key on submit (retried while the daemon is unreachable), a watch that reconnects with
-resume_after_seq, results as pandas DataFrames, and artefacts streamed to files by DownloadArtefact."""
+resume_after_seq, results as pandas DataFrames, artefacts streamed to files by DownloadArtefact, and
+studies (ensembles, sweeps, calibrations: submit, get, list, cancel, results, a polling watch)."""
 from __future__ import annotations
 
 import json
@@ -22,7 +23,9 @@ from mudcrack.errors import (DeadlineExceededError, InvalidArgumentError, Mudcra
 from mudcrack.jobs import Artefact, Job, JobState
 from mudcrack.messages import frame, message_dict
 from mudcrack.settings import Settings, resolve_settings
-from mudcrack.stubs import case_pb2, results_pb2, service_grpc, service_pb2
+from mudcrack.studies import (CalibrationSource, Study, StudyResults, SweepValues, inlined_calibration_spec,
+                               sweep_values)
+from mudcrack.stubs import calibration_pb2, case_pb2, results_pb2, service_grpc, service_pb2, study_pb2
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -36,28 +39,37 @@ Source = Union[str, os.PathLike, Mapping[str, Any], Any]
 _RECONNECT_TRIES = 60  # a watch retries for about a minute while the daemon is unreachable, as the CLI does
 
 
+StudyRef = Union[Study, str, int]
+"""A study, or its id ("3" or 3)."""
+
+
 def _job_id(job: JobRef) -> str:
     return job.id if isinstance(job, Job) else str(job)
 
 
+def _study_id(study: StudyRef) -> str:
+    return study.id if isinstance(study, Study) else str(study)
+
+
+def format_value(v: Any) -> str:
+    """One value as ``--set`` reads it: booleans as true/false, numbers exactly (repr), anything else as its str."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, numbers.Integral):
+        return str(int(v))
+    if isinstance(v, numbers.Real):
+        return repr(float(v))
+    return str(v)
+
+
 def format_override(path: str, value: Any) -> str:
-    """One ``--set`` override, "dotted.path=value": booleans as true/false, numbers exactly (repr),
-    sequences comma-separated (``output.snapshot_w_pct=100,60``), anything else as its str."""
+    """One ``--set`` override, "dotted.path=value": values as format_value writes them, sequences
+    comma-separated (``output.snapshot_w_pct=100,60``)."""
     if not path or "=" in path:
         raise ValueError(f"override path {path!r}: must be a non-empty field path without '=' (e.g. stop.end_time_h)")
-
-    def text(v: Any) -> str:
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, numbers.Integral):
-            return str(int(v))
-        if isinstance(v, numbers.Real):
-            return repr(float(v))
-        return str(v)
-
     if isinstance(value, (list, tuple)):
-        return f"{path}={','.join(text(v) for v in value)}"
-    return f"{path}={text(value)}"
+        return f"{path}={','.join(format_value(v) for v in value)}"
+    return f"{path}={format_value(value)}"
 
 
 def overrides_from(sets: Optional[Mapping[str, Any]], kwargs: Mapping[str, Any]) -> List[str]:
@@ -67,6 +79,33 @@ def overrides_from(sets: Optional[Mapping[str, Any]], kwargs: Mapping[str, Any])
     out = [format_override(str(k), v) for k, v in (sets or {}).items()]
     out += [format_override(k.replace("__", "."), v) for k, v in kwargs.items()]
     return out
+
+
+def _set_source(req: Any, source: "Source", what: str) -> str:
+    """Sets the case of `req` (a SubmitJobRequest or SubmitStudyRequest: its case, case_json or preset)
+    from `source` and returns its label (the preset, or the case file's stem)."""
+    label = ""
+    if isinstance(source, case_pb2.Case):
+        req.case.CopyFrom(source)
+        label = source.preset
+    elif isinstance(source, Mapping):
+        req.case_json = json.dumps(source).encode("utf-8")
+        label = str(source.get("preset", ""))
+    elif isinstance(source, (str, os.PathLike)):
+        text = os.fspath(source)
+        looks_like_file = isinstance(source, os.PathLike) or "/" in text or text.endswith(".json")
+        if os.path.isfile(text):
+            req.case_json = Path(text).read_bytes()
+        elif looks_like_file:
+            raise FileNotFoundError(f"no case file {text} (give a case file or a preset name; "
+                                    "`mudcrack presets` lists them)")
+        else:
+            req.preset = text
+        label = Path(text).stem
+    else:
+        raise TypeError(f"{what}: source must be a preset name, a case file path, a dict or a mudcrack.v1.Case "
+                        f"(got {type(source).__name__})")
+    return label
 
 
 _END = object()  # the end of a stream, as queued by _pump
@@ -165,6 +204,19 @@ class Client:
         except grpc.RpcError as e:
             raise self._error(e, what) from None
 
+    def _call_retrying(self, what: str, method: Any, request: Any) -> Any:
+        """A submit: retried twice while the daemon is unreachable, with the same request id, so that a
+        lost reply never queues a second job or study."""
+        for attempt in range(3):
+            try:
+                return method(request, metadata=self._metadata(), timeout=self.timeout)
+            except grpc.RpcError as e:
+                retry = e.code() in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.DEADLINE_EXCEEDED)
+                if not retry or attempt == 2:
+                    raise self._error(e, what) from None
+                time.sleep(1 << attempt)  # the same request id: never a second one
+        raise AssertionError("unreachable")
+
     # --- the service ------------------------------------------------------------------------------
 
     def server_info(self) -> Dict[str, Any]:
@@ -184,40 +236,12 @@ class Client:
         reply returns the first job instead of queueing a second).
         """
         req = service_pb2.SubmitJobRequest()
-        label = ""
-        if isinstance(source, case_pb2.Case):
-            req.case.CopyFrom(source)
-            label = source.preset
-        elif isinstance(source, Mapping):
-            req.case_json = json.dumps(source).encode("utf-8")
-            label = str(source.get("preset", ""))
-        elif isinstance(source, (str, os.PathLike)):
-            text = os.fspath(source)
-            looks_like_file = isinstance(source, os.PathLike) or "/" in text or text.endswith(".json")
-            if os.path.isfile(text):
-                req.case_json = Path(text).read_bytes()
-            elif looks_like_file:
-                raise FileNotFoundError(f"no case file {text} (give a case file or a preset name; "
-                                        "`mudcrack presets` lists them)")
-            else:
-                req.preset = text
-            label = Path(text).stem
-        else:
-            raise TypeError(f"submit: source must be a preset name, a case file path, a dict or a mudcrack.v1.Case "
-                            f"(got {type(source).__name__})")
+        label = _set_source(req, source, "submit")
         req.overrides.extend(overrides_from(sets, overrides))
         req.name = label if name is None else name
         req.priority = priority
         req.request_id = request_id or "py-" + secrets.token_hex(8)
-        for attempt in range(3):
-            try:
-                return Job.from_proto(self._stub.SubmitJob(req, metadata=self._metadata(), timeout=self.timeout))
-            except grpc.RpcError as e:
-                retry = e.code() in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.DEADLINE_EXCEEDED)
-                if not retry or attempt == 2:
-                    raise self._error(e, f"submit {label or 'case'}") from None
-                time.sleep(1 << attempt)  # the same request id: never a second job
-        raise AssertionError("unreachable")
+        return Job.from_proto(self._call_retrying(f"submit {label or 'case'}", self._stub.SubmitJob, req))
 
     def job(self, job: JobRef) -> Job:
         """The job as it is now (NotFoundError for no such job, or another user's)."""
@@ -402,3 +426,136 @@ class Client:
             raise
         os.replace(part, target)
         return target
+
+    # --- studies ----------------------------------------------------------------------------------
+
+    def submit_study(self, source: Optional[Source] = None, sets: Optional[Mapping[str, Any]] = None, *,
+                     ensemble: Optional[int] = None, first_seed: Optional[int] = None,
+                     sweep: Optional[Mapping[str, SweepValues]] = None,
+                     calibration: Optional[CalibrationSource] = None, name: Optional[str] = None,
+                     priority: int = 0, request_id: Optional[str] = None,
+                     slurm: Optional[Mapping[str, Any]] = None, **overrides: Any) -> Study:
+        """Submits a study — one parent whose children are jobs of yours — and returns it with its
+        children (a calibration's come as its optimiser proposes points). Give exactly one plan:
+
+        - ``ensemble=N``: the base case at N packing seeds, `first_seed` (default: the case's seed) onwards;
+        - ``sweep={"hydraulics.n": [1.5, 2, 2.5], "seed": [1, 2]}``: every combination (a grid, the
+          first field slowest; values as ``--set`` writes them, or the CLI's ``"1.5,2,2.5"``);
+        - ``calibration=SPEC``: a `mudcrack calibrate` spec — its file's path (each experiment's
+          ``case_file`` is inlined, as the CLI does), a dict of its JSON, or a mudcrack.v1.Calibration;
+          it names its own cases, so give no `source` or overrides.
+
+        `source` and the overrides (`sets`, keyword arguments with ``__`` for the dot) are the base
+        case, as for submit(). `name` labels the study (children are "<name> #k"; default: the preset
+        or the file's stem; a calibration's spec name); `priority` is every child's; `request_id` the
+        idempotency key (a random one by default; retried while the daemon is unreachable); `slurm`
+        narrows the daemon's Slurm settings (keys partition, account, time_limit_min, cores_per_run).
+        A bad plan or case raises InvalidArgumentError naming the field (``ensemble.members``,
+        ``sweep.axes[0].field``, ``calibration.targets[1].tolerance``, …); a study over the queue
+        quota QuotaExceededError (refused whole).
+        """
+        plans = [p for p, given in (("ensemble", ensemble is not None), ("sweep", sweep is not None),
+                                    ("calibration", calibration is not None)) if given]
+        if len(plans) != 1:
+            raise ValueError("submit_study: give exactly one of ensemble=N, sweep={field: values} or "
+                             f"calibration=SPEC (got {', '.join(plans) or 'none'})")
+        if first_seed is not None and ensemble is None:
+            raise ValueError("submit_study: first_seed goes with ensemble=N")
+        req = study_pb2.SubmitStudyRequest()
+        label = ""
+        if calibration is not None:
+            if source is not None or sets or overrides:
+                raise ValueError("submit_study: a calibration's experiments name their cases and overrides; "
+                                 "give no source or overrides with calibration=")
+            if isinstance(calibration, calibration_pb2.Calibration):
+                req.calibration.spec.CopyFrom(calibration)
+            elif isinstance(calibration, Mapping):
+                req.calibration.spec_json = json.dumps(calibration)
+            elif isinstance(calibration, (str, os.PathLike)):
+                req.calibration.spec_json = inlined_calibration_spec(calibration)
+            else:
+                raise TypeError("submit_study: calibration must be a spec file's path, a dict or a "
+                                f"mudcrack.v1.Calibration (got {type(calibration).__name__})")
+        else:
+            if source is None:
+                raise ValueError("submit_study: a base case is required (a preset name, a case file, a dict "
+                                 "or a Case), e.g. submit_study('demo', ensemble=4)")
+            label = _set_source(req, source, "submit_study")
+            req.overrides.extend(overrides_from(sets, overrides))
+            if ensemble is not None:
+                req.ensemble.members = ensemble
+                if first_seed is not None:
+                    req.ensemble.first_seed = first_seed
+            else:
+                assert sweep is not None
+                if not sweep:
+                    raise ValueError("submit_study: sweep needs at least one field, e.g. {'hydraulics.n': [1.5, 2]}")
+                for path, values in sweep.items():
+                    req.sweep.axes.add(field=str(path), values=sweep_values(str(path), values, format_value))
+        req.name = label if name is None else name
+        req.priority = priority
+        req.request_id = request_id or "py-" + secrets.token_hex(8)
+        allowed = {"partition", "account", "time_limit_min", "cores_per_run"}
+        for key, value in (slurm or {}).items():
+            if key not in allowed:
+                raise ValueError(f"submit_study: slurm[{key!r}]: one of {', '.join(sorted(allowed))}")
+            setattr(req.slurm, key, value)
+        return Study.from_proto(self._call_retrying(f"study submit {label or plans[0]}", self._stub.SubmitStudy, req))
+
+    def study(self, study: StudyRef) -> Study:
+        """The study as it is now, with its children's jobs (NotFoundError for no such study, or another user's)."""
+        return Study.from_proto(self._call(f"study {_study_id(study)}", self._stub.GetStudy,
+                                           study_pb2.GetStudyRequest(study_id=_study_id(study))))
+
+    def studies(self, *, all_users: bool = False, limit: int = 50) -> List[Study]:
+        """Studies, newest first, without their children: one's own (an admin's ``all_users=True``:
+        everyone's), at most `limit` (1 … 500)."""
+        if not 1 <= limit <= 500:
+            raise ValueError(f"limit: must be in 1 … 500 (got {limit})")
+        r = self._call("studies", self._stub.ListStudies, study_pb2.ListStudiesRequest(all_users=all_users, page_size=limit))
+        return [Study.from_proto(s) for s in r.studies]
+
+    def cancel_study(self, study: StudyRef) -> Study:
+        """Cancels every child that has not ended (and a calibration's optimiser) and returns the study
+        then (FailedPreconditionError when all had ended)."""
+        return Study.from_proto(self._call(f"study cancel {_study_id(study)}", self._stub.CancelStudy,
+                                           study_pb2.CancelStudyRequest(study_id=_study_id(study))))
+
+    def study_results(self, study: StudyRef) -> StudyResults:
+        """The study's results so far (while it runs, too): the per-child table and per-metric
+        statistics as DataFrames, the CSV (``save_csv(path)`` writes it) and a calibration's fit."""
+        return StudyResults.from_proto(self._call(f"study results {_study_id(study)}", self._stub.GetStudyResults,
+                                                  study_pb2.GetStudyResultsRequest(study_id=_study_id(study)),
+                                                  timeout=max(self.timeout, 120.0)))
+
+    def watch_study(self, study: StudyRef, *, timeout: Optional[float] = None, poll_s: float = 2.0) -> Iterator[Study]:
+        """Yields the study now, then again whenever its state, children's counts or calibration
+        progress change (polled every `poll_s` seconds, as `mudcrack study show --watch` does), and
+        ends after a final state. Each child is a job: watch() streams its progress. `timeout` [s]
+        bounds the whole watch (DeadlineExceededError)."""
+        if poll_s <= 0:
+            raise ValueError(f"poll_s: must be > 0 (got {poll_s})")
+        study_id = _study_id(study)
+        deadline = None if timeout is None else time.monotonic() + timeout
+        last: Optional[tuple] = None
+        while True:
+            s = self.study(study_id)
+            key = (s.state, s.children_total, s.children_queued, s.children_running, s.children_succeeded,
+                   s.children_failed, s.children_cancelled, s.calibration)
+            if key != last:
+                last = key
+                yield s
+            if s.state.final:
+                return
+            if deadline is not None and time.monotonic() + poll_s > deadline:
+                raise DeadlineExceededError(f"watch study {study_id}: not final after {timeout} s",
+                                            grpc.StatusCode.DEADLINE_EXCEEDED)
+            time.sleep(poll_s)
+
+    def wait_study(self, study: StudyRef, *, timeout: Optional[float] = None, poll_s: float = 2.0) -> Study:
+        """Follows the study to its final state and returns it (see watch_study)."""
+        last: Optional[Study] = None
+        for last in self.watch_study(study, timeout=timeout, poll_s=poll_s):
+            pass
+        assert last is not None
+        return last
