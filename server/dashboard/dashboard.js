@@ -1,5 +1,6 @@
 // mudcrack dashboard: a single-page app over mudcrackd's JSON API (docs/http-api.md). Views by URL hash:
-// #/signin, #/jobs (the list), #/job/ID (plots, crack maps, summary, downloads, log), #/compare/ID,ID,…
+// #/signin, #/jobs (the list), #/job/ID (plots, crack maps, summary, downloads, log), #/compare/ID,ID,…,
+// #/studies (the list), #/study/ID (its children's table, the aggregate or a calibration's fit, a plot).
 // The token lives in this tab's sessionStorage and travels only in the Authorization header. Running
 // jobs are polled every POLL_MS; the DOM is built with textContent (no HTML from data).
 'use strict';
@@ -73,7 +74,7 @@ class ApiError extends Error {
 }
 
 // fetch with the token; JSON (or a Blob with asBlob); throws ApiError with the server's message
-async function api(path, { method = 'GET', asBlob = false } = {}) {
+async function api(path, { method = 'GET', asBlob = false, asText = false } = {}) {
   const token = sessionStorage.getItem(TOKEN_KEY) || '';
   let res;
   try {
@@ -91,7 +92,7 @@ async function api(path, { method = 'GET', asBlob = false } = {}) {
     if (res.status === 401 && path !== '/api/v1/whoami') signOut('The server refused the token (' + message + '); sign in again.');
     throw new ApiError(res.status, code, message);
   }
-  return asBlob ? res.blob() : res.json();
+  return asBlob ? res.blob() : asText ? res.text() : res.json();
 }
 
 function signOut(message) {
@@ -103,10 +104,12 @@ function signOut(message) {
 
 // ---------- charts
 
-function lineChart(id, yTitle, datasets, y2Title) {
+// a chart of x–y datasets (x linear: time unless xTitle says otherwise); a dataset with `points` is drawn
+// as markers without a line; yType 'logarithmic' for a log y axis
+function lineChart(id, yTitle, datasets, y2Title, xTitle = 'time [h]', yType = 'linear') {
   const scales = {
-    x: { type: 'linear', title: { display: true, text: 'time [h]' } },
-    y: { title: { display: true, text: yTitle } },
+    x: { type: 'linear', title: { display: true, text: xTitle } },
+    y: { type: yType, title: { display: true, text: yTitle } },
   };
   if (y2Title) scales.y2 = { position: 'right', title: { display: true, text: y2Title }, grid: { drawOnChartArea: false } };
   const canvas = document.querySelector('#' + id + ' canvas');
@@ -115,7 +118,8 @@ function lineChart(id, yTitle, datasets, y2Title) {
     type: 'line',
     data: { datasets: datasets.map((d, k) => ({
       label: d.label, data: [], borderColor: d.color || COLORS[k % COLORS.length], backgroundColor: d.color || COLORS[k % COLORS.length],
-      borderWidth: 1.6, pointRadius: 0, stepped: d.stepped || false, yAxisID: d.axis || 'y', borderDash: d.dash || [],
+      borderWidth: 1.6, pointRadius: d.points ? 4 : 0, showLine: !d.points, stepped: d.stepped || false,
+      yAxisID: d.axis || 'y', borderDash: d.dash || [],
     })) },
     options: {
       animation: false, responsive: true, maintainAspectRatio: false, parsing: false,
@@ -457,6 +461,349 @@ async function viewCompare(token, ids) {
   await poll(token, refresh);
 }
 
+// ---------- studies
+
+// the figures of a study's results table (study_results.cpp) as the page names them
+const METRIC_LABELS = {
+  time_h: 'final time [h]', w_mean_pct: 'final mean w [%]', blocks: 'blocks at the end', cif: 'crack intensity factor',
+  microcracks_soil_soil: 'micro-cracks soil–soil', microcracks_soil_boundary: 'micro-cracks soil–boundary',
+  first_crack_time_h: 'first micro-crack: time [h]', first_crack_w_mean_pct: 'first micro-crack: w [%]',
+  first_macro_crack_time_h: 'first macro-crack: time [h]', first_macro_crack_w_mean_pct: 'first macro-crack: w [%]',
+  particles: 'particles', mechanical_steps: 'DEM steps', wall_s: 'engine wall time [s]',
+};
+
+// proto JSON writes int64 and NaN as strings, and states by their enum names (JOB_STATE_RUNNING)
+const num = (v) => (v === null || v === undefined || v === '' ? NaN : Number(v));
+const shortState = (s) => String(s).replace(/^JOB_STATE_/, '');
+
+// a study (or a results response's rows) with the states named as the jobs' JSON names them
+function normalStudy(s) {
+  s.state = shortState(s.state);
+  for (const c of s.children || []) {
+    c.job.state = shortState(c.job.state);
+    c.job.progress = c.job.progress || {};  // unset until the child's first sample
+  }
+  return s;
+}
+
+function childrenDone(s) {
+  return s.children_succeeded + s.children_failed + s.children_cancelled;
+}
+
+function bestObjective(s) {
+  const c = s.calibration;
+  return s.kind === 'calibration' && c && c.best_evaluation >= 0 ? fmt(num(c.best_objective), 4) + ' (e' + c.best_evaluation + ')' : '';
+}
+
+function countBar(done, total) {
+  const bar = el('span', { class: 'bar' }, el('span'));
+  bar.firstChild.style.width = (total ? Math.round((100 * done) / total) : 0) + '%';
+  return bar;
+}
+
+async function viewStudies(token) {
+  show('view-studies');
+  const refresh = async () => {
+    let body;
+    try {
+      body = await api('/api/v1/studies?all=1&page_size=200');
+      setError('#studies-error', '');
+    } catch (e) {
+      setError('#studies-error', 'Cannot list the studies: ' + e.message);
+      return;
+    }
+    if (token !== viewToken) return;
+    $('#studies-table tbody').replaceChildren(...body.studies.map(normalStudy).map((s) => {
+      const done = childrenDone(s);
+      return el('tr', { 'data-study-id': s.id, 'data-state': s.state },
+        el('td', {}, el('a', { href: '#/study/' + s.id, text: s.id })),
+        el('td', { text: s.name }),
+        el('td', { text: s.kind }),
+        el('td', { text: s.owner }),
+        el('td', {}, stateBadge(s.state)),
+        el('td', {}, countBar(done, s.children_total), done + ' of ' + s.children_total),
+        ...[s.children_succeeded, s.children_running, s.children_queued, s.children_failed, s.children_cancelled]
+          .map((n) => el('td', { class: 'num', text: String(n) })),
+        el('td', { class: 'num', text: bestObjective(s) }),
+        el('td', { text: when(num(s.submit_time_ms)) }));
+    }));
+    $('#studies-empty').hidden = body.studies.length > 0;
+    $('#studies-count').textContent = body.studies.length + (body.studies.length === 1 ? ' study' : ' studies') +
+      (me && me.admin ? ' (all users)' : '');
+  };
+  await poll(token, refresh);
+}
+
+function studyPlan(s) {
+  try { return JSON.parse(s.plan_json || '{}'); } catch (e) { return {}; }
+}
+
+function studyFacts(s, plan) {
+  const parts = ['owner ' + s.owner, s.kind];
+  if (s.kind === 'ensemble') parts.push(plan.members + ' packing seeds' + (plan.first_seed !== undefined ? ' from ' + plan.first_seed : ''));
+  if (s.kind === 'sweep') parts.push((plan.axes || []).map((a) => a.field + ' ∈ {' + a.values.join(', ') + '}').join(' × '));
+  if (s.kind === 'calibration' && s.calibration) {
+    const c = s.calibration;
+    parts.push(c.evaluations + ' of at most ' + c.max_evaluations + ' evaluations');
+    if (c.best_evaluation >= 0) parts.push('best objective ' + fmt(num(c.best_objective), 4) + ' (e' + c.best_evaluation + ')');
+    if (c.finished) parts.push(c.error ? 'failed: ' + c.error : 'stopped: ' + c.stop_reason);
+  }
+  parts.push(childrenDone(s) + ' of ' + s.children_total + ' children done: ' + s.children_succeeded + ' succeeded, ' +
+    s.children_running + ' running, ' + s.children_queued + ' queued, ' + s.children_failed + ' failed, ' +
+    s.children_cancelled + ' cancelled');
+  if (s.cancel_requested) parts.push('cancel requested');
+  parts.push('submitted ' + when(num(s.submit_time_ms)));
+  return parts.join(' · ');
+}
+
+// where a child sits on the plot's x axis: its seed (an ensemble), its value (a sweep of one numeric
+// field), else its index
+function childAxis(s, plan, children) {
+  if (s.kind === 'ensemble' && children.every((c) => /^seed=\d+$/.test(c.label)))
+    return { title: 'packing seed', x: (c) => Number(c.label.slice(5)) };
+  const axes = plan.axes || [];
+  if (s.kind === 'sweep' && axes.length === 1 && axes[0].values.every((v) => Number.isFinite(Number(v))))
+    return { title: axes[0].field, x: (c) => Number(axes[0].values[c.index]) };
+  return { title: 'child #', x: (c) => c.index };
+}
+
+// the x range of a plot over these x values: half a step of margin around whole numbers (seeds,
+// indices, evaluations), 5 % around others
+function xRange(xs) {
+  if (!xs.length) return [0, 1];
+  const lo = Math.min(...xs), hi = Math.max(...xs);
+  const margin = xs.every((x) => Number.isInteger(x)) ? 0.5 : 0.05 * (hi - lo || 1);
+  return [lo - margin, hi + margin];
+}
+
+// sets the plot's x range to xRange(xs), with a tick at each whole x (none between)
+function fitXAxis(id, xs) {
+  const x = charts[id].options.scales.x;
+  [x.min, x.max] = xRange(xs);
+  const whole = xs.length > 0 && xs.every((v) => Number.isInteger(v));
+  x.afterBuildTicks = whole ? (scale) => { scale.ticks = [...new Set(xs)].sort((a, b) => a - b).map((value) => ({ value })); } : undefined;
+}
+
+// a CSV of numbers and simple text (calibration.csv) as an array of objects by header
+function parseCsv(text) {
+  const rows = [];
+  for (const line of text.split('\n')) {
+    if (!line) continue;
+    const cells = [];
+    let cur = '', quoted = false;
+    for (let i = 0; i < line.length; i++) {
+      const ch = line[i];
+      if (quoted) {
+        if (ch === '"' && line[i + 1] === '"') { cur += '"'; i++; } else if (ch === '"') quoted = false; else cur += ch;
+      } else if (ch === '"') quoted = true;
+      else if (ch === ',') { cells.push(cur); cur = ''; } else cur += ch;
+    }
+    cells.push(cur);
+    rows.push(cells);
+  }
+  const head = rows.shift() || [];
+  return rows.map((r) => Object.fromEntries(head.map((h, k) => [h, r[k]])));
+}
+
+function aggregateRows(res, plotted) {
+  const head = el('tr', {}, ...['metric', 'n', 'mean', 'spread (sd)', 'min', 'max'].map((h) => el('th', { text: h })));
+  const counts = new Set(['blocks', 'microcracks_soil_soil', 'microcracks_soil_boundary', 'particles', 'mechanical_steps']);
+  const rows = res.stats.map((st) => {
+    const n = st.n, d = st.metric.endsWith('_pct') || st.metric.endsWith('_h') ? 2 : st.metric === 'cif' ? 4 : 1;
+    const v = (x, whole) => (n > 0 ? fmt(num(x), whole && counts.has(st.metric) ? 0 : d) : '—');
+    return el('tr', { 'data-metric': st.metric, class: st.metric === plotted ? 'plotted' : '' },
+      el('th', { text: METRIC_LABELS[st.metric] || st.metric }), el('td', { class: 'num', text: String(n) }),
+      el('td', { class: 'num' + (st.metric === plotted ? ' best' : ''), text: v(st.mean) }),
+      el('td', { class: 'num', text: n > 1 ? '± ' + fmt(num(st.stddev), d) : '—' }),
+      el('td', { class: 'num', text: v(st.min, true) }), el('td', { class: 'num', text: v(st.max, true) }));
+  });
+  return [el('thead', {}, head), el('tbody', {}, ...rows)];
+}
+
+function fitRows(fit) {
+  const p = fit.progress || {};
+  const out = [el('tr', {}, el('th', { text: 'best objective' }),
+    el('td', { class: 'num best', colspan: '6', text: p.best_evaluation >= 0 ? fmt(num(p.best_objective), 4) + ' at evaluation e' + p.best_evaluation : 'no evaluation yet' }))];
+  for (const q of fit.parameters || [])
+    out.push(el('tr', { 'data-parameter': q.name }, el('th', { text: q.name }), el('td', { class: 'num', colspan: '6', text: fmt(num(q.value), 5) })));
+  if ((fit.targets || []).length) {
+    out.push(el('tr', {}, ...['target', 'value', 'tolerance', 'mean', 'sd', 'missing', 'residual'].map((h) => el('th', { text: h }))));
+    for (const t of fit.targets)
+      out.push(el('tr', { 'data-target': t.name }, el('th', { text: t.name }),
+        ...[fmt(num(t.value), 3), fmt(num(t.tolerance), 3), fmt(num(t.mean), 3), fmt(num(t.sd), 3), String(t.missing), fmt(num(t.residual), 3)]
+          .map((v) => el('td', { class: 'num', text: v }))));
+  }
+  return out;
+}
+
+function childRow(c, row, metrics) {
+  const j = c.job, p = j.progress;
+  const value = (m) => (row && row.has_summary ? num(row.values[metrics.indexOf(m)]) : NaN);
+  const summary = row && row.has_summary;
+  const cracks = summary ? value('microcracks_soil_soil') + value('microcracks_soil_boundary')
+    : num(p.microcracks_soil_soil) + num(p.microcracks_soil_boundary);
+  return el('tr', { 'data-child': String(c.index), 'data-job-id': j.id, 'data-state': j.state },
+    el('td', { class: 'num', text: String(c.index) }),
+    el('td', {}, el('a', { href: '#/job/' + j.id, text: j.id })),
+    el('td', { text: c.label }),
+    el('td', {}, stateBadge(j.state)),
+    progressCell(j),
+    el('td', { class: 'num', text: fmt(summary ? value('time_h') : p.time_h) }),
+    el('td', { class: 'num', text: fmt(summary ? value('w_mean_pct') : p.w_mean_pct, 1) }),
+    el('td', { class: 'num', text: Number.isNaN(cracks) ? '—' : String(cracks) }),
+    el('td', { class: 'num', text: fmt(summary ? value('blocks') : num(p.blocks), 0) }),
+    el('td', { class: 'num', text: fmt(summary ? value('cif') : p.crack_intensity, 4) }),
+    el('td', { class: 'num', 'data-metric': 'first_macro_crack_w_mean_pct', text: fmt(value('first_macro_crack_w_mean_pct'), 1) }),
+    el('td', { class: 'num', text: fmt(summary ? value('wall_s') : p.wall_s, 1) }));
+}
+
+async function viewStudy(token, id) {
+  show('view-study');
+  setError('#study-error', '');
+  setError('#study-action-error', '');
+  $('#study-body').hidden = true;
+  destroyCharts();
+  let study = null, res = null, evaluations = [], chosen = '', done = false, drawnKind = '';
+  const select = $('#study-metric');
+  select.replaceChildren();
+  for (const t of ['#study-aggregate', '#study-fit', '#study-children tbody']) $(t).replaceChildren();
+
+  // the plot: a calibration's objective per evaluation, else the chosen metric per child with the mean
+  const draw = () => {
+    const plan = studyPlan(study);
+    if (study.kind === 'calibration') {
+      const objective = evaluations.map((e) => ({ x: num(e.evaluation), y: num(e.objective) })).filter((q) => Number.isFinite(q.y));
+      let best = Infinity;
+      const bestSoFar = objective.map((q) => ({ x: q.x, y: (best = Math.min(best, q.y)) }));
+      const ys = objective.map((q) => q.y);
+      const log = ys.length > 1 && Math.min(...ys) > 0 && Math.max(...ys) / Math.min(...ys) > 100;
+      if (drawnKind !== 'calibration' + log) {
+        lineChart('study-plot', 'objective', [{ label: 'objective of each evaluation', points: true }, { label: 'best so far', stepped: true }],
+          null, 'evaluation', log ? 'logarithmic' : 'linear');
+        drawnKind = 'calibration' + log;
+      }
+      fitXAxis('study-plot', objective.map((q) => q.x));
+      setPoints('study-plot', [objective, bestSoFar]);
+      return;
+    }
+    const metric = chosen;
+    const k = res.metrics.indexOf(metric);
+    const axis = childAxis(study, plan, study.children);
+    const byIndex = new Map(res.rows.map((r) => [r.index, r]));
+    const pts = [];
+    for (const c of study.children) {
+      const r = byIndex.get(c.index);
+      const y = r && r.has_summary && r.state === 'SUCCEEDED' ? num(r.values[k]) : NaN;
+      if (Number.isFinite(y)) pts.push({ x: axis.x(c), y });
+    }
+    pts.sort((a, b) => a.x - b.x);
+    const st = res.stats.find((q) => q.metric === metric) || { n: 0 };
+    const xs = study.children.map((c) => axis.x(c));
+    const span = xRange(xs);
+    const flat = (v) => (st.n > 0 ? span.map((x) => ({ x, y: v })) : []);
+    const key = study.kind + metric + axis.title;
+    if (drawnKind !== key) {
+      lineChart('study-plot', METRIC_LABELS[metric] || metric, [
+        { label: 'each child', points: study.kind === 'ensemble' },
+        { label: 'mean', dash: [6, 3], color: '#555' },
+        { label: 'mean ± sd', dash: [2, 3], color: '#999' },
+        { label: '', dash: [2, 3], color: '#999' }], null, axis.title);
+      charts['study-plot'].options.plugins.legend.labels.filter = (item) => item.text !== '';
+      drawnKind = key;
+    }
+    fitXAxis('study-plot', xs);
+    const sd = st.n > 1 ? num(st.stddev) : NaN;
+    setPoints('study-plot', [pts, flat(num(st.mean)), Number.isFinite(sd) ? flat(num(st.mean) + sd) : [],
+      Number.isFinite(sd) ? flat(num(st.mean) - sd) : []]);
+    $('#study-aggregate').replaceChildren(...aggregateRows(res, metric));
+  };
+  select.onchange = () => { chosen = select.value; if (study && res) draw(); };
+
+  const refresh = async () => {
+    let d, r;
+    try {
+      d = await api('/api/v1/studies/' + id);
+    } catch (e) {
+      if (token !== viewToken) return;
+      $('#study-body').hidden = true;
+      setError('#study-error', e.status === 404 ? 'Study ' + id + ' not found (' + e.message + ').' : e.status === 400 ? e.message : 'Cannot load study ' + id + ': ' + e.message);
+      stopPolling();
+      return;
+    }
+    try {
+      r = await api('/api/v1/studies/' + id + '/results');
+      if (d.study.kind === 'calibration') {
+        try {
+          evaluations = parseCsv(await api('/api/v1/studies/' + id + '/files/calibration.csv', { asText: true }));
+        } catch (e) {
+          if (e.status !== 404) throw e;  // 404: no evaluation logged yet
+          evaluations = [];
+        }
+      }
+    } catch (e) {
+      if (token === viewToken) setError('#study-action-error', e.message);
+      return;
+    }
+    if (token !== viewToken) return;
+    study = normalStudy(d.study);
+    res = r;
+    for (const q of res.rows) q.state = shortState(q.state);
+    $('#study-body').hidden = false;
+    $('#study-title').textContent = 'Study ' + study.id + (study.name ? ' — ' + study.name : '');
+    const badge = $('#study-state');
+    badge.className = 'state ' + study.state;
+    badge.textContent = study.state;
+    const plan = studyPlan(study);
+    $('#study-facts').textContent = studyFacts(study, plan);
+    $('#study-progress-bar').style.width = (study.children_total ? Math.round((100 * childrenDone(study)) / study.children_total) : 0) + '%';
+    $('#study-cancel').hidden = !(me && me.user === study.owner) || FINAL.has(study.state) || study.cancel_requested;
+    const calibration = study.kind === 'calibration';
+    select.hidden = calibration;
+    $('#study-aggregate').hidden = calibration;
+    $('#study-fit').hidden = !calibration;
+    $('#study-aggregate-title').textContent = calibration ? 'Fit' : study.kind === 'ensemble' ? 'Aggregate over the seeds' : 'Aggregate over the sweep';
+    $('#study-plot-title').textContent = calibration ? 'Objective per evaluation' : study.kind === 'ensemble' ? 'Per packing seed' : 'Across the sweep';
+    if (calibration) {
+      $('#study-fit').replaceChildren(...fitRows(r.fit || {}));
+    } else {
+      const haveMacro = r.rows.some((q) => q.has_summary && Number.isFinite(num(q.values[r.metrics.indexOf('first_macro_crack_w_mean_pct')])));
+      if (!chosen) chosen = haveMacro ? 'first_macro_crack_w_mean_pct' : 'w_mean_pct';
+      if (select.options.length !== r.metrics.length)
+        select.replaceChildren(...r.metrics.map((m) => el('option', { value: m, text: METRIC_LABELS[m] || m })));
+      select.value = chosen;
+    }
+    draw();
+    const byIndex = new Map(r.rows.map((q) => [q.index, q]));
+    $('#study-children tbody').replaceChildren(...study.children.map((c) => childRow(c, byIndex.get(c.index), r.metrics)));
+    if (FINAL.has(study.state)) {
+      if (done) stopPolling();  // one more pass after the final state picks up the last summaries
+      done = true;
+    }
+  };
+  $('#study-cancel').onclick = async () => {
+    setError('#study-action-error', '');
+    if (!confirm('Cancel study ' + id + ' and every child that has not ended?')) return;
+    try {
+      await api('/api/v1/studies/' + id + '/cancel', { method: 'POST' });  // shown at the next poll
+    } catch (e) {
+      setError('#study-action-error', 'Cancel refused: ' + e.message);
+    }
+  };
+  $('#study-csv').onclick = async () => {
+    try {
+      const url = URL.createObjectURL(await api('/api/v1/studies/' + id + '/results.csv', { asBlob: true }));
+      const link = el('a', { href: url, download: 'study-' + id + '.csv' });
+      document.body.append(link);
+      link.click();
+      link.remove();
+      setTimeout(() => URL.revokeObjectURL(url), 10000);
+    } catch (e) {
+      setError('#study-action-error', 'Download of the CSV failed: ' + e.message);
+    }
+  };
+  await poll(token, refresh);
+}
+
 // ---------- routing
 
 // runs refresh now and then every POLL_MS until stopPolling() (or the next view); a tick that comes
@@ -497,6 +844,8 @@ async function route() {
   $('#whoami').textContent = me ? 'signed in as ' + me.user + (me.admin ? ' (admin)' : '') : '';
   let m;
   if ((m = /^#\/job\/([^/]+)$/.exec(hash))) return viewJob(token, decodeURIComponent(m[1]));
+  if ((m = /^#\/study\/([^/]+)$/.exec(hash))) return viewStudy(token, decodeURIComponent(m[1]));
+  if (hash === '#/studies') return viewStudies(token);
   if ((m = /^#\/compare\/(.+)$/.exec(hash))) {
     const ids = decodeURIComponent(m[1]).split(',').filter((s) => s);
     if (ids.length < 1) { location.hash = '#/jobs'; return; }

@@ -3,19 +3,25 @@
 driven by python3-selenium) against a real mudcrackd running a real `demo`. It signs in (a wrong token is
 refused; the token stays out of the URL), sees alice's job in the list and not bob's, watches the plots
 gain points while the job runs, sees the final crack map appear, finds bob's job unreachable, resubmits
-a job and compares two. Starts the daemon, its users and jobs in a temporary directory, and removes them.
+a job and compares two; then opens a real 2-member demo ensemble in the studies view (children, aggregate,
+plot against each child's summary.json), finds bob's study unreachable and cancels a running study.
+Starts the daemon, its users and jobs in a temporary directory, and removes them.
 
   dashboard_browser_test.py BIN_DIR [--screenshots DIR]
 
-With --screenshots DIR it also writes dashboard-jobs.png, dashboard-job.png and dashboard-compare.png there
+With --screenshots DIR it also writes dashboard-jobs.png, dashboard-job.png, dashboard-compare.png,
+dashboard-studies.png and dashboard-study.png there
 (docs/figures/ holds them: `dashboard_browser_test.py build/bin --screenshots docs/figures`).
 Waits are event waits with generous timeouts (a loaded 2-core CI box), never fixed sleeps.
 """
 import argparse
+import csv
+import json
 import os
 import re
 import shutil
 import signal
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -26,7 +32,7 @@ try:
     from selenium.common.exceptions import StaleElementReferenceException
     from selenium.webdriver.chrome.service import Service
     from selenium.webdriver.common.by import By
-    from selenium.webdriver.support.ui import WebDriverWait
+    from selenium.webdriver.support.ui import Select, WebDriverWait
 except ImportError as e:  # pragma: no cover - a missing dependency, named
     sys.exit("dashboard_browser_test: python3-selenium is missing (%s); run deploy/install-deps.sh" % e)
 
@@ -86,15 +92,21 @@ class Daemon:
             time.sleep(0.1)
         raise Failure("mudcrackd did not report its ports within %d s: %s" % (START_S, open(self.out_path).read()))
 
-    def submit(self, token, preset, *overrides):
-        argv = [os.path.join(self.bin_dir, "mudcrack"), "submit", preset, "--quiet"]
-        for o in overrides:
-            argv += ["--set", o]
+    def cli(self, token, *args):
+        """`mudcrack ARGS` as the user of `token`; its stdout, stripped."""
         env = dict(os.environ, MUDCRACK_SERVER="127.0.0.1:%d" % self.grpc_port, MUDCRACK_TOKEN=token,
                    HOME=self.root, XDG_CONFIG_HOME=os.path.join(self.root, "config"))
-        r = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=START_S)
-        check(r.returncode == 0, "mudcrack submit failed: " + r.stderr)
+        r = subprocess.run([os.path.join(self.bin_dir, "mudcrack"), *args], capture_output=True, text=True, env=env,
+                           timeout=START_S)
+        check(r.returncode == 0, "mudcrack %s failed: %s" % (args[0], r.stderr))
         return r.stdout.strip()
+
+    def submit(self, token, preset, *overrides):
+        return self.cli(token, "submit", preset, "--quiet", *[a for o in overrides for a in ("--set", o)])
+
+    def submit_study(self, token, preset, plan, *overrides):
+        """A study of `preset` (plan: the CLI's flags, e.g. ["--ensemble", "2"]); its id."""
+        return self.cli(token, "study", "submit", preset, "--quiet", *plan, *[a for o in overrides for a in ("--set", o)])
 
     def stop(self):
         if self.proc and self.proc.poll() is None:
@@ -152,6 +164,133 @@ def plot_state(driver):
         "const p = document.querySelector('#plot-w'); const s = document.querySelector('#job-state');"
         "return [s ? s.textContent : '', p && p.dataset.points ? parseInt(p.dataset.points) : 0,"
         "        !document.querySelector('#view-job').hidden];")
+
+
+def study_children(driver):
+    """The study page's child rows as dicts (index, job, label, state, w, macro), read at one moment."""
+    return driver.execute_script(
+        "return [...document.querySelectorAll('#study-children tbody tr')].map((r) => ({index: r.dataset.child,"
+        " job: r.dataset.jobId, state: r.dataset.state, label: r.cells[2].textContent, w: r.cells[6].textContent,"
+        " macro: r.cells[10].textContent}));")
+
+
+def aggregate_row(driver, metric):
+    """The cells of the study page's aggregate row of `metric` ([n, mean, sd, min, max]), or None."""
+    return driver.execute_script(
+        "const r = document.querySelector('#study-aggregate tr[data-metric=\"%s\"]');"
+        "return r ? [...r.cells].slice(1).map((c) => c.textContent) : null;" % metric)
+
+
+def check_studies(driver, daemon, base, alice, bob, shots):
+    """The studies view against a real 2-member demo ensemble: the list (kind, owner, counts; not bob's
+    study), the study page's children with their results as each child's summary.json has them, the
+    aggregate's mean and spread of the first macro-crack's w, the per-seed plot, another metric chosen,
+    bob's study not found, and a running study cancelled from the page."""
+    short = ("stop.end_time_h=0.1", "output.hdf5=false", "threads=1")
+    bobs = daemon.submit_study(bob, "demo", ["--ensemble", "1"], "stop.end_time_h=0.01", "output.hdf5=false")
+    study = daemon.submit_study(alice, "demo", ["--ensemble", "2", "--first-seed", "1", "--name", "scatter"], *short)
+    driver.get(base + "/dashboard/#/studies")
+    row = wait(driver, "study %s in the list" % study, lambda d: d.execute_script(
+        "const r = document.querySelector('tr[data-study-id=\"%s\"]'); return r ? r.textContent : null;" % study), STEP_S)
+    check("scatter" in row and "ensemble" in row and "alice" in row, "the study's row lacks name, kind or owner: " + row)
+    check(not driver.find_elements(By.CSS_SELECTOR, 'tr[data-study-id="%s"]' % bobs), "alice's list shows bob's study")
+    wait(driver, "study %s listed as 2 of 2 children done" % study, lambda d: "2 of 2" in d.execute_script(
+        "return document.querySelector('tr[data-study-id=\"%s\"]').cells[5].textContent;" % study), RUN_S)
+    print("ok: the study list shows study %s and not bob's %s" % (study, bobs))
+    if shots:
+        driver.set_window_size(1400, 360)
+        driver.save_screenshot(os.path.join(shots, "dashboard-studies.png"))
+        driver.set_window_size(1400, 1000)
+
+    click(driver, "the link to study %s" % study, css='tr[data-study-id="%s"] a' % study)
+    wait(driver, "study %s to succeed" % study, lambda d: d.find_element(By.ID, "study-state").text in ("SUCCEEDED", "FAILED", "CANCELLED"), RUN_S)
+    check(driver.find_element(By.ID, "study-state").text == "SUCCEEDED", "study ended " + driver.find_element(By.ID, "study-state").text)
+    children = wait(driver, "both children with their first macro-crack", lambda d: (lambda c: c if len(c) == 2 and all(
+        x["macro"] != "—" for x in c) else None)(study_children(d)), STEP_S)
+    check([c["label"] for c in children] == ["seed=1", "seed=2"], "the children's labels: %s" % children)
+    macro = []
+    for c in children:
+        summary = json.load(open(os.path.join(daemon.data, "jobs", c["job"], "summary.json")))
+        check(c["state"] == "SUCCEEDED", "child %s is %s" % (c["job"], c["state"]))
+        check(c["w"] == "%.1f" % summary["final"]["w_mean_pct"], "child %s shows w %s, its summary %r" % (c["job"], c["w"], summary["final"]))
+        macro.append(summary["first_macro_crack"]["w_mean_pct"])
+        check(c["macro"] == "%.1f" % macro[-1], "child %s shows a first macro-crack at w %s, its summary %.3f" % (c["job"], c["macro"], macro[-1]))
+    agg = aggregate_row(driver, "first_macro_crack_w_mean_pct")
+    expect = ["2", "%.2f" % statistics.mean(macro), "± %.2f" % statistics.stdev(macro), "%.2f" % min(macro), "%.2f" % max(macro)]
+    check(agg == expect, "the aggregate of the first macro-crack's w: %s, expected %s" % (agg, expect))
+    points = lambda d: int(d.find_element(By.ID, "study-plot").get_attribute("data-points") or 0)
+    check(points(driver) == 2, "the per-seed plot has %d points" % points(driver))
+    check("Study %s — scatter" % study in driver.find_element(By.ID, "study-title").text, "the study's title")
+    facts = driver.find_element(By.ID, "study-facts").text
+    check("2 packing seeds from 1" in facts and "2 succeeded" in facts, "the study's facts: " + facts)
+    print("ok: study %s shows its children as their summaries have them and the first macro-crack at w %s" % (study, agg[1] + " " + agg[2]))
+    if shots:
+        driver.set_window_size(1400, 1000)
+        driver.execute_script("window.scrollTo(0, 0)")
+        driver.save_screenshot(os.path.join(shots, "dashboard-study.png"))
+        driver.set_window_size(1400, 1000)
+    Select(driver.find_element(By.ID, "study-metric")).select_by_value("wall_s")
+    wait(driver, "the aggregate to mark the engine wall time", lambda d: d.execute_script(
+        "const r = document.querySelector('#study-aggregate tr.plotted'); return r && r.dataset.metric === 'wall_s';"), STEP_S)
+    check(points(driver) == 2, "the wall-time plot has %d points" % points(driver))
+
+    driver.get(base + "/dashboard/#/study/" + bobs)
+    err = wait(driver, "the refusal of bob's study", lambda d: visible(d, "#study-error"), STEP_S)
+    check("not found" in err.text, "bob's study was not refused as not found: " + err.text)
+    check(visible(driver, "#study-body") is None, "bob's study's body is shown")
+    print("ok: bob's study is not found")
+
+    long_one = daemon.submit_study(alice, "demo", ["--ensemble", "1"], "stop.end_time_h=100000", "output.hdf5=false", "threads=1")
+    driver.get(base + "/dashboard/#/study/" + long_one)
+    wait(driver, "study %s's child running" % long_one, lambda d: [c["state"] for c in study_children(d)] == ["RUNNING"], RUN_S)
+    click(driver, "the study's cancel button", css="#study-cancel")
+    wait(driver, "the cancel's confirmation", lambda d: d.switch_to.alert, STEP_S).accept()
+    wait(driver, "study %s cancelled" % long_one, lambda d: d.find_element(By.ID, "study-state").text == "CANCELLED", RUN_S)
+    check([c["state"] for c in study_children(driver)] == ["CANCELLED"], "the cancelled study's child is not cancelled")
+    check(visible(driver, "#study-cancel") is None, "a cancelled study still offers Cancel")
+    print("ok: study %s cancelled from its page" % long_one)
+
+
+# a calibration small enough for the test: one parameter of demo, one run per evaluation, three evaluations
+TINY_CALIBRATION = {
+    "name": "tiny",
+    "parameters": [{"name": "mould_strength", "field": "bond.mould_strength_factor", "lower": 0.5, "upper": 2}],
+    "experiments": [{"name": "demo", "case": {"preset": "demo"},
+                     "set": ["stop.end_time_h=0.1", "output.hdf5=false", "threads=1"]}],
+    "targets": [{"name": "macro_w", "experiment": "demo", "observable": "summary.first_macro_crack.w_mean_pct",
+                 "value": 150, "tolerance": 5}],
+    "budget": {"max_evaluations": 3},
+}
+
+
+def check_calibration_study(driver, daemon, base, alice, shots):
+    """A real 3-evaluation calibration in the studies view: its objective per evaluation plotted and its fit
+    (best objective, the parameter there, the target's mean) as the study's calibration.csv has them."""
+    spec = os.path.join(daemon.root, "tiny-calibration.json")
+    with open(spec, "w") as f:
+        json.dump(TINY_CALIBRATION, f)
+    study = daemon.cli(alice, "study", "submit", "--calibration", spec, "--quiet")
+    driver.get(base + "/dashboard/#/study/" + study)
+    wait(driver, "calibration %s to finish" % study, lambda d: d.find_element(By.ID, "study-state").text in ("SUCCEEDED", "FAILED", "CANCELLED"), RUN_S)
+    check(driver.find_element(By.ID, "study-state").text == "SUCCEEDED", "calibration ended " + driver.find_element(By.ID, "study-state").text)
+    with open(os.path.join(daemon.data, "studies", study, "calibration.csv")) as f:
+        logged = list(csv.DictReader(f))
+    check(len(logged) == 3, "calibration.csv has %d evaluations" % len(logged))
+    best = min(logged, key=lambda r: float(r["objective"]))
+    wait(driver, "the objective of each evaluation plotted", lambda d: int(d.find_element(By.ID, "study-plot").get_attribute("data-points") or 0) == 3, STEP_S)
+    fit = driver.find_element(By.ID, "study-fit").text
+    check("%.4f at evaluation e%s" % (float(best["objective"]), best["evaluation"]) in fit,
+          "the fit does not show the best objective %s of e%s: %s" % (best["objective"], best["evaluation"], fit))
+    check("mould_strength %.5f" % float(best["mould_strength"]) in fit, "the fit lacks the best point's parameter: " + fit)
+    check("macro_w 150.000 5.000 %.3f" % float(best["macro_w"]) in fit, "the fit lacks the target's mean there: " + fit)
+    facts = driver.find_element(By.ID, "study-facts").text
+    check("3 of at most 3 evaluations" in facts, "the calibration's facts: " + facts)
+    print("ok: calibration %s shows 3 evaluations and its best objective %.4f (e%s)" % (study, float(best["objective"]), best["evaluation"]))
+    if shots:
+        driver.set_window_size(1400, 800)
+        driver.execute_script("window.scrollTo(0, 0)")
+        driver.save_screenshot(os.path.join(shots, "dashboard-calibration.png"))
+        driver.set_window_size(1400, 1000)
 
 
 def run(bin_dir, shots):
@@ -265,14 +404,18 @@ def run(bin_dir, shots):
             driver.save_screenshot(os.path.join(shots, "dashboard-compare.png"))
         print("ok: resubmitted as job %s; compared job %s with job %s" % (second, job, varied))
 
-        # 8. no script error or policy violation on the way (refused requests are logged by Chromium as
+        # 8. the studies view, against a real ensemble
+        check_studies(driver, daemon, base, alice, bob, shots)
+        check_calibration_study(driver, daemon, base, alice, shots)
+
+        # 9. no script error or policy violation on the way (refused requests are logged by Chromium as
         #    failed resources; those are expected)
         problems = [e["message"] for e in driver.get_log("browser")
                     if e["level"] == "SEVERE" and "Failed to load resource" not in e["message"]]
         check(not problems, "browser console errors: %s" % problems)
         print("ok: no console errors")
 
-        # 9. signing out forgets the token
+        # 10. signing out forgets the token
         click(driver, "the sign-out button", css="#signout")
         wait(driver, "the sign-in view after signing out", lambda d: visible(d, "#view-signin"), STEP_S)
         check(driver.execute_script("return sessionStorage.getItem('mudcrack.token')") is None, "sign-out kept the token")
