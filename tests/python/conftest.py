@@ -1,6 +1,6 @@
 """Fixtures of the Python client's tests: a real mudcrackd (MUDCRACK_BIN_DIR) on a free loopback port
 with a temporary data directory and two users, alice and bob, with their bearer tokens (plain text, or
-TLS with a self-signed certificate); and an
+TLS with a self-signed certificate) and a Client of each; and an
 environment with no MUDCRACK_* variables and an empty config directory, so that nothing of the
 machine's own settings reaches a test."""
 from __future__ import annotations
@@ -107,6 +107,25 @@ def daemon(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Daemon]:
     """A plain-text mudcrackd shared by a test module's tests."""
     with run_daemon(tmp_path_factory.mktemp("mudcrackd")) as d:
         yield d
+
+
+def _client(d: Daemon, user: str):
+    from mudcrack import Client  # here: the examples' tests import no client
+
+    with Client(d.server, d.tokens[user]) as c:
+        yield c
+
+
+@pytest.fixture(scope="module")
+def alice(daemon: Daemon):
+    """A Client of alice's on the module's daemon."""
+    yield from _client(daemon, "alice")
+
+
+@pytest.fixture(scope="module")
+def bob(daemon: Daemon):
+    """A Client of bob's on the module's daemon."""
+    yield from _client(daemon, "bob")
 
 
 @pytest.fixture

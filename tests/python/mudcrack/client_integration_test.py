@@ -24,18 +24,6 @@ WAIT_S = 300  # generous: a loaded 2-core box; a hang is the failure these bound
 
 
 @pytest.fixture(scope="module")
-def alice(daemon) -> Client:
-    with Client(daemon.server, daemon.tokens["alice"]) as c:
-        yield c
-
-
-@pytest.fixture(scope="module")
-def bob(daemon) -> Client:
-    with Client(daemon.server, daemon.tokens["bob"]) as c:
-        yield c
-
-
-@pytest.fixture(scope="module")
 def demo_run(alice: Client):
     """A demo job of alice's, submitted and watched to its end: (the submitted job, every watched job)."""
     job = alice.submit("demo", DEMO_STOP, threads=1)

@@ -21,18 +21,6 @@ WAIT_S = 600  # generous: a loaded 2-core box; a hang is the failure these bound
 
 
 @pytest.fixture(scope="module")
-def alice(daemon) -> Client:
-    with Client(daemon.server, daemon.tokens["alice"]) as c:
-        yield c
-
-
-@pytest.fixture(scope="module")
-def bob(daemon) -> Client:
-    with Client(daemon.server, daemon.tokens["bob"]) as c:
-        yield c
-
-
-@pytest.fixture(scope="module")
 def ensemble(alice: Client):
     """A 2-member demo ensemble of alice's, submitted and watched to its end: (submitted, every watched study)."""
     study = alice.submit_study("demo", SHORT, ensemble=2, first_seed=1, name="scatter")
