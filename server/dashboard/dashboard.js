@@ -105,7 +105,7 @@ function signOut(message) {
 // ---------- charts
 
 // a chart of x–y datasets (x linear: time unless xTitle says otherwise); a dataset with `points` is drawn
-// as markers without a line; yType 'logarithmic' for a log y axis
+// as markers without a line, one with `markers` as a line with markers; yType 'logarithmic' for a log y axis
 function lineChart(id, yTitle, datasets, y2Title, xTitle = 'time [h]', yType = 'linear') {
   const scales = {
     x: { type: 'linear', title: { display: true, text: xTitle } },
@@ -118,7 +118,7 @@ function lineChart(id, yTitle, datasets, y2Title, xTitle = 'time [h]', yType = '
     type: 'line',
     data: { datasets: datasets.map((d, k) => ({
       label: d.label, data: [], borderColor: d.color || COLORS[k % COLORS.length], backgroundColor: d.color || COLORS[k % COLORS.length],
-      borderWidth: 1.6, pointRadius: d.points ? 4 : 0, showLine: !d.points, stepped: d.stepped || false,
+      borderWidth: 1.6, pointRadius: d.points || d.markers ? 4 : 0, showLine: !d.points, stepped: d.stepped || false,
       yAxisID: d.axis || 'y', borderDash: d.dash || [],
     })) },
     options: {
@@ -663,7 +663,7 @@ async function viewStudy(token, id) {
   setError('#study-action-error', '');
   $('#study-body').hidden = true;
   destroyCharts();
-  let study = null, res = null, evaluations = [], chosen = '', done = false, drawnKind = '';
+  let study = null, res = null, evaluations = [], chosen = '', picked = false, done = false, drawnKind = '';
   const select = $('#study-metric');
   select.replaceChildren();
   for (const t of ['#study-aggregate', '#study-fit', '#study-children tbody']) $(t).replaceChildren();
@@ -704,7 +704,7 @@ async function viewStudy(token, id) {
     const key = study.kind + metric + axis.title;
     if (drawnKind !== key) {
       lineChart('study-plot', METRIC_LABELS[metric] || metric, [
-        { label: 'each child', points: study.kind === 'ensemble' },
+        { label: 'each child', points: study.kind === 'ensemble', markers: true },
         { label: 'mean', dash: [6, 3], color: '#555' },
         { label: 'mean ± sd', dash: [2, 3], color: '#999' },
         { label: '', dash: [2, 3], color: '#999' }], null, axis.title);
@@ -717,7 +717,7 @@ async function viewStudy(token, id) {
       Number.isFinite(sd) ? flat(num(st.mean) - sd) : []]);
     $('#study-aggregate').replaceChildren(...aggregateRows(res, metric));
   };
-  select.onchange = () => { chosen = select.value; if (study && res) draw(); };
+  select.onchange = () => { chosen = select.value; picked = true; if (study && res) draw(); };
 
   const refresh = async () => {
     let d, r;
@@ -767,7 +767,7 @@ async function viewStudy(token, id) {
       $('#study-fit').replaceChildren(...fitRows(r.fit || {}));
     } else {
       const haveMacro = r.rows.some((q) => q.has_summary && Number.isFinite(num(q.values[r.metrics.indexOf('first_macro_crack_w_mean_pct')])));
-      if (!chosen) chosen = haveMacro ? 'first_macro_crack_w_mean_pct' : 'w_mean_pct';
+      if (!picked) chosen = haveMacro ? 'first_macro_crack_w_mean_pct' : 'w_mean_pct';  // until one is picked
       if (select.options.length !== r.metrics.length)
         select.replaceChildren(...r.metrics.map((m) => el('option', { value: m, text: METRIC_LABELS[m] || m })));
       select.value = chosen;
