@@ -129,7 +129,8 @@ std::unique_ptr<Evaluator> MakeEngineEvaluator(const CalibrationSpec& spec, std:
 struct EvaluationRecord {
   int index = 0;
   std::vector<double> x;                       // physical parameter values
-  std::vector<double> mean, sd;                // per target over the seeds that produced it (NaN: none)
+  std::vector<double> mean, sd;                // per target over the seeds that produced it (NaN: none;
+                                               // sd NaN with fewer than two: the sample sd is undefined)
   std::vector<int> missing;                    // per target: seeds that could not produce it
   std::vector<double> residual;                // per target, penalties included
   double objective = 0.0;

@@ -42,7 +42,7 @@ EvaluationRecord ScoreMeasurement(const CalibrationSpec& spec, int index, const 
       residual = (produced * off + missing * side * target.missing_penalty) / n;
     }
     r.mean.push_back(mean);
-    r.sd.push_back(produced > 1 ? std::sqrt(sum2 / (produced - 1)) : (produced == 1 ? 0.0 : std::nan("")));
+    r.sd.push_back(produced > 1 ? std::sqrt(sum2 / (produced - 1)) : std::nan(""));  // one seed: no spread known
     r.missing.push_back(seeds.empty() ? 1 : missing);
     r.residual.push_back(residual);
     r.objective += target.weight * residual * residual;

@@ -30,6 +30,14 @@ TEST(Objective, IsTheSquaredResidualOfTheMeanOverSeeds) {
   EXPECT_EQ(r.missing[0], 0);
 }
 
+TEST(Objective, WithOneSeedTheSpreadIsUnknownNotZero) {
+  Measurement m;
+  m.per_seed = {{122.0}};
+  const EvaluationRecord r = ScoreMeasurement(OneTarget(120.0, 2.0), 0, {1.0}, m);
+  EXPECT_DOUBLE_EQ(r.mean[0], 122.0);
+  EXPECT_TRUE(std::isnan(r.sd[0])) << r.sd[0];
+}
+
 TEST(Objective, ASeedWithoutTheObservableIsChargedThePenaltyNeverZero) {
   Measurement m;
   m.per_seed = {{std::nullopt}};
