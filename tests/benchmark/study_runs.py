@@ -15,7 +15,6 @@ import csv
 import json
 import math
 import os
-import resource
 import shlex
 import subprocess
 import sys
@@ -101,6 +100,25 @@ def command_for(binary, case, out_dir, sets, threads):
     return cmd
 
 
+def run_measured(cmd, logf, timeout_s=None):
+    """Runs cmd (output to logf) and returns (exit code, its own CPU seconds): the child's rusage from
+    wait4, not RUSAGE_CHILDREN, which would also count every other run this process reaped meanwhile
+    (runs in parallel threads). A run past timeout_s is killed: exit code 124."""
+    p = subprocess.Popen(cmd, stdout=logf, stderr=subprocess.STDOUT)
+    deadline = None if timeout_s is None else time.monotonic() + timeout_s
+    timed_out = False
+    while True:
+        pid, status, ru = os.wait4(p.pid, os.WNOHANG)
+        if pid == p.pid:
+            break
+        if deadline is not None and time.monotonic() > deadline and not timed_out:
+            p.kill()
+            timed_out = True
+        time.sleep(0.2)
+    p.returncode = os.waitstatus_to_exitcode(status)  # reaped here: Popen must not wait for it again
+    return (124 if timed_out else p.returncode), ru.ru_utime + ru.ru_stime
+
+
 def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun=False, log=print):
     """Runs one case into out_dir unless a finished run with the same command is already there.
 
@@ -126,16 +144,10 @@ def run_case(binary, case, out_dir, sets=(), threads=None, timeout_s=None, rerun
             os.remove(p)
     log("  $ " + " ".join(shlex.quote(c) for c in cmd))
     load0 = os.getloadavg()
-    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
     with open(os.path.join(out_dir, "mudcrack.log"), "w") as logf:
-        try:
-            rc = subprocess.run(cmd, stdout=logf, stderr=subprocess.STDOUT, timeout=timeout_s).returncode
-        except subprocess.TimeoutExpired:
-            rc = 124
+        rc, cpu = run_measured(cmd, logf, timeout_s)
     wall = time.monotonic() - t0
-    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     rec = {
         "ident": ident,
         "command": portable_command(cmd),
