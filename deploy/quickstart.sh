@@ -90,6 +90,8 @@ echo "                                      $BIN/mudcrack submit sr1 --set resol
 echo "quickstart: the paper's size past its first macro-crack (the shipped clay's first line of micro-cracks at w 124.6 ± 2.7 % over 3 seeds; paper 124.2 %) in 8–12 minutes on one thread of a shared 2-core box, less with two (fidelity=quick; docs/calibration.md):"
 echo "                                      $BIN/mudcrack submit sr1 --set fidelity=quick --set stop.end_w_pct=117 --set threads=2 --watch"
 echo "quickstart: results beside the paper: docs/validation.md; what each speed knob costs: docs/speed-vs-error.md"
+echo "quickstart: the paper side by side: docs/paper-report.md (SR1 and SC1 at the paper's size, 3 seeds, every row marked agrees or disagrees)"
+echo "quickstart: many runs as one study: $BIN/mudcrack study submit demo --ensemble 4 --watch (packing seeds; --sweep FIELD=V1,V2 a grid; --reference/--variant speed against error), then $BIN/mudcrack study results ID; in the dashboard under Studies"
 echo "quickstart: fit the clay to your own measurements: $BIN/mudcrack calibrate docs/calibration/sr1-disorder.json --validate (the spec of the shipped clay's SR1 calibration; docs/calibration.md)"
 echo "quickstart: your own case:           $BIN/mudcrack preset sr1 > my.json, edit it, $BIN/mudcrack validate my.json; every field, its unit and range: docs/case-file.md"
 echo "quickstart: the first macro-crack (time, w, where, which break) is in '$BIN/mudcrack results $JOB' above and in summary.json"
